@@ -1,0 +1,86 @@
+"""Typed configuration of the ego and of a trial. Units are in the field names.
+
+A bad value fails when the config is built, naming the field (:class:`ConfigError`).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+
+from .errors import ConfigError
+
+
+def _check_positive(obj, *names: str) -> None:
+    for name in names:
+        value = getattr(obj, name)
+        if not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+            raise ConfigError(f"{type(obj).__name__}.{name} must be a positive number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class EgoConfig:
+    """The ego vehicle: footprint, kinematic limits and the speed it wants to drive."""
+
+    length_m: float = 4.5
+    """Footprint length (m), bumper to bumper."""
+    width_m: float = 1.8
+    """Footprint width (m)."""
+    wheelbase_m: float = 2.7
+    """Axle distance of the bicycle model (m); the centre of gravity is midway."""
+    max_steer_deg: float = 35.0
+    """Front-wheel angle at steering input 1 (deg); positive input steers left."""
+    max_accel_mps2: float = 3.0
+    """Acceleration at throttle +1 (m/s^2)."""
+    max_brake_mps2: float = 6.0
+    """Deceleration at throttle -1 (m/s^2)."""
+    max_speed_mps: float = 13.89
+    """Speed cap of the model (m/s); the ego never reverses."""
+    preferred_speed_mps: float = 8.0
+    """Cruise speed v_pref (m/s); the feature v_err = v - v_pref."""
+
+    def __post_init__(self) -> None:
+        _check_positive(self, *(f.name for f in fields(self)))
+        if self.max_steer_deg >= 80:
+            raise ConfigError(f"EgoConfig.max_steer_deg must be below 80, got {self.max_steer_deg}")
+        if self.preferred_speed_mps > self.max_speed_mps:
+            raise ConfigError("EgoConfig.preferred_speed_mps must not exceed max_speed_mps")
+
+    @property
+    def max_steer_rad(self) -> float:
+        return math.radians(self.max_steer_deg)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """How one trial is simulated and judged."""
+
+    step_length_s: float = 0.1
+    """Simulation step (s)."""
+    timeout_s: float = 40.0
+    """A trial that has not ended after this much simulated time is a timeout (s)."""
+    goal_past_junction_m: float = 25.0
+    """The goal lies this far along the exit lane from the junction edge (m)."""
+    goal_tolerance_m: float = 2.5
+    """Success: the ego centre comes within this distance of the goal (m)."""
+    off_route_m: float = 4.0
+    """Off-route: the ego centre is farther than this from its reference path (m)."""
+    lateral_resolution_m: float | None = None
+    """SUMO sublane resolution (m). None (default) disables the sublane model: cars then
+    queue behind bicycles, and SUMO steps about twice as fast (measured, 8 vehicles)."""
+
+    def __post_init__(self) -> None:
+        _check_positive(self, *(f.name for f in fields(self) if f.name != "lateral_resolution_m"))
+        if self.lateral_resolution_m is not None:
+            _check_positive(self, "lateral_resolution_m")
+        if self.step_length_s > 1.0:
+            raise ConfigError(f"TrialConfig.step_length_s must be at most 1 s, got {self.step_length_s}")
+
+    @property
+    def max_steps(self) -> int:
+        return int(round(self.timeout_s / self.step_length_s))
+
+    def to_dict(self) -> dict:
+        return asdict(self)

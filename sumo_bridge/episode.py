@@ -1,0 +1,309 @@
+"""One trial, closed loop: observe -> act -> integrate the ego -> step SUMO -> judge.
+
+:func:`run_trial` is the one main loop of the project. A policy is anything with
+``act(observation, command) -> (steer, throttle)`` (and optionally ``reset(trial)``).
+The :class:`Observation` holds plain data only (no live SUMO handle), including the
+privileged state an expert needs, so any policy can be asked to act on any state later.
+
+Outcomes (checked in this order after every step):
+``collision`` (ego footprint overlaps an agent's footprint), ``success`` (ego centre
+within ``goal_tolerance_m`` of the goal), ``off_route`` (ego centre farther than
+``off_route_m`` from its reference path, or past the goal without reaching it),
+``timeout`` (``timeout_s`` reached). ``nav_time_s`` is the simulated time of a success.
+"""
+from __future__ import annotations
+
+import math
+import time
+from math import cos, radians, sin
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol, runtime_checkable
+
+import numpy as np
+
+from . import features as F
+from .config import EgoConfig, TrialConfig
+from .errors import SimulationError
+from .geometry import Polyline, boxes_overlap, sumo_angle_to_yaw, wrap_angle, yaw_to_sumo_angle
+from .kinematics import EgoState, step as kin_step
+from .scenes import EGO_TYPE, AgentPlan, TrialSpec
+from .sim import Simulation
+
+EGO_ID = "ego"
+OUTCOMES = ("success", "collision", "timeout", "off_route", "error")
+COLLISION_KINDS = ("rear_end_by_agent", "rear_end_by_ego", "side", "head_on")
+
+
+class AgentState(NamedTuple):
+    """An agent at one step: centre (m), yaw (rad, CCW from east), speed (m/s), footprint."""
+
+    id: str
+    x: float
+    y: float
+    yaw: float
+    speed: float
+    length: float
+    width: float
+    vclass: str
+
+
+@dataclass
+class Observation:
+    """Everything known at one step. Learned policies use :meth:`features`; rule-based
+    ones may read the privileged fields (agent paths in ``plans``, the reference path)."""
+
+    t_s: float
+    step: int
+    command: str
+    ego: EgoState
+    agents: tuple[AgentState, ...]
+    goal_xy: tuple[float, float]
+    path: Polyline
+    path_s_m: float
+    lateral_m: float
+    goal_s_m: float
+    preferred_speed_mps: float
+    plans: dict = field(repr=False, default_factory=dict)
+    """agent id -> :class:`~sumo_bridge.scenes.AgentPlan` (route, movement, type)."""
+
+    def agent_array(self) -> np.ndarray:
+        """(N, 4) ``[x, y, yaw, speed]`` of the agents."""
+        return np.array([(a.x, a.y, a.yaw, a.speed) for a in self.agents], dtype=float).reshape(-1, 4)
+
+    def features(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(x_ego (6,), x_agents (N, 6))`` as in :mod:`sumo_bridge.features`."""
+        e = self.ego
+        x_ego = F.ego_features(e.x, e.y, e.yaw, e.speed, e.slip, self.goal_xy, self.preferred_speed_mps)
+        return x_ego, F.agent_features(e.x, e.y, e.yaw, e.speed, e.slip, self.agent_array())
+
+    def node_features(self) -> np.ndarray:
+        return F.node_features(*self.features())
+
+    def positions(self) -> np.ndarray:
+        """(N + 1, 2) world centres, ego first, for graph building."""
+        pts = [(self.ego.x, self.ego.y)] + [(a.x, a.y) for a in self.agents]
+        return np.array(pts, dtype=float)
+
+
+@runtime_checkable
+class Policy(Protocol):
+    def act(self, obs: Observation, command: str) -> tuple[float, float]: ...
+
+
+@dataclass
+class TrialResult:
+    scene: str
+    seed: int
+    command: str
+    outcome: str
+    steps: int
+    sim_time_s: float
+    nav_time_s: float | None = None
+    collision_with: str | None = None
+    collision_vclass: str | None = None
+    collision_kind: str | None = None
+    sumo_collision_step: int | None = None
+    """First step at which SUMO itself reported a collision involving the ego."""
+    sumo_collision_with: str | None = None
+    min_goal_distance_m: float = math.inf
+    message: str = ""
+    loop_wall_s: float = 0.0
+    """Wall-clock time of the closed loop, excluding reset and spawn (s)."""
+    log: np.ndarray | None = field(default=None, repr=False)
+    """(T, 7): t_s, steer, throttle, x, y, yaw, speed per step (after the step)."""
+    agent_log: list | None = field(default=None, repr=False)
+    """Per step, the tuple of :class:`AgentState` seen after the step."""
+
+    LOG_COLUMNS = ("t_s", "steer", "throttle", "x", "y", "yaw", "speed")
+
+
+def collision_kind(ego: EgoState, agent: AgentState) -> str:
+    """Classify a contact by relative heading and where the agent sits in the ego frame."""
+    diff = abs(wrap_angle(agent.yaw - ego.yaw))
+    if diff < math.radians(45):
+        ahead = math.cos(ego.yaw) * (agent.x - ego.x) + math.sin(ego.yaw) * (agent.y - ego.y)
+        return "rear_end_by_ego" if ahead > 0 else "rear_end_by_agent"
+    if diff > math.radians(135):
+        return "head_on"
+    return "side"
+
+
+def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True) -> None:
+    """Add routes and agents, step; then add the ego (optionally) and step again.
+
+    Agents are inserted one step before the ego and told to ignore it before it exists.
+
+    Raises :class:`SimulationError` if SUMO leaves any of them pending.
+    """
+    api = sim.api
+    routes = set()
+
+    def route_for(m) -> str:
+        rid = f"r_{m.from_edge}_{m.to_edge}"
+        if rid not in routes:
+            api.route.add(rid, [m.from_edge, m.to_edge])
+            routes.add(rid)
+        return rid
+
+    # Front-most first: a vehicle inserted ahead of one already on the lane could be
+    # refused because the one behind could not brake for it.
+    for a in sorted(spec.agents, key=lambda a: a.movement.entry_s_m - a.depart_pos_m):
+        api.vehicle.add(a.vehicle_id, route_for(a.movement), typeID=a.vtype,
+                        departLane=a.movement.approach_lane.rsplit("_", 1)[1],
+                        departPos=repr(a.depart_pos_m), departSpeed="max")
+        if a.max_speed_mps is not None:
+            api.vehicle.setMaxSpeed(a.vehicle_id, a.max_speed_mps)
+    sim.step()
+    _check_inserted(api, spec)
+    for a in spec.agents:
+        # agents neither yield to the ego at the junction nor follow it (SUMO_NOTES);
+        # set before the ego exists, so not even their insertion sees it
+        api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
+        api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
+    if with_ego:
+        api.vehicle.add(EGO_ID, route_for(spec.movement), typeID=EGO_TYPE[0],
+                        departLane=spec.movement.approach_lane.rsplit("_", 1)[1],
+                        departPos=repr(spec.ego_depart_pos_m), departSpeed=repr(spec.ego_speed_mps))
+    sim.step()
+    _check_inserted(api, spec)
+
+
+def _check_inserted(api, spec: TrialSpec) -> None:
+    pending = list(api.simulation.getPendingVehicles())
+    if pending:
+        raise SimulationError(f"scene {spec.scene} seed {spec.seed}: SUMO could not insert {', '.join(pending)}")
+
+
+MOVE_MATCH_THRESHOLD_M = 5.0
+"""moveToXY lane-matching radius: the default 100 m costs ~25 us per call, 5 m ~4 us
+(measured); with keepRoute=2 the ego is placed exactly wherever it is either way."""
+
+
+def read_agents(api, sizes: dict) -> tuple[AgentState, ...]:
+    """Agents present now (sorted by id), centres from SUMO's front-bumper positions.
+
+    Plain getters: measured faster here than a context subscription, whose cost moves
+    into every simulation step (libsumo getters are below 1 us each).
+    """
+    v = api.vehicle
+    get_pos, get_angle, get_speed = v.getPosition, v.getAngle, v.getSpeed
+    new = tuple.__new__
+    out = []
+    for vid in sorted(v.getIDList()):
+        if vid == EGO_ID:
+            continue
+        size = sizes.get(vid)
+        if size is None:
+            size = sizes[vid] = (v.getLength(vid), v.getWidth(vid), v.getVehicleClass(vid))
+        length, width, vclass = size
+        fx, fy = get_pos(vid)
+        deg = 90.0 - get_angle(vid)
+        yaw = radians(deg + 360.0 if deg <= -180.0 else deg)  # in (-pi, pi]
+        half = 0.5 * length
+        out.append(new(AgentState, (vid, fx - half * cos(yaw), fy - half * sin(yaw), yaw,
+                                    get_speed(vid), length, width, vclass)))
+    return tuple(out)
+
+
+def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = EgoConfig(),
+              trial_cfg: TrialConfig | None = None, record: bool = True,
+              record_agents: bool = False) -> TrialResult:
+    """Play one trial of ``spec`` with ``policy`` in ``sim`` (reset to ``spec.seed``)."""
+    cfg = trial_cfg or sim.cfg
+    sim.reset(spec.seed, spec.net_file)
+    api = sim.api
+    try:
+        spawn(sim, spec)
+        return _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents)
+    except BaseException as exc:
+        # a pending moveToXY followed by load/close can crash libsumo: settle it first
+        try:
+            sim.step()
+        except Exception:
+            pass
+        if isinstance(exc, Exception) and type(exc).__module__.startswith(("libsumo", "traci")):
+            raise SimulationError(f"SUMO error in scene {spec.scene} seed {spec.seed}: {exc}") from None
+        raise
+
+
+def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialResult:
+    dt = cfg.step_length_s
+    path = spec.movement.path
+    x0, y0, yaw0 = path.point_at(spec.ego_start_s_m)
+    ego = EgoState(x0, y0, yaw0, spec.ego_speed_mps)
+    half_len = 0.5 * ego_cfg.length_m
+    sizes: dict = {}
+    plans = {a.vehicle_id: a for a in spec.agents}
+    agents = read_agents(api, sizes)
+    proj = path.project(ego.x, ego.y)
+    gx, gy = spec.goal_xy
+    tol, off = cfg.goal_tolerance_m, cfg.off_route_m
+    reset = getattr(policy, "reset", None)
+    if reset is not None:
+        reset(spec)
+    move, set_speed, vstep = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed, api.simulationStep
+    get_collisions = api.simulation.getCollisions
+    log = [] if record else None
+    agent_log = [] if record_agents else None
+    result = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
+    min_goal = math.hypot(gx - ego.x, gy - ego.y)
+    wall0 = time.perf_counter()
+    ego_half_diag = 0.5 * math.hypot(ego_cfg.length_m, ego_cfg.width_m)
+    n_sizes, reach2 = -1, 0.0
+    for k in range(1, cfg.max_steps + 1):
+        obs = Observation((k - 1) * dt, k - 1, spec.command, ego, agents, spec.goal_xy, path,
+                          proj.s_m, proj.lateral_m, spec.goal_s_m, ego_cfg.preferred_speed_mps, plans)
+        steer, throttle = policy.act(obs, spec.command)
+        ego = kin_step(ego, steer, throttle, ego_cfg, dt)
+        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
+        move(EGO_ID, "", 0, ego.x + half_len * c, ego.y + half_len * s, yaw_to_sumo_angle(ego.yaw), 2,
+             MOVE_MATCH_THRESHOLD_M)
+        set_speed(EGO_ID, ego.speed)
+        vstep()
+        agents = read_agents(api, sizes)
+        t = k * dt
+        if log is not None:
+            log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))
+        if agent_log is not None:
+            agent_log.append(agents)
+        if result.sumo_collision_step is None:
+            for col in get_collisions():
+                if EGO_ID in (col.collider, col.victim):
+                    result.sumo_collision_step = k
+                    result.sumo_collision_with = col.victim if col.collider == EGO_ID else col.collider
+                    break
+        hit = None
+        ex, ey = ego.x, ego.y
+        if len(sizes) != n_sizes:  # a new agent type may be larger: widen the pre-check
+            n_sizes = len(sizes)
+            reach = ego_half_diag + max((0.5 * math.hypot(sz[0], sz[1]) for sz in sizes.values()), default=0.0)
+            reach2 = reach * reach
+        for a in agents:
+            dx, dy = a.x - ex, a.y - ey
+            if dx * dx + dy * dy < reach2 and boxes_overlap(
+                    (ex, ey, ego.yaw, ego_cfg.length_m, ego_cfg.width_m), (a.x, a.y, a.yaw, a.length, a.width)):
+                hit = a
+                break
+        proj = path.project(ego.x, ego.y, proj.index)
+        d_goal = math.hypot(gx - ego.x, gy - ego.y)
+        min_goal = min(min_goal, d_goal)
+        outcome = None
+        if hit is not None:
+            outcome = "collision"
+            result.collision_with, result.collision_vclass = hit.id, hit.vclass
+            result.collision_kind = collision_kind(ego, hit)
+        elif d_goal <= tol:
+            outcome = "success"
+            result.nav_time_s = t
+        elif abs(proj.lateral_m) > off or proj.s_m > spec.goal_s_m + tol:
+            outcome = "off_route"
+        if outcome is not None:
+            result.outcome = outcome
+            break
+    result.loop_wall_s = time.perf_counter() - wall0
+    result.steps, result.sim_time_s = k, k * dt
+    result.min_goal_distance_m = min_goal
+    if log is not None:
+        result.log = np.array(log, dtype=float).reshape(-1, 7)
+    result.agent_log = agent_log
+    return result

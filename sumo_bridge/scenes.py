@@ -1,0 +1,333 @@
+"""Scene presets and their sampling into concrete, seeded trials (pure; no SUMO calls).
+
+A :class:`ScenePreset` names the ego's command and a list of :class:`AgentSpec` given by
+*role* (the arm relative to the ego) and *command*, never by edge id, so a preset plays
+on any junction :class:`~sumo_bridge.junction.Junction` accepts. :func:`make_trial`
+turns a preset, a junction and one integer seed into a :class:`TrialSpec`: start
+positions are drawn uniformly from each agent's range with ``numpy.random.default_rng(seed)``
+and the same seed is SUMO's ``--seed``, so the seed fixes the trial completely.
+
+Distances: ``start_m`` of an agent is its front bumper's distance before the end of its
+approach lane (the stop line). For role ``behind`` it is the gap behind the ego's front
+bumper instead, so a follower never starts inside the ego.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from .config import TrialConfig
+from .errors import SceneError
+from .junction import COMMANDS, ROLES, Junction, Movement
+
+VEHICLE_TYPES = {
+    # id: (vClass, length_m, width_m), as in data/vtypes.add.xml
+    "car": ("passenger", 4.5, 1.8),
+    "van": ("delivery", 5.5, 2.0),
+    "truck": ("truck", 7.5, 2.4),
+    "motorcycle": ("motorcycle", 2.2, 0.9),
+    "bicycle": ("bicycle", 1.7, 0.65),
+}
+EGO_TYPE = ("ego", 4.5, 1.8)
+DENSITIES = ("train", "easy", "middle", "hard")
+
+
+@dataclass(frozen=True)
+class AgentSpec:
+    role: str
+    """Arm relative to the ego: behind (the ego's own arm), right, opposite, left."""
+    command: str
+    """forward, left or right, from the agent's own point of view."""
+    vtype: str
+    """One of :data:`VEHICLE_TYPES`."""
+    start_m: tuple[float, float]
+    """Range of the start distance (m), see the module docstring."""
+    max_speed_mps: float | None = None
+    """Cap on this agent's speed (m/s); None keeps its type's and the road's limit."""
+
+    def __post_init__(self) -> None:
+        if self.role not in ROLES:
+            raise SceneError(f"AgentSpec.role must be one of {ROLES}, got {self.role!r}")
+        if self.command not in COMMANDS:
+            raise SceneError(f"AgentSpec.command must be one of {COMMANDS}, got {self.command!r}")
+        if self.vtype not in VEHICLE_TYPES:
+            raise SceneError(f"AgentSpec.vtype must be one of {sorted(VEHICLE_TYPES)}, got {self.vtype!r}")
+        lo, hi = self.start_m
+        if not 0 <= lo <= hi:
+            raise SceneError(f"AgentSpec.start_m must be 0 <= lo <= hi, got {self.start_m}")
+
+
+@dataclass(frozen=True)
+class ScenePreset:
+    name: str
+    command: str
+    density: str
+    agents: tuple[AgentSpec, ...]
+    ego_start_m: tuple[float, float] = (25.0, 32.0)
+    """Range of the ego front bumper's distance before the stop line (m)."""
+    ego_speed_mps: tuple[float, float] = (5.0, 8.0)
+    """Range of the ego's initial speed (m/s)."""
+    net: str = "test"
+    """Shipped net the preset belongs to (``train`` or ``test``); any net can be used."""
+
+
+def _a(role, command, vtype, lo, hi, vmax=None):
+    return AgentSpec(role, command, vtype, (float(lo), float(hi)), vmax)
+
+
+# Followers on the ego's arm are capped below the ego's preferred speed (8 m/s): an ego
+# that drives on is never caught, one that stops in their way for long is.
+_FOLLOW = 7.0
+
+SCENES: dict[str, ScenePreset] = {}
+
+
+def _register(p: ScenePreset) -> None:
+    SCENES[p.name] = p
+
+
+# --- training scenes (training junction): every agent's path overlaps the ego's ------
+_register(ScenePreset("train-forward", "forward", "train", (
+    _a("left", "forward", "car", 50, 68),
+    _a("right", "forward", "car", 45, 65),
+    _a("opposite", "left", "car", 30, 45),
+    _a("left", "left", "car", 20, 30),
+    _a("behind", "forward", "car", 28, 40, _FOLLOW),
+), net="train"))
+_register(ScenePreset("train-left", "left", "train", (
+    _a("opposite", "forward", "car", 30, 48),
+    _a("left", "forward", "car", 48, 68),
+    _a("behind", "left", "car", 28, 40, _FOLLOW),
+), net="train"))
+_register(ScenePreset("train-right", "right", "train", (
+    _a("left", "forward", "car", 45, 65),
+    _a("opposite", "left", "car", 28, 45),
+    _a("behind", "right", "car", 28, 40, _FOLLOW),
+), net="train"))
+
+# --- test scenes (test junction): 3 / 5 / 7 agents, bicycles, several types, and some
+# agents that never cross the ego's path ----------------------------------------------
+_TEST = {
+    ("forward", "easy"): (
+        _a("left", "forward", "car", 48, 66),
+        _a("right", "forward", "bicycle", 12, 22),
+        _a("opposite", "forward", "motorcycle", 30, 45),          # no conflict
+    ),
+    ("forward", "middle"): (
+        _a("left", "forward", "car", 48, 66),
+        _a("right", "forward", "van", 42, 60),
+        _a("opposite", "left", "car", 28, 42),
+        _a("left", "right", "car", 20, 35),                       # no conflict
+        _a("behind", "forward", "bicycle", 20, 30),
+    ),
+    ("forward", "hard"): (
+        _a("left", "forward", "truck", 40, 55),
+        _a("left", "forward", "car", 62, 78),
+        _a("right", "forward", "car", 45, 62),
+        _a("right", "right", "bicycle", 10, 18),
+        _a("opposite", "left", "motorcycle", 28, 42),
+        _a("opposite", "forward", "car", 50, 65),                 # no conflict
+        _a("behind", "forward", "car", 28, 40, _FOLLOW),
+    ),
+    ("left", "easy"): (
+        _a("opposite", "forward", "car", 30, 46),
+        _a("left", "forward", "bicycle", 14, 24),
+        _a("right", "right", "car", 40, 60),                      # no conflict
+    ),
+    ("left", "middle"): (
+        _a("opposite", "forward", "car", 28, 42),
+        _a("opposite", "forward", "motorcycle", 50, 62),
+        _a("left", "forward", "car", 48, 66),
+        _a("right", "forward", "bicycle", 14, 24),
+        _a("left", "right", "van", 25, 40),                       # no conflict
+    ),
+    ("left", "hard"): (
+        _a("opposite", "forward", "car", 28, 40),
+        _a("opposite", "forward", "van", 50, 62),
+        _a("left", "forward", "car", 48, 66),
+        _a("right", "forward", "truck", 35, 50),
+        _a("opposite", "right", "bicycle", 8, 16),
+        _a("behind", "left", "car", 28, 40, _FOLLOW),
+        _a("right", "right", "motorcycle", 55, 70),               # no conflict
+    ),
+    ("right", "easy"): (
+        _a("left", "forward", "car", 45, 62),
+        _a("opposite", "left", "bicycle", 10, 18),
+        _a("right", "forward", "car", 35, 55),                    # no conflict
+    ),
+    ("right", "middle"): (
+        _a("left", "forward", "car", 45, 62),
+        _a("left", "forward", "bicycle", 12, 20),
+        _a("opposite", "left", "car", 28, 42),
+        _a("right", "forward", "van", 35, 55),                    # no conflict
+        _a("behind", "right", "motorcycle", 28, 40, _FOLLOW),
+    ),
+    ("right", "hard"): (
+        _a("left", "forward", "car", 45, 60),
+        _a("left", "forward", "truck", 66, 80),
+        _a("opposite", "left", "car", 28, 40),
+        _a("opposite", "left", "motorcycle", 48, 60),
+        _a("behind", "right", "car", 28, 40, _FOLLOW),
+        _a("right", "forward", "car", 35, 55),                    # no conflict
+        _a("opposite", "forward", "bicycle", 10, 20),             # no conflict
+    ),
+}
+for (_cmd, _dens), _agents in _TEST.items():
+    _register(ScenePreset(f"{_dens}-{_cmd}", _cmd, _dens, _agents, net="test"))
+
+TRAIN_SCENES = ("train-forward", "train-left", "train-right")
+TEST_SCENES = tuple(f"{d}-{c}" for d in ("easy", "middle", "hard") for c in COMMANDS)
+
+
+def get_scene(name: str) -> ScenePreset:
+    try:
+        return SCENES[name]
+    except KeyError:
+        raise SceneError(f"unknown scene {name!r}; known: {', '.join(SCENES)}") from None
+
+
+def scene_name(density: str, command: str) -> str:
+    return f"{density}-{command}"
+
+
+@dataclass(frozen=True)
+class AgentPlan:
+    """One agent of a concrete trial."""
+
+    vehicle_id: str
+    vtype: str
+    movement: Movement
+    depart_pos_m: float
+    """Front bumper position on the approach lane at insertion (m from the lane start)."""
+    max_speed_mps: float | None
+    conflicts: bool
+    """Whether this agent's path comes within touching distance of the ego's path."""
+
+    @property
+    def length_m(self) -> float:
+        return VEHICLE_TYPES[self.vtype][1]
+
+    @property
+    def width_m(self) -> float:
+        return VEHICLE_TYPES[self.vtype][2]
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    """A fully determined trial: the preset, the seed and everything drawn from it."""
+
+    scene: str
+    seed: int
+    command: str
+    net_file: str
+    movement: Movement
+    ego_depart_pos_m: float
+    ego_speed_mps: float
+    goal_xy: tuple[float, float]
+    goal_s_m: float
+    agents: tuple[AgentPlan, ...] = field(default=())
+
+    @property
+    def ego_start_s_m(self) -> float:
+        """Arc length of the ego's centre at the start, on ``movement.path``."""
+        return self.ego_depart_pos_m - EGO_TYPE[1] / 2.0
+
+
+@lru_cache(maxsize=4096)
+def _paths_conflict(ego: Movement, agent: Movement, ego_w: float, agent_w: float) -> bool:
+    """Do the two movements' paths come within touching distance (junction and exits)?"""
+    from .geometry import Polyline
+    ego_part = _clip(ego.path, ego.entry_s_m - 10.0, ego.path.length)
+    agent_part = _clip(agent.path, agent.entry_s_m - 10.0, agent.path.length)
+    return ego_part.min_distance_to(agent_part) < 0.5 * (ego_w + agent_w) + 0.2 \
+        or agent.from_edge == ego.from_edge
+
+
+def _clip(path, s0: float, s1: float):
+    from .geometry import Polyline
+    n = max(2, int((s1 - s0) / 1.0) + 1)
+    return Polyline(np.array([path.point_at(float(s))[:2] for s in np.linspace(s0, s1, n)]))
+
+
+def make_trial(preset: ScenePreset, junction: Junction, seed: int,
+               trial_cfg: TrialConfig = TrialConfig(), ego_bearing_deg: float = 270.0) -> TrialSpec:
+    """Sample the concrete trial of ``preset`` on ``junction`` for ``seed``.
+
+    Raises :class:`SceneError` if the junction lacks the ego's command; agents whose
+    role or command the junction lacks are left out (``skipped_agents`` tells which).
+    """
+    if not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise SceneError(f"a trial seed must be a non-negative integer, got {seed!r}")
+    rng = np.random.default_rng(int(seed))
+    ego_app = junction.ego_approach(ego_bearing_deg)
+    if preset.command not in ego_app.movements:
+        raise SceneError(f"junction {junction.junction_id!r} has no {preset.command} movement "
+                         f"from the ego's approach {ego_app.edge_id!r} (it has: {', '.join(ego_app.commands)})")
+    move = ego_app.movements[preset.command]
+    lane_len = move.entry_s_m
+    ego_d = float(rng.uniform(*preset.ego_start_m))
+    ego_v = float(rng.uniform(*preset.ego_speed_mps))
+    if ego_d > lane_len - EGO_TYPE[1]:
+        raise SceneError(f"approach {ego_app.edge_id!r} is too short ({lane_len:.1f} m) for the ego's "
+                         f"start {ego_d:.1f} m before the junction")
+    ego_pos = lane_len - ego_d
+    goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
+    gx, gy, _ = move.path.point_at(goal_s)
+
+    roles = junction.roles(ego_app)
+    agents = []
+    for k, spec in enumerate(preset.agents):
+        draw = float(rng.uniform(*spec.start_m))  # drawn even when skipped: seeds stay aligned
+        app = roles.get(spec.role)
+        if app is None or spec.command not in app.movements:
+            continue
+        am = app.movements[spec.command]
+        if spec.role == "behind":
+            pos = ego_pos - draw
+        else:
+            pos = am.entry_s_m - draw
+        length = VEHICLE_TYPES[spec.vtype][1]
+        if pos < length:
+            raise SceneError(f"scene {preset.name}: agent {k} ({spec.vtype}, {spec.role}) does not fit on "
+                             f"approach {app.edge_id!r} ({am.entry_s_m:.1f} m long)")
+        conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
+        agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts))
+    agents = _separate(agents, move.approach_lane, ego_pos, preset.name)
+    return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
+                     ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
+
+
+MIN_START_GAP_M = 2.5
+"""Bumper-to-bumper gap kept between vehicles that start on the same lane (m)."""
+
+
+def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float, scene: str) -> tuple[AgentPlan, ...]:
+    """Push agents back along their lane until no two start closer than MIN_START_GAP_M.
+
+    Ranges of agents on one arm may overlap for long vehicles; moving the farther one
+    back is deterministic, so the seed still fixes the trial.
+    """
+    from dataclasses import replace
+    by_lane: dict[str, list[int]] = {}
+    for i, a in enumerate(agents):
+        by_lane.setdefault(a.movement.approach_lane, []).append(i)
+    out = list(agents)
+    for lane, idx in by_lane.items():
+        # (front position, length, index) of everything on this lane, nearest the junction first
+        occupants = [(out[i].depart_pos_m, out[i].length_m, i) for i in idx]
+        if lane == ego_lane:
+            occupants.append((ego_pos, EGO_TYPE[1], -1))
+        occupants.sort(key=lambda o: -o[0])
+        limit = None
+        for pos, length, i in occupants:
+            if limit is not None and pos > limit:
+                if i == -1:
+                    raise SceneError(f"scene {scene}: an agent starts in front of the ego on its lane")
+                pos = limit
+                if pos < length:
+                    raise SceneError(f"scene {scene}: the agents do not fit on lane {lane}")
+                out[i] = replace(out[i], depart_pos_m=pos)
+            limit = pos - length - MIN_START_GAP_M
+    return tuple(out)

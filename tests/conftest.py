@@ -1,0 +1,23 @@
+import pytest
+
+from sumo_bridge import TEST_NET, TRAIN_NET
+from sumo_bridge.junction import Junction
+
+
+@pytest.fixture(scope="session")
+def sim():
+    """One libsumo simulation for the whole session (libsumo: one per process)."""
+    from sumo_bridge.sim import Simulation
+    s = Simulation(TRAIN_NET)
+    yield s
+    s.close()
+
+
+@pytest.fixture(scope="session")
+def train_junction():
+    return Junction.from_net(TRAIN_NET)
+
+
+@pytest.fixture(scope="session")
+def test_junction():
+    return Junction.from_net(TEST_NET)
