@@ -65,6 +65,8 @@ class Observation:
     preferred_speed_mps: float
     plans: dict = field(repr=False, default_factory=dict)
     """agent id -> :class:`~sumo_bridge.scenes.AgentPlan` (route, movement, type)."""
+    movement: object = field(repr=False, default=None)
+    """The ego's :class:`~sumo_bridge.junction.Movement` (``path`` is its path)."""
 
     def agent_array(self) -> np.ndarray:
         """(N, 4) ``[x, y, yaw, speed]`` of the agents."""
@@ -252,7 +254,8 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
     n_sizes, reach2 = -1, 0.0
     for k in range(1, cfg.max_steps + 1):
         obs = Observation((k - 1) * dt, k - 1, spec.command, ego, agents, spec.goal_xy, path,
-                          proj.s_m, proj.lateral_m, spec.goal_s_m, ego_cfg.preferred_speed_mps, plans)
+                          proj.s_m, proj.lateral_m, spec.goal_s_m, ego_cfg.preferred_speed_mps, plans,
+                          spec.movement)
         steer, throttle = policy.act(obs, spec.command)
         ego = kin_step(ego, steer, throttle, ego_cfg, dt)
         c, s = math.cos(ego.yaw), math.sin(ego.yaw)

@@ -58,7 +58,12 @@ class BlindPolicy:
                 speed_throttle(obs.ego.speed, obs.preferred_speed_mps, self.cfg))
 
 
-POLICIES: dict[str, Callable[..., object]] = {"blind": BlindPolicy}
+def _expert(**kwargs):
+    from .expert import ExpertPolicy
+    return ExpertPolicy(**kwargs)
+
+
+POLICIES: dict[str, Callable[..., object]] = {"blind": BlindPolicy, "expert": _expert}
 
 
 def make_policy(name: str, **kwargs):

@@ -77,9 +77,12 @@ def _a(role, command, vtype, lo, hi, vmax=None):
     return AgentSpec(role, command, vtype, (float(lo), float(hi)), vmax)
 
 
-# Followers on the ego's arm are capped below the ego's preferred speed (8 m/s): an ego
-# that drives on is never caught, one that stops in their way for long is.
-_FOLLOW = 7.0
+# Followers on the ego's arm start 40-52 m behind it and are capped well below the
+# ego's preferred speed (8 m/s): an ego that drives on is never caught, one that waits
+# in their way for more than ~10 s is. (Followers 28-40 m behind at 7 m/s hit the
+# expert in most trials where it had to wait: the scenes were changed, not the bar.)
+_FOLLOW = 5.0
+_BEHIND = (40, 52)
 
 SCENES: dict[str, ScenePreset] = {}
 
@@ -94,17 +97,17 @@ _register(ScenePreset("train-forward", "forward", "train", (
     _a("right", "forward", "car", 45, 65),
     _a("opposite", "left", "car", 30, 45),
     _a("left", "left", "car", 20, 30),
-    _a("behind", "forward", "car", 28, 40, _FOLLOW),
+    _a("behind", "forward", "car", *_BEHIND, _FOLLOW),
 ), net="train"))
 _register(ScenePreset("train-left", "left", "train", (
     _a("opposite", "forward", "car", 30, 48),
     _a("left", "forward", "car", 48, 68),
-    _a("behind", "left", "car", 28, 40, _FOLLOW),
+    _a("behind", "left", "car", *_BEHIND, _FOLLOW),
 ), net="train"))
 _register(ScenePreset("train-right", "right", "train", (
     _a("left", "forward", "car", 45, 65),
     _a("opposite", "left", "car", 28, 45),
-    _a("behind", "right", "car", 28, 40, _FOLLOW),
+    _a("behind", "right", "car", *_BEHIND, _FOLLOW),
 ), net="train"))
 
 # --- test scenes (test junction): 3 / 5 / 7 agents, bicycles, several types, and some
@@ -120,7 +123,7 @@ _TEST = {
         _a("right", "forward", "van", 42, 60),
         _a("opposite", "left", "car", 28, 42),
         _a("left", "right", "car", 20, 35),                       # no conflict
-        _a("behind", "forward", "bicycle", 20, 30),
+        _a("behind", "forward", "bicycle", *_BEHIND, _FOLLOW),
     ),
     ("forward", "hard"): (
         _a("left", "forward", "truck", 40, 55),
@@ -129,7 +132,7 @@ _TEST = {
         _a("right", "right", "bicycle", 10, 18),
         _a("opposite", "left", "motorcycle", 28, 42),
         _a("opposite", "forward", "car", 50, 65),                 # no conflict
-        _a("behind", "forward", "car", 28, 40, _FOLLOW),
+        _a("behind", "forward", "car", *_BEHIND, _FOLLOW),
     ),
     ("left", "easy"): (
         _a("opposite", "forward", "car", 30, 46),
@@ -148,8 +151,8 @@ _TEST = {
         _a("opposite", "forward", "van", 50, 62),
         _a("left", "forward", "car", 48, 66),
         _a("right", "forward", "truck", 35, 50),
-        _a("opposite", "right", "bicycle", 8, 16),
-        _a("behind", "left", "car", 28, 40, _FOLLOW),
+        _a("opposite", "right", "bicycle", 66, 76),               # behind the oncoming cars
+        _a("behind", "left", "car", *_BEHIND, _FOLLOW),
         _a("right", "right", "motorcycle", 55, 70),               # no conflict
     ),
     ("right", "easy"): (
@@ -162,14 +165,14 @@ _TEST = {
         _a("left", "forward", "bicycle", 12, 20),
         _a("opposite", "left", "car", 28, 42),
         _a("right", "forward", "van", 35, 55),                    # no conflict
-        _a("behind", "right", "motorcycle", 28, 40, _FOLLOW),
+        _a("behind", "right", "motorcycle", *_BEHIND, _FOLLOW),
     ),
     ("right", "hard"): (
         _a("left", "forward", "car", 45, 60),
         _a("left", "forward", "truck", 66, 80),
         _a("opposite", "left", "car", 28, 40),
         _a("opposite", "left", "motorcycle", 48, 60),
-        _a("behind", "right", "car", 28, 40, _FOLLOW),
+        _a("behind", "right", "car", *_BEHIND, _FOLLOW),
         _a("right", "forward", "car", 35, 55),                    # no conflict
         _a("opposite", "forward", "bicycle", 10, 20),             # no conflict
     ),

@@ -1,0 +1,265 @@
+"""The rule-based expert: privileged state in, the same (steer, throttle) out as any policy.
+
+Steering: pure pursuit on the command's reference path (from the net's lane and
+internal-lane shapes, so any junction the bridge accepts).
+
+Throttle: a target speed from predicted conflicts, then a braking-distance controller.
+For each agent the conflict zones between its path and the ego's are computed once per
+pair of movements (stretches where the two centrelines come closer than half the sum of
+the widths plus a margin). Each step, for every zone ahead of the ego:
+
+- the agent's occupancy window: earliest entry if it accelerates towards its top speed,
+  latest exit at its current speed (a stopped agent in or at a zone blocks it);
+- the ego's window if it goes now (accelerating to the preferred speed);
+- gap acceptance: the ego goes if it clears the zone ``margin_s`` before the agent can
+  enter, or reaches it ``margin_s`` after the agent has left; otherwise it yields by
+  stopping ``stop_buffer_m`` before the zone, and re-evaluates every step (so it goes
+  again as soon as the gap opens). Once its front is inside a zone it is committed.
+- agents ahead of the ego on a shared stretch are followed (keeping ``min_gap_m`` and a
+  time headway); agents behind it on a shared stretch are *followers*: the ego does not
+  yield in front of a follower that would reach it within ``follower_horizon_s`` unless
+  it must (a conflict it cannot clear), and prefers to drive on ahead of it.
+
+The action is a function of the current :class:`~sumo_bridge.episode.Observation` only
+(caches hold geometry, never state), so the expert can label any state another policy
+drives into (DAgger).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .config import EgoConfig
+from .geometry import Polyline
+from .kinematics import clip_unit
+from .policies import PursuitConfig, pursuit_steer
+
+_VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
+
+
+@dataclass(frozen=True)
+class ExpertConfig:
+    """Parameters of the expert's speed choice (units in the names)."""
+
+    margin_s: float = 1.2
+    """Time gap kept between the ego's and an agent's occupancy of a conflict zone (s)."""
+    zone_margin_m: float = 0.8
+    """Extra clearance added to half the summed widths when finding conflict zones (m)."""
+    stop_buffer_m: float = 1.5
+    """Where a yielding ego stops: this far before the conflict zone (m)."""
+    comfort_brake_mps2: float = 3.5
+    """Deceleration used to plan stops (m/s^2); harder braking is used if needed."""
+    agent_accel_mps2: float = 2.0
+    """Acceleration assumed for an agent when predicting its earliest arrival (m/s^2)."""
+    agent_top_speed_mps: float = 14.0
+    """Top speed assumed for motor vehicles' earliest arrival (m/s); bicycles: 6."""
+    min_gap_m: float = 3.0
+    """Bumper gap kept to a leader (m)."""
+    headway_s: float = 1.0
+    """Time headway kept to a leader (s)."""
+    follower_horizon_s: float = 4.0
+    """A follower that would reach a stopped ego within this time makes the ego drive on (s)."""
+    merge_clear_m: float = 6.0
+    """Where two paths merge, the agent has cleared the zone this far past the merge point (m)."""
+    startup_delay_s: float = 1.0
+    """A stopped agent before a zone is assumed to wait this long before it moves off (s)."""
+    pressed_margin_s: float = 0.4
+    """Time gap accepted when a follower is about to reach the ego (s)."""
+    speed_gain_per_mps: float = 0.8
+    """Throttle per m/s of speed error."""
+
+
+@dataclass(frozen=True)
+class Zone:
+    """A conflict zone: ego arc lengths [e0, e1] and agent arc lengths [a0, a1] (m)."""
+
+    e0: float
+    e1: float
+    a0: float
+    a1: float
+
+
+@lru_cache(maxsize=4096)
+def conflict_zones(ego_move, agent_move, ego_width: float, agent_width: float,
+                   margin: float, step_m: float = 0.5) -> tuple[Zone, ...]:
+    """Stretches where the two movements' centrelines are closer than the clearance."""
+    ego, agent = ego_move.path, agent_move.path
+    clearance = 0.5 * (ego_width + agent_width) + margin
+    samples = np.arange(0.0, ego.length, step_m)
+    zones, run = [], []
+    for s in samples:
+        x, y, _ = ego.point_at(float(s))
+        p = agent.project(x, y)
+        ax, ay, _ = agent.point_at(p.s_m)
+        if math.hypot(ax - x, ay - y) < clearance:
+            run.append((float(s), p.s_m))
+        elif run:
+            zones.append(run)
+            run = []
+    if run:
+        zones.append(run)
+    return tuple(Zone(r[0][0], r[-1][0], min(a for _, a in r), max(a for _, a in r)) for r in zones)
+
+
+def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
+    """Time to travel ``d`` metres from speed v0 accelerating at ``accel`` up to ``vmax``."""
+    if d <= 0.0:
+        return 0.0
+    v0 = min(v0, vmax)
+    if accel <= 0.0:
+        return d / v0 if v0 > 1e-6 else math.inf
+    d_acc = (vmax * vmax - v0 * v0) / (2.0 * accel)
+    if d <= d_acc:
+        return (-v0 + math.sqrt(v0 * v0 + 2.0 * accel * d)) / accel
+    return (vmax - v0) / accel + (d - d_acc) / vmax
+
+
+class ExpertPolicy:
+    """Privileged rule-based driver (see the module docstring)."""
+
+    name = "expert"
+
+    def __init__(self, ego_cfg: EgoConfig = EgoConfig(), cfg: ExpertConfig = ExpertConfig(),
+                 pursuit: PursuitConfig = PursuitConfig()) -> None:
+        self.ego_cfg, self.cfg, self.pursuit = ego_cfg, cfg, pursuit
+
+    # -- the decision -----------------------------------------------------------
+    def target_speed(self, obs) -> float:
+        cfg, ego_cfg = self.cfg, self.ego_cfg
+        e = obs.ego
+        v_pref = obs.preferred_speed_mps
+        s_e = obs.path_s_m
+        half_e = 0.5 * ego_cfg.length_m
+        goal_s = obs.goal_s_m
+        target = v_pref
+        must_stop_at = math.inf     # distance (ego centre) where the ego must have stopped
+        followers_close = False
+        crossing = []
+        for a in obs.agents:
+            plan = obs.plans.get(a.id)
+            if plan is None:
+                continue
+            # where the agent is relative to the ego's path
+            pe = obs.path.project(a.x, a.y)
+            aligned = math.cos(a.yaw - pe.heading) > 0.7
+            on_path = abs(pe.lateral_m) < 0.5 * (ego_cfg.width_m + a.width) + 0.3 and aligned
+            if on_path and pe.s_m > s_e:
+                # leader: keep a gap and a headway
+                gap = pe.s_m - s_e - half_e - 0.5 * a.length - cfg.min_gap_m
+                v_follow = a.speed + (gap - cfg.headway_s * e.speed) / max(cfg.headway_s, 1e-3)
+                v_safe = math.sqrt(max(0.0, 2.0 * cfg.comfort_brake_mps2 * max(gap, 0.0)) + a.speed * a.speed)
+                target = min(target, max(0.0, min(v_follow, v_safe)))
+            elif on_path:
+                # follower on our stretch: it ignores us; would it reach a stopped ego soon?
+                gap = s_e - pe.s_m - half_e - 0.5 * a.length
+                if gap < cfg.follower_horizon_s * a.speed:
+                    followers_close = True
+            else:
+                crossing.append((a, plan))
+        ego_move = obs.movement
+        # going on means at most what the leaders allow: time the zones with that speed;
+        # an agent that will merge in ahead of the ego caps it as well
+        v_go = max(min(v_pref, target), 1.0)
+        for a, plan in crossing:
+            pa = plan.movement.path.project(a.x, a.y)
+            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m):
+                if z.e1 - z.e0 > 2.0 * cfg.merge_clear_m and z.e0 < goal_s \
+                        and z.a0 + 0.5 * a.length >= pa.s_m and z.e0 + half_e > s_e:
+                    top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, max(top, a.speed),
+                                             pa.s_m - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
+                                             cfg.startup_delay_s if a.speed < 0.5 else 0.0):
+                        v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
+        for a, plan in crossing:
+            pa = plan.movement.path.project(a.x, a.y)
+            s_a = pa.s_m
+            half_a = 0.5 * a.length
+            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+            stopped = a.speed < 0.5
+            margin = cfg.pressed_margin_s if followers_close else cfg.margin_s
+            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m):
+                e0 = z.e0
+                e1 = min(z.e1, goal_s)
+                if e0 > goal_s:
+                    continue
+                d_in = e0 - half_e - s_e
+                d_out = e1 + half_e - s_e
+                if d_out <= 0.0:
+                    continue  # the ego is past this zone
+                a_in = z.a0 - half_a - s_a
+                # the agent has cleared a zone once its rear is past it, or, where the
+                # paths merge into one lane, past the merge point (then it leads the ego)
+                a_out = min(z.a1, z.a0 + cfg.merge_clear_m) + half_a - s_a
+                if a_out <= 0.0:
+                    continue  # the agent is past this zone
+                t_a_in = _time_to_cover(a_in, a.speed, cfg.agent_accel_mps2, max(top, a.speed))
+                if stopped and a_in > 0.0:
+                    t_a_in += cfg.startup_delay_s
+                t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
+                if d_in <= 0.0:
+                    continue  # committed: the ego's front is inside the zone
+                t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
+                t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
+                merge = z.e1 - z.e0 > 2.0 * cfg.merge_clear_m
+                if merge:
+                    # a shared lane from here on: going first is fine if the agent, which
+                    # ignores the ego, never closes in on it before the ego's goal
+                    if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed),
+                                         s_a - z.a0, half_e + half_a, goal_s - e0,
+                                         cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
+                        continue
+                elif t_go_out + margin <= t_a_in:
+                    continue  # clears the zone before the agent arrives
+                if t_go_in >= t_a_out + margin:
+                    continue  # arrives after the agent has left
+                must_stop_at = min(must_stop_at, d_in - cfg.stop_buffer_m)
+        if must_stop_at < math.inf:
+            # never stop with the front inside another conflict zone: back off before it
+            zones = sorted({(z.e0, z.e1) for a, plan in crossing
+                            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width,
+                                                    cfg.zone_margin_m)})
+            moved = True
+            while moved:
+                moved = False
+                front = s_e + must_stop_at + half_e
+                for e0, e1 in zones:
+                    if e0 < front <= e1 + ego_cfg.length_m and e0 - half_e - s_e - cfg.stop_buffer_m > -half_e:
+                        new = e0 - half_e - s_e - cfg.stop_buffer_m
+                        if new < must_stop_at - 1e-6:
+                            must_stop_at, moved = new, True
+            d = max(0.0, must_stop_at)
+            target = min(target, math.sqrt(2.0 * cfg.comfort_brake_mps2 * d))
+        return target, must_stop_at, followers_close
+
+    def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, u_a, half_sum, u_goal, delay) -> bool:
+        """Simulate ego (going now) and agent along a shared lane, positions relative to
+        the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal."""
+        cfg = self.cfg
+        dt = 0.2
+        t = 0.0
+        while u_e < u_goal and t < 20.0:
+            if u_a > -half_sum and u_e - u_a - 2.0 * half_sum < cfg.min_gap_m - half_sum:
+                return False  # the agent has reached the merge point too close behind or beside
+            t += dt
+            v_e = min(v_pref, v_e + self.ego_cfg.max_accel_mps2 * dt)
+            u_e += v_e * dt
+            if t > delay:
+                v_a = min(v_top, v_a + cfg.agent_accel_mps2 * dt)
+                u_a += v_a * dt
+        return True
+
+    def act(self, obs, command: str) -> tuple[float, float]:
+        steer = pursuit_steer(obs, self.ego_cfg, self.pursuit)
+        target, stop_at, _ = self.target_speed(obs)
+        v = obs.ego.speed
+        if stop_at < math.inf and v > target:
+            # brake so as to stop at the line: a = v^2 / 2d, at least what the speed error asks
+            d = max(stop_at, 0.05)
+            need = v * v / (2.0 * d)
+            throttle = -max(need / self.ego_cfg.max_brake_mps2, self.cfg.speed_gain_per_mps * (v - target) / 6.0)
+            return steer, clip_unit(throttle)
+        return steer, clip_unit(self.cfg.speed_gain_per_mps * (target - v))
+
