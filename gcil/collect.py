@@ -1,0 +1,209 @@
+"""Collect expert demonstrations into a dataset file (schema: :mod:`gcil.dataset`).
+
+    python -m gcil.collect --out data/expert.npz [--episodes 100] [--seed 0]
+                           [--scenes train-forward train-left train-right] [--net NET]
+                           [--noise-prob 0.1] [--noise-max 0.3]
+
+Runs the privileged expert on each scene for ``--episodes`` trial seeds
+(``seed, seed + 1, ...``) and records, per step, the node features, agent positions,
+command, the expert's action (the label) and what was executed. Successful and failed
+episodes are both kept with their outcome. With noise (CIL-style), the executed
+steering and throttle are perturbed over short stretches (a triangular pulse of
+0.5-1.5 s, peak up to ``--noise-max``) while the label stays the expert's action at the
+visited state, so the data holds recovery states. Deterministic for a seed.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sumo_bridge.errors import GcilError
+
+from . import dataset as D
+
+
+class NoisyExpert:
+    """Wraps the expert: records each state and label, executes a perturbed action."""
+
+    def __init__(self, expert, rng: np.random.Generator, prob: float, peak: float, dt: float) -> None:
+        self.expert, self.rng, self.prob, self.peak, self.dt = expert, rng, prob, peak, dt
+        self.rows: list = []
+        self._noise = None  # (start step, length, peak steer, peak throttle)
+
+    def reset(self, spec) -> None:
+        self.rows = []
+        self._noise = None
+
+    def _perturbation(self, step: int) -> tuple[float, float]:
+        if self._noise is None and self.prob > 0 and self.rng.random() < self.prob * self.dt:
+            length = int(round(self.rng.uniform(0.5, 1.5) / self.dt))
+            self._noise = (step, max(length, 2), self.rng.uniform(-self.peak, self.peak),
+                           self.rng.uniform(-self.peak, self.peak))
+        if self._noise is None:
+            return 0.0, 0.0
+        start, length, ps, pt = self._noise
+        u = (step - start) / length
+        if u >= 1.0:
+            self._noise = None
+            return 0.0, 0.0
+        shape = 1.0 - abs(2.0 * u - 1.0)  # triangular pulse
+        return ps * shape, pt * shape
+
+    def act(self, obs, command):
+        steer, throttle = self.expert.act(obs, command)
+        ds, dt = self._perturbation(obs.step)
+        ex_s = max(-1.0, min(1.0, steer + ds))
+        ex_t = max(-1.0, min(1.0, throttle + dt))
+        x_ego, x_agents = obs.features()
+        self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y),
+                          [(a.x, a.y) for a in obs.agents], (steer, throttle), (ex_s, ex_t), ds != 0.0 or dt != 0.0))
+        return ex_s, ex_t
+
+
+def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | None,
+            noise_prob: float, noise_max: float, argv: list[str], progress: bool = True) -> dict:
+    from tqdm import tqdm
+
+    from sumo_bridge import shipped_net
+    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    from sumo_bridge.sim import Simulation
+
+    presets = [get_scene(s) for s in scenes]
+    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(), ExpertConfig()
+    expert = ExpertPolicy(ego_cfg, expert_cfg)
+    cols: dict[str, list] = {k: [] for k in ("ego_features", "agent_features", "ego_positions",
+                                             "agent_positions", "command", "action", "executed_action",
+                                             "noisy", "episode", "t_s")}
+    offsets = [0]
+    ep_scene, ep_outcome, ep_seed, ep_steps = [], [], [], []
+    t0 = time.perf_counter()
+    total_steps = 0
+    bar = tqdm(total=len(presets) * episodes, unit="episode", disable=not progress)
+    sim = Simulation(net or shipped_net(presets[0].net), trial_cfg)
+    try:
+        for preset in presets:
+            junction = Junction.from_net(net or shipped_net(preset.net))
+            cmd_index = D.COMMANDS.index(preset.command)
+            for i in range(episodes):
+                trial_seed = seed + i
+                spec = make_trial(preset, junction, trial_seed, trial_cfg)
+                # noise stream per (run seed, scene, episode): independent of the order
+                rng = np.random.default_rng([seed, D.COMMANDS.index(preset.command), i,
+                                             sum(map(ord, preset.name))])
+                wrapper = NoisyExpert(expert, rng, noise_prob, noise_max, trial_cfg.step_length_s)
+                res = run_trial(sim, spec, wrapper, ego_cfg, trial_cfg, record=False)
+                e = len(ep_seed)
+                for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy in wrapper.rows:
+                    cols["ego_features"].append(x_ego)
+                    cols["agent_features"].append(x_agents)
+                    cols["ego_positions"].append(ego_xy)
+                    cols["agent_positions"].append(np.asarray(agent_xy, dtype=float).reshape(-1, 2))
+                    cols["command"].append(cmd_index)
+                    cols["action"].append(label)
+                    cols["executed_action"].append(executed)
+                    cols["noisy"].append(noisy)
+                    cols["episode"].append(e)
+                    cols["t_s"].append(t_s)
+                    offsets.append(offsets[-1] + len(x_agents))
+                ep_scene.append(preset.name)
+                ep_outcome.append(res.outcome)
+                ep_seed.append(trial_seed)
+                ep_steps.append(len(wrapper.rows))
+                total_steps += len(wrapper.rows)
+                bar.update()
+                bar.set_postfix(steps=total_steps)
+    finally:
+        sim.close()
+        bar.close()
+    wall = time.perf_counter() - t0
+    f32 = np.float32
+    arrays = {
+        "ego_features": np.asarray(cols["ego_features"], dtype=f32).reshape(-1, 6),
+        "agent_features": (np.concatenate(cols["agent_features"]).astype(f32) if cols["agent_features"]
+                           else np.zeros((0, 6), f32)).reshape(-1, 6),
+        "agent_offsets": np.asarray(offsets, dtype=np.int64),
+        "ego_positions": np.asarray(cols["ego_positions"], dtype=f32).reshape(-1, 2),
+        "agent_positions": (np.concatenate(cols["agent_positions"]).astype(f32) if cols["agent_positions"]
+                            else np.zeros((0, 2), f32)).reshape(-1, 2),
+        "command": np.asarray(cols["command"], dtype=np.int8),
+        "action": np.asarray(cols["action"], dtype=f32).reshape(-1, 2),
+        "executed_action": np.asarray(cols["executed_action"], dtype=f32).reshape(-1, 2),
+        "noisy": np.asarray(cols["noisy"], dtype=bool),
+        "episode": np.asarray(cols["episode"], dtype=np.int32),
+        "t_s": np.asarray(cols["t_s"], dtype=f32),
+        "episode_scene": np.asarray(ep_scene, dtype=str),
+        "episode_outcome": np.asarray(ep_outcome, dtype=str),
+        "episode_seed": np.asarray(ep_seed, dtype=np.int64),
+        "episode_steps": np.asarray(ep_steps, dtype=np.int64),
+    }
+    from dataclasses import asdict
+
+    from sumo_bridge import features as F
+    meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
+            "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "net": net,
+            "noise_prob_per_s": noise_prob, "noise_max": noise_max,
+            "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
+            "commands": list(D.COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
+            "expert_config": asdict(expert_cfg)}
+    digest = D.save(out, arrays, meta)
+    outcomes = {o: int((arrays["episode_outcome"] == o).sum()) for o in sorted(set(ep_outcome))}
+    return {"out": str(out), "sha256": digest, "steps": total_steps, "episodes": len(ep_seed),
+            "outcomes": outcomes, "wall_s": wall, "steps_per_s": total_steps / wall if wall else 0.0}
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.collect", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True, help="dataset file to write (.npz)")
+    ap.add_argument("--episodes", type=int, default=100, help="episodes per scene (default: 100)")
+    ap.add_argument("--seed", type=int, default=0, help="first trial seed; also seeds the noise (default: 0)")
+    ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"],
+                    help="scene presets (default: the three training scenes)")
+    ap.add_argument("--net", help="play the scenes on this .net.xml instead of their shipped nets")
+    ap.add_argument("--noise-prob", type=float, default=0.0,
+                    help="rate of noise stretches per simulated second (default: 0, no noise)")
+    ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    try:
+        from sumo_bridge.scenes import get_scene
+        if args.episodes < 1:
+            raise GcilError("--episodes must be at least 1")
+        if args.seed < 0:
+            raise GcilError("--seed must be a non-negative integer")
+        if args.noise_prob < 0 or not (0 <= args.noise_max <= 2):
+            raise GcilError("--noise-prob must be >= 0 and --noise-max within [0, 2]")
+        for s in args.scenes:
+            get_scene(s)
+        out = Path(args.out)
+        if not out.parent.is_dir():
+            raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
+        if out.is_dir():
+            raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
+        if args.net:
+            from sumo_bridge.junction import Junction
+            Junction.from_net(args.net)
+        summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
+                          args.noise_max, argv, progress=not args.quiet)
+    except GcilError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"error: cannot write {args.out}: {exc.strerror}", file=sys.stderr)
+        return 2
+    print(json.dumps(summary))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
