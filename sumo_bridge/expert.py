@@ -127,7 +127,9 @@ class ExpertPolicy:
         self.ego_cfg, self.cfg, self.pursuit = ego_cfg, cfg, pursuit
 
     # -- the decision -----------------------------------------------------------
-    def target_speed(self, obs) -> float:
+    def target_speed(self, obs) -> tuple[float, float, bool]:
+        """(target speed m/s, distance the ego centre must stop within m or inf, whether a
+        follower is about to reach the ego)."""
         cfg, ego_cfg = self.cfg, self.ego_cfg
         e = obs.ego
         v_pref = obs.preferred_speed_mps
@@ -160,27 +162,27 @@ class ExpertPolicy:
             else:
                 crossing.append((a, plan))
         ego_move = obs.movement
+        # per crossing agent, once: its progress on its own path, top speed, zones
+        crossing = [(a, plan.movement.path.project(a.x, a.y).s_m,
+                     _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
+                     conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m))
+                    for a, plan in crossing]
         # going on means at most what the leaders allow: time the zones with that speed;
         # an agent that will merge in ahead of the ego caps it as well
         v_go = max(min(v_pref, target), 1.0)
-        for a, plan in crossing:
-            pa = plan.movement.path.project(a.x, a.y)
-            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m):
-                if z.e1 - z.e0 > 2.0 * cfg.merge_clear_m and z.e0 < goal_s \
-                        and z.a0 + 0.5 * a.length >= pa.s_m and z.e0 + half_e > s_e:
-                    top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+        for a, s_a, top, zones in crossing:
+            for z in zones:
+                if self._is_merge(z) and z.e0 < goal_s \
+                        and z.a0 + 0.5 * a.length >= s_a and z.e0 + half_e > s_e:
                     if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, max(top, a.speed),
-                                             pa.s_m - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
+                                             s_a - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
                                              cfg.startup_delay_s if a.speed < 0.5 else 0.0):
                         v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
-        for a, plan in crossing:
-            pa = plan.movement.path.project(a.x, a.y)
-            s_a = pa.s_m
+        for a, s_a, top, zones in crossing:
             half_a = 0.5 * a.length
-            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
             stopped = a.speed < 0.5
             margin = cfg.pressed_margin_s if followers_close else cfg.margin_s
-            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m):
+            for z in zones:
                 e0 = z.e0
                 e1 = min(z.e1, goal_s)
                 if e0 > goal_s:
@@ -203,8 +205,7 @@ class ExpertPolicy:
                     continue  # committed: the ego's front is inside the zone
                 t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
                 t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
-                merge = z.e1 - z.e0 > 2.0 * cfg.merge_clear_m
-                if merge:
+                if self._is_merge(z):
                     # a shared lane from here on: going first is fine if the agent, which
                     # ignores the ego, never closes in on it before the ego's goal
                     if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed),
@@ -218,14 +219,12 @@ class ExpertPolicy:
                 must_stop_at = min(must_stop_at, d_in - cfg.stop_buffer_m)
         if must_stop_at < math.inf:
             # never stop with the front inside another conflict zone: back off before it
-            zones = sorted({(z.e0, z.e1) for a, plan in crossing
-                            for z in conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width,
-                                                    cfg.zone_margin_m)})
+            spans = sorted({(z.e0, z.e1) for _, _, _, zones in crossing for z in zones})
             moved = True
             while moved:
                 moved = False
                 front = s_e + must_stop_at + half_e
-                for e0, e1 in zones:
+                for e0, e1 in spans:
                     if e0 < front <= e1 + ego_cfg.length_m and e0 - half_e - s_e - cfg.stop_buffer_m > -half_e:
                         new = e0 - half_e - s_e - cfg.stop_buffer_m
                         if new < must_stop_at - 1e-6:
@@ -234,6 +233,10 @@ class ExpertPolicy:
             target = min(target, math.sqrt(2.0 * cfg.comfort_brake_mps2 * d))
         return target, must_stop_at, followers_close
 
+    def _is_merge(self, z: Zone) -> bool:
+        """A long zone: the two paths share a lane from the merge point on."""
+        return z.e1 - z.e0 > 2.0 * self.cfg.merge_clear_m
+
     def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, u_a, half_sum, u_goal, delay) -> bool:
         """Simulate ego (going now) and agent along a shared lane, positions relative to
         the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal."""
@@ -241,7 +244,7 @@ class ExpertPolicy:
         dt = 0.2
         t = 0.0
         while u_e < u_goal and t < 20.0:
-            if u_a > -half_sum and u_e - u_a - 2.0 * half_sum < cfg.min_gap_m - half_sum:
+            if u_a > -half_sum and u_e - u_a - half_sum < cfg.min_gap_m:
                 return False  # the agent has reached the merge point too close behind or beside
             t += dt
             v_e = min(v_pref, v_e + self.ego_cfg.max_accel_mps2 * dt)
