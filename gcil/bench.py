@@ -1,0 +1,101 @@
+"""Per-step inference time of the shipped (or given) checkpoints, both backends.
+
+    python -m gcil.bench [--checkpoints checkpoints/*.pt] [--agents 7] [--calls 3000] [--json]
+
+Times one ``act`` on one observation (graph building + forward pass + the command's
+branch), as the closed loop calls it, on real recorded states when ``--data`` is given,
+otherwise on random states with ``--agents`` agents. Prints the median per call (us) for
+the numpy and the torch backends and their ratio, measured in the same run.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sumo_bridge.errors import GcilError
+
+from .policy import LearnedPolicy
+from .shipped import SHIPPED, shipped_checkpoint
+
+
+def states(n_states: int, agents: int, seed: int = 0, data: str | None = None) -> list:
+    """``(x_ego, x_agents, positions, command)`` tuples."""
+    rng = np.random.default_rng(seed)
+    cmds = ("forward", "left", "right")
+    if data:
+        from .dataset import load
+        ds = load(data)
+        out = []
+        for t in rng.choice(ds.num_steps, size=n_states, replace=ds.num_steps < n_states):
+            f, p = ds.agents_at(int(t))
+            pos = np.vstack([ds["ego_positions"][t][None], p]).astype(float)
+            out.append((ds["ego_features"][t].astype(float), f.astype(float), pos, cmds[int(ds["command"][t])]))
+        return out
+    out = []
+    for i in range(n_states):
+        pos = rng.uniform(-40, 40, (agents + 1, 2))
+        rel = pos[1:] - pos[0]
+        xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, 3))])
+        out.append((rng.normal(0, 10, 6), xa, pos, cmds[i % 3]))
+    return out
+
+
+def time_policy(policy: LearnedPolicy, obs: list, calls: int, blocks: int = 15) -> float:
+    """Median over ``blocks`` of the mean time per call (us)."""
+    per_block = max(1, calls // blocks)
+    for o in obs[:50]:  # warm-up
+        policy.act_features(*o)
+    times = []
+    for b in range(blocks):
+        t0 = time.perf_counter()
+        for i in range(per_block):
+            policy.act_features(*obs[(b * per_block + i) % len(obs)])
+        times.append((time.perf_counter() - t0) / per_block * 1e6)
+    return statistics.median(times)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m gcil.bench", description=__doc__.splitlines()[0])
+    ap.add_argument("--checkpoints", nargs="+", help="checkpoint files (default: the shipped ones)")
+    ap.add_argument("--agents", type=int, default=7, help="agents per random state (default: 7, hard scenes)")
+    ap.add_argument("--data", help="time on states from this dataset instead of random ones")
+    ap.add_argument("--calls", type=int, default=3000, help="timed calls per model and backend (default: 3000)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    args = ap.parse_args(argv)
+    try:
+        if args.agents < 0 or args.calls < 15:
+            raise GcilError("--agents must be >= 0 and --calls >= 15")
+        paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
+        obs = states(1000, args.agents, data=args.data)
+        rows = []
+        for p in paths:
+            fast = LearnedPolicy.from_checkpoint(p, backend="numpy")
+            ref = LearnedPolicy.from_checkpoint(p, backend="torch")
+            us_np, us_t = time_policy(fast, obs, args.calls), time_policy(ref, obs, args.calls)
+            rows.append({"checkpoint": Path(p).name, "kind": fast.model.kind, "graph": fast.graph,
+                         "numpy_us": us_np, "torch_us": us_t, "torch_over_numpy": us_t / us_np})
+    except GcilError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    res = {"agents": args.agents if not args.data else "dataset", "calls": args.calls,
+           "torch_threads": torch.get_num_threads(), "rows": rows}
+    if args.json:
+        print(json.dumps(res))
+        return 0
+    print(f"per-step inference, median us per call ({res['agents']} agents, {args.calls} calls; "
+          f"torch threads {res['torch_threads']})")
+    print(f"{'checkpoint':28s} {'numpy':>8s} {'torch':>8s} {'torch/numpy':>12s}")
+    for r in rows:
+        print(f"{r['checkpoint']:28s} {r['numpy_us']:8.1f} {r['torch_us']:8.1f} {r['torch_over_numpy']:12.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

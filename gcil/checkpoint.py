@@ -1,0 +1,78 @@
+"""Checkpoints: one ``torch.save`` file holding the weights and everything needed to trust them.
+
+Contents (a plain dict, loaded with ``weights_only=True``):
+``format`` (``"gcil-checkpoint"``), ``version``, ``kind``, ``graph`` (strategy, or None for
+models without a graph), ``hparams``, ``ego_features``, ``agent_features``, ``commands``,
+``state_dict``, and ``meta``: training hyper-parameters, dataset path and SHA-256, seed,
+metrics, the command line, package versions.
+"""
+from __future__ import annotations
+
+import os
+import warnings
+from pathlib import Path
+
+import torch
+
+from sumo_bridge import features as F
+from sumo_bridge.errors import GcilError
+
+from .models import COMMANDS, KINDS, CILModel, make_model
+
+FORMAT = "gcil-checkpoint"
+VERSION = 1
+
+
+class CheckpointError(GcilError):
+    """A checkpoint is missing, unreadable, or not what was asked for."""
+
+
+def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> None:
+    path = Path(path)
+    blob = {"format": FORMAT, "version": VERSION, "kind": model.kind, "graph": graph,
+            "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES),
+            "agent_features": list(F.AGENT_FEATURES), "commands": list(COMMANDS),
+            "state_dict": {k: v.detach().clone() for k, v in model.state_dict().items()}, "meta": meta}
+    tmp = path.with_name(path.name + ".part")
+    torch.save(blob, tmp)
+    os.replace(tmp, path)
+
+
+def read(path: str | Path) -> dict:
+    """The raw checkpoint dict, validated; errors are one line naming the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist; train one with `python -m gcil.train` "
+                              "or pass the path of a shipped one (checkpoints/)")
+    try:
+        with warnings.catch_warnings():  # torch warns about foreign pickles before failing on them
+            warnings.simplefilter("ignore")
+            blob = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise CheckpointError(f"{path} is not a readable checkpoint (corrupt or not a torch file: {first[:120]})") from None
+    if not isinstance(blob, dict) or blob.get("format") != FORMAT:
+        raise CheckpointError(f"{path} is a torch file but not a gcil checkpoint")
+    if blob.get("version") != VERSION:
+        raise CheckpointError(f"{path} has checkpoint version {blob.get('version')!r}; this gcil reads {VERSION}")
+    if blob.get("kind") not in KINDS:
+        raise CheckpointError(f"{path} holds an unknown model kind {blob.get('kind')!r}")
+    if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
+        raise CheckpointError(f"{path} was trained on other features than this version computes")
+    return blob
+
+
+def load(path: str | Path, kind: str | None = None) -> tuple[CILModel, dict]:
+    """``(model in eval mode, checkpoint dict)``; ``kind`` given: it must match."""
+    blob = read(path)
+    if kind is not None and blob["kind"] != kind:
+        raise CheckpointError(f"{path} holds a {blob['kind']} model, not {kind}; "
+                              f"pass a {kind} checkpoint")
+    model = make_model(blob["kind"], **blob["hparams"])
+    try:
+        model.load_state_dict(blob["state_dict"])
+    except RuntimeError as exc:
+        raise CheckpointError(f"{path}: weights do not fit a {blob['kind']} model "
+                              f"({str(exc).splitlines()[0][:120]})") from None
+    model.eval()
+    return model, blob

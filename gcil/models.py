@@ -1,0 +1,178 @@
+"""G-CIL and its baselines (SPEC section 6) in torch.
+
+All three share the branched control module of the paper: the perception vector
+``p`` (16-d) goes through FC 128, 256, 64, 64 (ReLU), then one branch per command
+(FC 64, ReLU, FC 2, tanh) gives ``(steer, throttle)`` in [-1, 1]. Only the command's
+branch is used and trained for a sample.
+
+Perception modules (widths the paper leaves open are chosen here and recorded in every
+checkpoint's hyper-parameters):
+
+- ``gcil``: 3 GCN layers ``H' = ReLU(A H W)`` (no bias, as in the paper's rule), widths
+  12 -> 32 -> 32 -> 10, over node features ``s_i = [x_ego, x_i]`` (ego node
+  ``[x_ego, 0]``); ``p = [h_ego (10), x_ego (6)]``.
+- ``nn-cil``: the 3 nearest agents by distance, ``[x_ego, x_1, x_2, x_3]`` (24-d, zero
+  slots when fewer than 3), through an MLP 24 -> 64 -> 64 -> 16 (ReLU): ``p`` is its output.
+- ``set-cil``: one shared MLP 6 -> 64 -> 64 -> 16 (ReLU) over ``x_ego`` and every ``x_i``;
+  ``p`` is the sum of its outputs (Deep Sets).
+
+Inputs are divided by per-feature scales (the training data's standard deviations),
+kept as buffers in the model; scaling without centring keeps padding and the ego
+node's ``x_0 = 0`` at zero.
+
+Shapes: ``x_ego`` (B, 6), ``agents`` (B, K, 6), ``mask`` (B, K) bool, ``adj``
+(B, K + 1, K + 1); output (B, 3, 2): every branch (index with ``COMMANDS``).
+"""
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from sumo_bridge.errors import ConfigError
+
+KINDS = ("gcil", "nn-cil", "set-cil")
+COMMANDS = ("forward", "left", "right")
+
+DEFAULT_HPARAMS = {
+    "gcil": {"gcn_widths": [32, 32, 10]},
+    "nn-cil": {"mlp_widths": [64, 64, 16], "nearest": 3},
+    "set-cil": {"mlp_widths": [64, 64, 16]},
+}
+CONTROL_WIDTHS = [128, 256, 64, 64]
+BRANCH_WIDTH = 64
+
+
+def check_kind(kind: str) -> str:
+    if kind not in KINDS:
+        raise ConfigError(f"unknown model kind {kind!r}; known: {', '.join(KINDS)}")
+    return kind
+
+
+def _mlp(widths: list[int]) -> nn.Sequential:
+    layers: list[nn.Module] = []
+    for a, b in zip(widths[:-1], widths[1:]):
+        layers += [nn.Linear(a, b), nn.ReLU()]
+    return nn.Sequential(*layers)
+
+
+class Control(nn.Module):
+    """Shared FC trunk and one 2-layer tanh branch per command."""
+
+    def __init__(self, in_dim: int) -> None:
+        super().__init__()
+        self.trunk = _mlp([in_dim] + CONTROL_WIDTHS)
+        self.branches = nn.ModuleList(
+            nn.Sequential(nn.Linear(CONTROL_WIDTHS[-1], BRANCH_WIDTH), nn.ReLU(),
+                          nn.Linear(BRANCH_WIDTH, 2), nn.Tanh()) for _ in COMMANDS)
+
+    def forward(self, p: torch.Tensor) -> torch.Tensor:
+        z = self.trunk(p)
+        return torch.stack([b(z) for b in self.branches], dim=1)
+
+
+class CILModel(nn.Module):
+    """Perception (per kind) + control. ``forward`` returns all branches (B, 3, 2)."""
+
+    kind = ""
+
+    def __init__(self, **hparams) -> None:
+        super().__init__()
+        self.hparams = {**DEFAULT_HPARAMS[self.kind], **hparams}
+        self.register_buffer("ego_scale", torch.ones(6))
+        self.register_buffer("agent_scale", torch.ones(6))
+        self.control = Control(self.perception_dim)
+
+    def set_scales(self, ego_scale, agent_scale) -> None:
+        self.ego_scale.copy_(torch.as_tensor(ego_scale, dtype=torch.float32).clamp_min(1e-3))
+        self.agent_scale.copy_(torch.as_tensor(agent_scale, dtype=torch.float32).clamp_min(1e-3))
+
+    def scaled(self, x_ego, agents, mask):
+        return x_ego / self.ego_scale, agents / self.agent_scale * mask.unsqueeze(-1)
+
+    def forward(self, x_ego, agents, mask, adj=None) -> torch.Tensor:
+        return self.control(self.perceive(*self.scaled(x_ego, agents, mask), mask, adj))
+
+    def perceive(self, x_ego, agents, mask, adj) -> torch.Tensor:
+        raise NotImplementedError
+
+
+class GCIL(CILModel):
+    kind = "gcil"
+    perception_dim = 16
+
+    def __init__(self, **hparams) -> None:
+        super().__init__(**hparams)
+        widths = [12] + list(self.hparams["gcn_widths"])
+        if widths[-1] != 10:
+            raise ConfigError(f"GCIL: the last GCN width must be 10 (SPEC section 6), got {widths[-1]}")
+        self.gcn = nn.ParameterList(
+            nn.Parameter(nn.init.xavier_uniform_(torch.empty(a, b))) for a, b in zip(widths[:-1], widths[1:]))
+
+    @staticmethod
+    def node_matrix(x_ego, agents, mask) -> torch.Tensor:
+        """``S`` (B, K + 1, 12): ``[x_ego, x_i]`` per node, ego node ``[x_ego, 0]``, padding 0."""
+        b, k, _ = agents.shape
+        h = torch.zeros(b, k + 1, 12, dtype=x_ego.dtype, device=x_ego.device)
+        h[:, :, :6] = x_ego.unsqueeze(1)
+        h[:, 1:, 6:] = agents
+        h[:, 1:, :6] *= mask.unsqueeze(-1)
+        return h
+
+    def layers(self, h, adj) -> list[torch.Tensor]:
+        """Every GCN layer's output ``H^(l)``, l = 1..3."""
+        out = []
+        for w in self.gcn:
+            h = torch.relu(adj @ (h @ w))
+            out.append(h)
+        return out
+
+    def perceive(self, x_ego, agents, mask, adj):
+        if adj is None:
+            raise ConfigError("GCIL needs an adjacency matrix (adj)")
+        h = self.layers(self.node_matrix(x_ego, agents, mask), adj)[-1]
+        return torch.cat([h[:, 0], x_ego], dim=1)
+
+
+def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int) -> torch.Tensor:
+    """(B, n, 6): the ``n`` agents with the smallest distance feature, zero rows when fewer."""
+    b, k, _ = agents.shape
+    if k < n:
+        agents = torch.cat([agents, agents.new_zeros(b, n - k, 6)], dim=1)
+        mask = torch.cat([mask, mask.new_zeros(b, n - k)], dim=1)
+    d = torch.where(mask, agents[..., 0], torch.full_like(agents[..., 0], float("inf")))
+    idx = torch.sort(d, dim=1, stable=True).indices[:, :n]
+    picked = torch.gather(agents, 1, idx.unsqueeze(-1).expand(-1, -1, 6))
+    return picked * torch.gather(mask, 1, idx).unsqueeze(-1)
+
+
+class NNCIL(CILModel):
+    kind = "nn-cil"
+
+    def __init__(self, **hparams) -> None:
+        self.perception_dim = {**DEFAULT_HPARAMS["nn-cil"], **hparams}["mlp_widths"][-1]
+        super().__init__(**hparams)
+        n = int(self.hparams["nearest"])
+        self.mlp = _mlp([6 * (n + 1)] + list(self.hparams["mlp_widths"]))
+
+    def perceive(self, x_ego, agents, mask, adj):
+        near = nearest_agents(agents, mask, int(self.hparams["nearest"]))
+        return self.mlp(torch.cat([x_ego, near.flatten(1)], dim=1))
+
+
+class SetCIL(CILModel):
+    kind = "set-cil"
+
+    def __init__(self, **hparams) -> None:
+        self.perception_dim = {**DEFAULT_HPARAMS["set-cil"], **hparams}["mlp_widths"][-1]
+        super().__init__(**hparams)
+        self.phi = _mlp([6] + list(self.hparams["mlp_widths"]))
+
+    def perceive(self, x_ego, agents, mask, adj):
+        return self.phi(x_ego) + (self.phi(agents) * mask.unsqueeze(-1)).sum(1)
+
+
+MODELS = {"gcil": GCIL, "nn-cil": NNCIL, "set-cil": SetCIL}
+
+
+def make_model(kind: str, **hparams) -> CILModel:
+    return MODELS[check_kind(kind)](**hparams)

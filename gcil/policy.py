@@ -1,0 +1,119 @@
+"""Closed-loop inference: a trained model as a policy with the bridge's ``act`` interface.
+
+One observation per step is a tiny problem (a graph of at most ~10 nodes, ~70k weights),
+where torch's per-operator dispatch dominates. The default ``numpy`` backend copies the
+weights out once and runs the forward pass as plain numpy matrix products on float64,
+computing only the command's branch; ``torch`` runs the module under
+``torch.inference_mode``. Both give the same actions (tested); ``python -m gcil.bench``
+measures them.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sumo_bridge.errors import ConfigError
+
+from . import checkpoint as C
+from .batching import single
+from .graphs import adjacency
+from .models import COMMANDS, CILModel
+
+BACKENDS = ("numpy", "torch")
+
+
+def _dense(seq) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(W^T, b) of every Linear in a Sequential, float64, ready for ``x @ W^T + b``."""
+    return [(m.weight.detach().double().numpy().T.copy(), m.bias.detach().double().numpy().copy())
+            for m in seq if isinstance(m, torch.nn.Linear)]
+
+
+def _relu_stack(x: np.ndarray, layers) -> np.ndarray:
+    for w, b in layers:
+        x = x @ w
+        x += b
+        np.maximum(x, 0.0, out=x)
+    return x
+
+
+class NumpyForward:
+    """The model's forward pass for one unpadded observation, in numpy."""
+
+    def __init__(self, model: CILModel) -> None:
+        self.kind = model.kind
+        self.ego_scale = model.ego_scale.double().numpy().copy()
+        self.agent_scale = model.agent_scale.double().numpy().copy()
+        self.trunk = _dense(model.control.trunk)
+        self.branches = [_dense(b) for b in model.control.branches]
+        if self.kind == "gcil":
+            self.gcn = [w.detach().double().numpy().copy() for w in model.gcn]
+        elif self.kind == "nn-cil":
+            self.mlp = _dense(model.mlp)
+            self.nearest = int(model.hparams["nearest"])
+        else:
+            self.phi = _dense(model.phi)
+
+    def __call__(self, x_ego: np.ndarray, x_agents: np.ndarray, adj: np.ndarray | None, branch: int) -> np.ndarray:
+        xe = x_ego / self.ego_scale
+        xa = x_agents / self.agent_scale
+        n = len(xa)
+        if self.kind == "gcil":
+            h = np.zeros((n + 1, 12))
+            h[:, :6] = xe
+            h[1:, 6:] = xa
+            for w in self.gcn:
+                h = adj @ (h @ w)
+                np.maximum(h, 0.0, out=h)
+            p = np.concatenate([h[0], xe])
+        elif self.kind == "nn-cil":
+            near = np.zeros((self.nearest, 6))
+            if n:
+                order = np.argsort(xa[:, 0] * self.agent_scale[0], kind="stable")[:self.nearest]
+                near[:len(order)] = xa[order]
+            p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]
+        else:
+            p = _relu_stack(np.vstack([xe[None], xa]), self.phi).sum(0)
+        z = _relu_stack(p[None], self.trunk)
+        (w1, b1), (w2, b2) = self.branches[branch]
+        z = z @ w1
+        z += b1
+        np.maximum(z, 0.0, out=z)
+        return np.tanh(z @ w2 + b2)[0]
+
+
+class LearnedPolicy:
+    """``act(obs, command) -> (steer, throttle)`` from a trained model."""
+
+    def __init__(self, model: CILModel, graph: str | None, backend: str = "numpy", name: str | None = None) -> None:
+        if backend not in BACKENDS:
+            raise ConfigError(f"unknown inference backend {backend!r}; known: {', '.join(BACKENDS)}")
+        if model.kind == "gcil" and graph is None:
+            raise ConfigError("a gcil model needs its graph strategy")
+        self.model, self.graph, self.backend = model.eval(), graph, backend
+        self.name = name or model.kind
+        self._np = NumpyForward(model) if backend == "numpy" else None
+
+    @classmethod
+    def from_checkpoint(cls, path: str | Path, kind: str | None = None, backend: str = "numpy") -> "LearnedPolicy":
+        model, blob = C.load(path, kind)
+        return cls(model, blob["graph"], backend)
+
+    def act_features(self, x_ego: np.ndarray, x_agents: np.ndarray, positions: np.ndarray,
+                     command: str) -> tuple[float, float]:
+        branch = COMMANDS.index(command)
+        adj = adjacency(positions, strategy=self.graph) if self.model.kind == "gcil" else None
+        if self._np is not None:
+            out = self._np(x_ego, x_agents, adj, branch)
+        else:
+            b = single(x_ego, x_agents, positions)
+            with torch.inference_mode():
+                t = {k: torch.from_numpy(v) for k, v in b.items()}
+                a = torch.from_numpy(adj[None].astype(np.float32)) if adj is not None else None
+                out = self.model(t["x_ego"], t["agents"], t["mask"], a)[0, branch].numpy()
+        return float(out[0]), float(out[1])
+
+    def act(self, obs, command: str) -> tuple[float, float]:
+        x_ego, x_agents = obs.features()
+        return self.act_features(x_ego, x_agents, obs.positions(), command)

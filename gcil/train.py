@@ -1,0 +1,280 @@
+"""Train one model (kind x graph strategy) on expert demonstrations into a checkpoint.
+
+    python -m gcil.train --data data/expert.npz --model gcil [--graph n-close]
+                         --out checkpoints/gcil.pt [--iterations 3000] [--seed 0]
+
+Three buffers, one per command; every minibatch (512) is drawn equally from them (the
+remainder of 512 / 3 rotates between commands). Adam; loss ``MSE(steer) + MSE(throttle)``
+on the command's branch only; the label is the expert's action at the visited state.
+Validation holds out whole episodes (``--val-fraction`` of each command's episodes),
+never single steps of a training episode. The checkpoint keeps the weights with the
+lowest validation loss. Beside it: ``<out>.curve.csv`` (one row per evaluation, written
+as training goes) and ``<out>.curve.png``.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import platform
+import sys
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sumo_bridge.errors import ConfigError, GcilError
+
+from . import checkpoint as C
+from . import dataset as D
+from .batching import pad_steps, with_adjacency
+from .graphs import STRATEGIES, check_strategy
+from .models import COMMANDS, KINDS, check_kind, make_model
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """Optimisation settings; every field is recorded in the checkpoint."""
+
+    iterations: int = 3000
+    """Minibatch updates."""
+    batch_size: int = 512
+    """Samples per update, drawn equally from the three command buffers."""
+    lr: float = 1e-3
+    """Adam learning rate at the start; cosine decay to ``lr_final_fraction * lr``."""
+    lr_final_fraction: float = 0.05
+    weight_decay: float = 0.0
+    val_fraction: float = 0.1
+    """Share of each command's episodes held out for validation."""
+    eval_every: int = 100
+    """Iterations between validation passes (and curve rows)."""
+    only_success: bool = False
+    """Train on successful expert episodes only."""
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if self.iterations < 1:
+            raise ConfigError("--iterations must be at least 1")
+        if self.batch_size < 3:
+            raise ConfigError("--batch-size must be at least 3 (one sample per command)")
+        if not (self.lr > 0):
+            raise ConfigError("--lr must be positive")
+        if not (0.0 < self.val_fraction < 1.0):
+            raise ConfigError("--val-fraction must be within (0, 1)")
+        if self.eval_every < 1:
+            raise ConfigError("--eval-every must be at least 1")
+        if self.seed < 0:
+            raise ConfigError("--seed must be a non-negative integer")
+
+
+def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
+                   only_success: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Boolean step masks (train, val): whole episodes, ``val_fraction`` of each command's."""
+    ep_of_step = ds["episode"]
+    ep_cmd = np.full(ds.num_episodes, -1)
+    ep_cmd[ep_of_step] = ds["command"]
+    keep = np.ones(ds.num_episodes, dtype=bool)
+    if only_success:
+        keep &= ds["episode_outcome"] == "success"
+    val_ep = np.zeros(ds.num_episodes, dtype=bool)
+    for c in range(len(COMMANDS)):
+        eps = np.flatnonzero((ep_cmd == c) & keep)
+        if len(eps) < 2:
+            raise GcilError(f"the dataset has {len(eps)} usable {COMMANDS[c]} episodes; "
+                            "training needs at least 2 per command (collect all three training scenes)")
+        n_val = max(1, int(round(val_fraction * len(eps))))
+        val_ep[rng.choice(eps, size=n_val, replace=False)] = True
+    train_ep = keep & ~val_ep
+    return train_ep[ep_of_step], val_ep[ep_of_step]
+
+
+def prepare(ds: D.Dataset, kind: str, graph: str | None) -> dict:
+    """All steps padded (and their adjacency for gcil) as torch tensors."""
+    b = pad_steps(ds["ego_features"], ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
+                  ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
+    if kind == "gcil":
+        b = with_adjacency(b, graph)
+    out = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
+    out["command"] = torch.from_numpy(ds["command"].astype(np.int64))
+    out["action"] = torch.from_numpy(ds["action"].astype(np.float32))
+    return out
+
+
+def _loss(model, data: dict, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """(mean loss, per-sample loss) on the command branch."""
+    out = model(data["x_ego"][idx], data["agents"][idx], data["mask"][idx],
+                data["adj"][idx] if "adj" in data else None)
+    pred = out[torch.arange(len(idx)), data["command"][idx]]
+    per = ((pred - data["action"][idx]) ** 2).sum(1)
+    return per.mean(), per
+
+
+def evaluate(model, data: dict, idx: torch.Tensor) -> dict:
+    model.eval()
+    per_all = []
+    with torch.inference_mode():
+        for lo in range(0, len(idx), 8192):
+            per_all.append(_loss(model, data, idx[lo:lo + 8192])[1])
+    model.train()
+    per = torch.cat(per_all)
+    cmd = data["command"][idx]
+    res = {"val_loss": float(per.mean())}
+    for c, name in enumerate(COMMANDS):
+        sel = per[cmd == c]
+        res[f"val_{name}"] = float(sel.mean()) if len(sel) else float("nan")
+    return res
+
+
+CURVE_FIELDS = ("iteration", "train_loss", "val_loss", "val_forward", "val_left", "val_right", "lr", "wall_s")
+
+
+def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
+          argv: list[str], progress: bool = True) -> dict:
+    from tqdm import tqdm
+
+    ds = D.load(data_path)
+    digest = D.file_hash(data_path)
+    rng = np.random.default_rng(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
+    data = prepare(ds, kind, graph)
+
+    model = make_model(kind)
+    tr = torch.from_numpy(np.flatnonzero(train_mask))
+    va = torch.from_numpy(np.flatnonzero(val_mask))
+    rows = ds["agent_offsets"]
+    agent_train = np.repeat(train_mask, np.diff(rows))
+    model.set_scales(ds["ego_features"][train_mask].std(0), ds["agent_features"][agent_train].std(0))
+
+    buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=cfg.iterations,
+                                                       eta_min=cfg.lr * cfg.lr_final_fraction)
+    curve_path = out.with_name(out.name + ".curve.csv")
+    fh = open(curve_path, "w", newline="")
+    writer = csv.DictWriter(fh, fieldnames=CURVE_FIELDS)
+    writer.writeheader()
+    best = {"val_loss": math.inf}
+    best_state = None
+    t0 = time.perf_counter()
+    running, seen = 0.0, 0
+    base, extra = divmod(cfg.batch_size, len(COMMANDS))
+    bar = tqdm(range(1, cfg.iterations + 1), unit="it", disable=not progress, desc=f"train {kind}")
+    try:
+        model.train()
+        for it in bar:
+            parts = []
+            for c, buf in enumerate(buffers):
+                n = base + (1 if (c - it) % len(COMMANDS) < extra else 0)
+                parts.append(buf[torch.randint(len(buf), (n,), generator=gen)])
+            loss, _ = _loss(model, data, torch.cat(parts))
+            opt.zero_grad(set_to_none=True)
+            loss.backward()
+            opt.step()
+            sched.step()
+            running += loss.item()
+            seen += 1
+            if it % cfg.eval_every == 0 or it == cfg.iterations:
+                ev = evaluate(model, data, va)
+                row = {"iteration": it, "train_loss": running / seen, **ev,
+                       "lr": opt.param_groups[0]["lr"], "wall_s": time.perf_counter() - t0}
+                writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
+                fh.flush()
+                running, seen = 0.0, 0
+                if ev["val_loss"] < best["val_loss"]:
+                    best = {**ev, "iteration": it}
+                    best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
+                bar.set_postfix(val=f"{ev['val_loss']:.4f}", best=f"{best['val_loss']:.4f}")
+    finally:
+        fh.close()
+        bar.close()
+    wall = time.perf_counter() - t0
+    model.load_state_dict(best_state)
+    meta = {"made_by": "python -m gcil.train " + " ".join(argv), "train_config": asdict(cfg),
+            "dataset": {"path": str(data_path), "sha256": digest, "steps": ds.num_steps,
+                        "episodes": ds.num_episodes, "collected_by": ds.meta.get("made_by")},
+            "split": {"train_steps": int(train_mask.sum()), "val_steps": int(val_mask.sum()),
+                      "val_episodes": sorted(int(e) for e in np.unique(ds["episode"][val_mask]))},
+            "metrics": {"best": best, "train_wall_s": wall},
+            "versions": {"torch": str(torch.__version__), "numpy": np.__version__, "python": platform.python_version()},
+            "torch_threads": torch.get_num_threads()}
+    C.save(out, model, graph, meta)
+    try:
+        plot_curve(curve_path, out.with_name(out.name + ".curve.png"), f"{kind}" + (f" / {graph}" if graph else ""))
+    except Exception as exc:  # a missing plot must not lose a trained model
+        print(f"warning: curve plot not written ({exc})", file=sys.stderr)
+    return {"out": str(out), "best": best, "wall_s": wall, "curve": str(curve_path)}
+
+
+def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import pandas as pd
+
+    df = pd.read_csv(csv_path)
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.plot(df["iteration"], df["train_loss"], label="train", color="0.5")
+    ax.plot(df["iteration"], df["val_loss"], label="validation (all)", color="k")
+    for name, colour in zip(COMMANDS, ("C0", "C1", "C2")):
+        ax.plot(df["iteration"], df[f"val_{name}"], label=f"val {name}", color=colour, lw=0.8)
+    ax.set_yscale("log")
+    ax.set_xlabel("iteration")
+    ax.set_ylabel("MSE(steer) + MSE(throttle)")
+    ax.set_title(f"training curve: {title}")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
+    ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
+    ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
+    ap.add_argument("--graph", default=None,
+                    help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
+    ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
+    d = TrainConfig()
+    ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")
+    ap.add_argument("--batch-size", type=int, default=d.batch_size, help=f"default: {d.batch_size}")
+    ap.add_argument("--lr", type=float, default=d.lr, help=f"default: {d.lr}")
+    ap.add_argument("--val-fraction", type=float, default=d.val_fraction, help=f"default: {d.val_fraction}")
+    ap.add_argument("--eval-every", type=int, default=d.eval_every, help=f"default: {d.eval_every}")
+    ap.add_argument("--only-success", action="store_true", help="drop failed expert episodes")
+    ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    try:
+        kind = check_kind(args.model)
+        if kind == "gcil":
+            graph = check_strategy(args.graph or "n-close")
+        elif args.graph is not None:
+            raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
+        else:
+            graph = None
+        cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
+                          val_fraction=args.val_fraction, eval_every=args.eval_every,
+                          only_success=args.only_success, seed=args.seed)
+        out = Path(args.out)
+        if not out.parent.is_dir():
+            raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
+        if out.is_dir():
+            raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
+        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet)
+    except GcilError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    b = res["best"]
+    print(f"{res['out']}: best val loss {b['val_loss']:.5f} at iteration {b['iteration']} "
+          f"(forward {b['val_forward']:.5f}, left {b['val_left']:.5f}, right {b['val_right']:.5f}); "
+          f"{res['wall_s']:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,161 @@
+"""Models, inference paths and checkpoints (pure torch/numpy, no SUMO)."""
+import numpy as np
+import pytest
+import torch
+
+from gcil import checkpoint as C
+from gcil.batching import pad_steps, with_adjacency
+from gcil.graphs import adjacency
+from gcil.models import GCIL, KINDS, make_model, nearest_agents
+from gcil.policy import LearnedPolicy
+from sumo_bridge.errors import ConfigError
+
+RNG = np.random.default_rng(3)
+
+
+def scene(n_agents: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    x_ego = rng.normal(size=6).astype(np.float32)
+    x_agents = rng.normal(size=(n_agents, 6)).astype(np.float32)
+    x_agents[:, 0] = np.abs(x_agents[:, 0]) * 10
+    pos = rng.uniform(-25, 25, (n_agents + 1, 2)).astype(np.float32)
+    return x_ego, x_agents, pos
+
+
+def run(model, x_ego, x_agents, pos, graph="n-close"):
+    adj = torch.from_numpy(adjacency(pos, strategy=graph))[None]
+    with torch.no_grad():
+        return model(torch.from_numpy(x_ego)[None], torch.from_numpy(x_agents)[None],
+                     torch.ones(1, len(x_agents), dtype=torch.bool), adj)[0]
+
+
+def test_gcn_layer_equals_hand_computation():
+    torch.manual_seed(0)
+    m = GCIL()
+    x_ego, x_agents, pos = scene(3)
+    a = adjacency(pos).astype(np.float64)
+    s = np.zeros((4, 12))
+    s[:, :6] = x_ego
+    s[1:, 6:] = x_agents
+    w1 = m.gcn[0].detach().double().numpy()
+    # H1[i, c] = ReLU(sum_j sum_f A[i, j] S[j, f] W[f, c]), summed term by term
+    h1 = np.zeros((4, w1.shape[1]))
+    for i in range(4):
+        for c in range(w1.shape[1]):
+            h1[i, c] = max(0.0, sum(a[i, j] * s[j, f] * w1[f, c] for j in range(4) for f in range(12)))
+    t = lambda x: torch.from_numpy(np.asarray(x, dtype=np.float32))[None]
+    with torch.no_grad():
+        nodes = m.node_matrix(t(x_ego), t(x_agents), torch.ones(1, 3, dtype=torch.bool))
+        np.testing.assert_allclose(nodes[0].numpy(), s, rtol=1e-6)
+        hs = m.layers(nodes, t(a))
+        np.testing.assert_allclose(hs[0][0].numpy(), h1, rtol=1e-4, atol=1e-5)
+        assert [h.shape[-1] for h in hs] == [32, 32, 10]
+        p = m.perceive(t(x_ego), t(x_agents), torch.ones(1, 3, dtype=torch.bool), t(a))[0]
+    np.testing.assert_allclose(p[:10].numpy(), hs[-1][0, 0].numpy())  # h_ego of the last layer
+    np.testing.assert_allclose(p[10:].numpy(), x_ego, rtol=1e-6)
+
+
+@pytest.mark.parametrize("kind", ["gcil", "set-cil", "nn-cil"])
+def test_outputs_are_invariant_to_agent_order(kind):
+    torch.manual_seed(1)
+    m = make_model(kind).eval()
+    x_ego, x_agents, pos = scene(5, seed=2)
+    perm = np.array([3, 0, 4, 2, 1])
+    a = run(m, x_ego, x_agents, pos)
+    b = run(m, x_ego, x_agents[perm], np.vstack([pos[:1], pos[1:][perm]]))
+    np.testing.assert_allclose(a.numpy(), b.numpy(), rtol=1e-5, atol=1e-6)
+    assert a.shape == (3, 2) and (a.abs() <= 1).all()
+
+
+def test_nn_cil_takes_the_3_nearest_and_pads():
+    agents = torch.tensor([[[9.0] + [1] * 5, [2.0] + [2] * 5, [5.0] + [3] * 5, [30.0] + [4] * 5]])
+    near = nearest_agents(agents, torch.ones(1, 4, dtype=torch.bool), 3)
+    assert near[0, :, 0].tolist() == [2.0, 5.0, 9.0]
+    two = nearest_agents(agents[:, :2], torch.ones(1, 2, dtype=torch.bool), 3)
+    assert two[0, :, 0].tolist() == [2.0, 9.0, 0.0] and (two[0, 2] == 0).all()
+    masked = nearest_agents(agents, torch.tensor([[True, False, False, True]]), 3)
+    assert masked[0, :, 0].tolist() == [9.0, 30.0, 0.0]
+    # a padded batch row gives the same output as the unpadded observation
+    torch.manual_seed(2)
+    m = make_model("nn-cil").eval()
+    x_ego, x_agents, pos = scene(2, seed=4)
+    padded = np.vstack([x_agents, np.full((3, 6), 7.0, np.float32)])
+    with torch.no_grad():
+        out_p = m(torch.from_numpy(x_ego)[None], torch.from_numpy(padded)[None],
+                  torch.tensor([[True, True, False, False, False]]))[0]
+    np.testing.assert_allclose(out_p.numpy(), run(m, x_ego, x_agents, pos).numpy(), rtol=1e-6)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_zero_agents_and_padded_batches_match_single_graphs(kind):
+    torch.manual_seed(5)
+    m = make_model(kind).eval()
+    counts = [0, 3, 1, 6]
+    scenes = [scene(n, seed=10 + i) for i, n in enumerate(counts)]
+    x_ego = np.stack([s[0] for s in scenes])
+    feats = np.concatenate([s[1] for s in scenes])
+    offsets = np.concatenate([[0], np.cumsum(counts)])
+    ego_pos = np.stack([s[2][0] for s in scenes])
+    ag_pos = np.concatenate([s[2][1:] for s in scenes])
+    b = with_adjacency(pad_steps(x_ego, feats, offsets, ego_pos, ag_pos), "n-close")
+    t = {k: torch.from_numpy(v) for k, v in b.items()}
+    with torch.no_grad():
+        batched = m(t["x_ego"], t["agents"], t["mask"], t["adj"])
+    for i, s in enumerate(scenes):
+        np.testing.assert_allclose(batched[i].numpy(), run(m, *s).numpy(), rtol=1e-5, atol=1e-6)
+    assert torch.isfinite(batched).all()
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_numpy_inference_equals_torch(kind):
+    torch.manual_seed(6)
+    m = make_model(kind)
+    m.set_scales([10, 5, 5, 3, 4, 1], [20, 15, 15, 4, 5, 5])
+    graph = "n-close" if kind == "gcil" else None
+    fast, ref = LearnedPolicy(m, graph, "numpy"), LearnedPolicy(m, graph, "torch")
+    for n in (0, 1, 2, 7):
+        x_ego, x_agents, pos = scene(n, seed=20 + n)
+        for cmd in ("forward", "left", "right"):
+            np.testing.assert_allclose(fast.act_features(x_ego, x_agents, pos, cmd),
+                                       ref.act_features(x_ego, x_agents, pos, cmd), rtol=1e-5, atol=1e-6)
+
+
+def test_bad_names_are_errors():
+    with pytest.raises(ConfigError, match="known: gcil, nn-cil, set-cil"):
+        make_model("gat")
+    with pytest.raises(ConfigError, match="backend"):
+        LearnedPolicy(make_model("set-cil"), None, "onnx")
+
+
+def test_checkpoint_round_trip_is_bit_exact(tmp_path):
+    torch.manual_seed(7)
+    m = make_model("gcil")
+    m.set_scales(np.arange(1, 7), np.arange(2, 8))
+    C.save(tmp_path / "m.pt", m, "star", {"seed": 7})
+    back, blob = C.load(tmp_path / "m.pt", "gcil")
+    assert blob["graph"] == "star" and blob["meta"] == {"seed": 7}
+    for (k, v), (k2, v2) in zip(m.state_dict().items(), back.state_dict().items()):
+        assert k == k2 and torch.equal(v, v2)
+    x_ego, x_agents, pos = scene(4)
+    assert torch.equal(run(m.eval(), x_ego, x_agents, pos, "star"), run(back, x_ego, x_agents, pos, "star"))
+
+
+def test_checkpoint_errors_are_one_line(tmp_path):
+    m = make_model("set-cil")
+    C.save(tmp_path / "set.pt", m, None, {})
+    with pytest.raises(C.CheckpointError, match="holds a set-cil model, not gcil") as e:
+        C.load(tmp_path / "set.pt", "gcil")
+    assert "\n" not in str(e.value)
+    with pytest.raises(C.CheckpointError, match="does not exist"):
+        C.load(tmp_path / "none.pt")
+    (tmp_path / "bad.pt").write_bytes(b"\x80\x04 this is not a checkpoint")
+    with pytest.raises(C.CheckpointError, match="not a readable checkpoint") as e:
+        C.load(tmp_path / "bad.pt")
+    assert "\n" not in str(e.value)
+    good = (tmp_path / "set.pt").read_bytes()
+    (tmp_path / "cut.pt").write_bytes(good[: len(good) // 2])
+    with pytest.raises(C.CheckpointError, match="not a readable checkpoint"):
+        C.load(tmp_path / "cut.pt")
+    torch.save({"weights": torch.zeros(2)}, tmp_path / "other.pt")
+    with pytest.raises(C.CheckpointError, match="not a gcil checkpoint"):
+        C.load(tmp_path / "other.pt")

@@ -1,0 +1,76 @@
+"""Training on a small real dataset (collected with real SUMO in a subprocess)."""
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from gcil import checkpoint as C
+from gcil import dataset as D
+from gcil.train import TrainConfig, main, split_episodes
+
+
+@pytest.fixture(scope="module")
+def small_data(tmp_path_factory):
+    out = tmp_path_factory.mktemp("data") / "small.npz"
+    subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(out), "--episodes", "4", "--seed", "50",
+                    "--noise-prob", "0.3", "--quiet"], check=True, capture_output=True, timeout=120)
+    return out
+
+
+def test_validation_split_holds_out_whole_episodes(small_data):
+    ds = D.load(small_data)
+    tr, va = split_episodes(ds, 0.25, np.random.default_rng(0))
+    assert not (tr & va).any() and (tr | va).all()
+    ep = ds["episode"]
+    assert not set(ep[tr]) & set(ep[va])           # no episode on both sides
+    for c in range(3):                               # each command has held-out episodes
+        assert len(set(ep[va & (ds["command"] == c)])) == 1
+
+
+@pytest.mark.parametrize("kind,graph", [("gcil", "n-close"), ("nn-cil", None), ("set-cil", None)])
+def test_short_training_lowers_validation_loss(small_data, tmp_path, kind, graph):
+    out = tmp_path / f"{kind}.pt"
+    args = ["--data", str(small_data), "--model", kind, "--out", str(out), "--iterations", "150",
+            "--eval-every", "10", "--batch-size", "96", "--val-fraction", "0.25", "--seed", "3", "--quiet"]
+    if graph:
+        args += ["--graph", graph]
+    assert main(args) == 0
+    curve = pd.read_csv(f"{out}.curve.csv")
+    assert list(curve["iteration"]) == list(range(10, 151, 10))
+    assert curve["val_loss"].min() < 0.6 * curve["val_loss"].iloc[0]
+    model, blob = C.load(out, kind)
+    meta = blob["meta"]
+    assert blob["graph"] == graph and blob["kind"] == kind
+    assert meta["dataset"]["sha256"] == D.file_hash(small_data)
+    assert meta["train_config"]["seed"] == 3 and meta["train_config"]["iterations"] == 150
+    assert meta["metrics"]["best"]["val_loss"] == pytest.approx(curve["val_loss"].min(), rel=1e-4)
+    assert (tmp_path / f"{kind}.pt.curve.png").stat().st_size > 5000
+
+
+def test_training_is_deterministic_for_a_seed(small_data, tmp_path):
+    import torch
+    outs = []
+    for name in ("a.pt", "b.pt"):
+        assert main(["--data", str(small_data), "--model", "gcil", "--out", str(tmp_path / name),
+                     "--iterations", "20", "--eval-every", "10", "--batch-size", "48", "--quiet"]) == 0
+        outs.append(C.load(tmp_path / name)[0].state_dict())
+    assert all(torch.equal(outs[0][k], outs[1][k]) for k in outs[0])
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--model", "gat"], "unknown model kind 'gat'"),
+    (["--model", "nn-cil", "--graph", "star"], "--graph applies to gcil only"),
+    (["--model", "gcil", "--graph", "knn"], "unknown graph strategy 'knn'"),
+    (["--model", "gcil", "--iterations", "0"], "--iterations must be at least 1"),
+    (["--model", "gcil", "--data", "missing.npz"], "does not exist"),
+])
+def test_train_bad_input_is_one_line_exit_2(small_data, tmp_path, args, needle):
+    base = {"--data": str(small_data), "--out": str(tmp_path / "m.pt")}
+    for i in range(0, len(args), 2):
+        base[args[i]] = args[i + 1]
+    cmd = [sys.executable, "-m", "gcil.train"] + [x for kv in base.items() for x in kv]
+    res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2
+    assert needle in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
