@@ -1,0 +1,67 @@
+"""Benchmark metrics: rates with Wilson 95 % intervals, navigation time (pure, no SUMO).
+
+A group is one (method, graph, density, command) cell. Rates are percentages of the
+group's trials; ``error`` trials (a crash inside SUMO) count in ``n`` and in no other
+outcome, so a method is never flattered by its crashes. Navigation time is the mean
+over successful trials only (NaN when there is none).
+"""
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+OUTCOMES = ("success", "collision", "timeout", "off_route", "error")
+Z95 = 1.959963984540054  # two-sided 95 % normal quantile
+GROUP_KEYS = ("method", "graph", "density", "command")
+SUMMARY_FIELDS = GROUP_KEYS + (
+    "n", "success_rate", "success_lo", "success_hi", "collision_rate", "collision_lo", "collision_hi",
+    "timeout_rate", "off_route_rate", "error_rate", "nav_time_mean_s", "nav_time_std_s")
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval for ``k`` successes in ``n`` trials, as fractions in [0, 1]."""
+    if n <= 0:
+        return (math.nan, math.nan)
+    if not 0 <= k <= n:
+        raise ValueError(f"need 0 <= k <= n, got k={k}, n={n}")
+    p = k / n
+    z2 = z * z
+    centre = (p + z2 / (2 * n)) / (1 + z2 / n)
+    half = z * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def summarise_group(outcomes: list[str], nav_times: list[float]) -> dict:
+    """Rates (%) with intervals for one group's trial outcomes and nav times (NaN if not a success)."""
+    n = len(outcomes)
+    counts = {o: 0 for o in OUTCOMES}
+    for o in outcomes:
+        if o not in counts:
+            raise ValueError(f"unknown outcome {o!r}; known: {', '.join(OUTCOMES)}")
+        counts[o] += 1
+    row = {"n": n}
+    for o in OUTCOMES:
+        row[f"{o}_rate"] = 100.0 * counts[o] / n if n else math.nan
+    for o in ("success", "collision"):
+        lo, hi = wilson(counts[o], n)
+        row[f"{o}_lo"], row[f"{o}_hi"] = 100.0 * lo, 100.0 * hi
+    times = [t for o, t in zip(outcomes, nav_times) if o == "success"]
+    row["nav_time_mean_s"] = sum(times) / len(times) if times else math.nan
+    if len(times) > 1:
+        m = row["nav_time_mean_s"]
+        row["nav_time_std_s"] = math.sqrt(sum((t - m) ** 2 for t in times) / (len(times) - 1))
+    else:
+        row["nav_time_std_s"] = math.nan
+    return row
+
+
+def summarise(rows: Iterable[dict]) -> list[dict]:
+    """One summary row per group (keys :data:`SUMMARY_FIELDS`), groups in first-seen order."""
+    groups: dict[tuple, tuple[list, list]] = {}
+    for r in rows:
+        key = tuple(r[k] for k in GROUP_KEYS)
+        outs, times = groups.setdefault(key, ([], []))
+        outs.append(r["outcome"])
+        t = r.get("nav_time_s")
+        times.append(float(t) if t not in (None, "") else math.nan)
+    return [{**dict(zip(GROUP_KEYS, key)), **summarise_group(o, t)} for key, (o, t) in groups.items()]

@@ -1,0 +1,196 @@
+"""Result files of the benchmark: writers and readers side by side, and the printed tables.
+
+- ``trials.csv``: one row per trial (:data:`TRIAL_FIELDS`), appended and flushed as each
+  trial finishes, rewritten in canonical order when the run completes.
+- ``summary.csv``: one row per (method, graph, density, command), :mod:`evaluation.metrics`.
+- ``traces.csv.gz``: per-step ego traces of every Left trial and, for trial 0 of each
+  cell, every actor's path (what ``evaluation/plots.py`` draws); while running, rows go
+  to ``traces.part.csv`` and are folded in at the end.
+"""
+from __future__ import annotations
+
+import csv
+import gzip
+import io
+import math
+import os
+from pathlib import Path
+
+from .metrics import GROUP_KEYS, OUTCOMES, SUMMARY_FIELDS
+
+TRIAL_KEY = ("method", "graph", "density", "command", "trial")
+TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "scene", "collision_with",
+                            "collision_vclass", "collision_kind", "sumo_collision_step", "error", "wall_s")
+WALL_CLOCK_FIELDS = ("wall_s",)
+TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
+DENSITIES = ("easy", "middle", "hard")
+COMMANDS = ("forward", "left", "right")
+
+
+def key_of(row: dict) -> tuple:
+    return (row["method"], row["graph"], row["density"], row["command"], int(row["trial"]))
+
+
+def sort_key(row: dict, method_order: list[str]) -> tuple:
+    m = method_order.index(row["method"]) if row["method"] in method_order else len(method_order)
+    d = DENSITIES.index(row["density"]) if row["density"] in DENSITIES else len(DENSITIES)
+    return (m, row["method"], row["graph"], d, row["density"], COMMANDS.index(row["command"]), int(row["trial"]))
+
+
+def _fmt(v) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.6g}"
+    return str(v)
+
+
+class TrialWriter:
+    """Appends trial rows to ``trials.csv`` and flushes each one."""
+
+    def __init__(self, path: Path) -> None:
+        new = not path.exists() or path.stat().st_size == 0
+        self.fh = open(path, "a", newline="")
+        self.w = csv.DictWriter(self.fh, fieldnames=TRIAL_FIELDS)
+        if new:
+            self.w.writeheader()
+            self.fh.flush()
+
+    def write(self, row: dict) -> None:
+        self.w.writerow({k: _fmt(row.get(k)) for k in TRIAL_FIELDS})
+        self.fh.flush()
+
+    def close(self) -> None:
+        self.fh.close()
+
+
+def read_trials(path: Path) -> list[dict]:
+    """Rows of a trials.csv; a torn last line (a run killed mid-write) is dropped."""
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        text = fh.read()
+    rows = []
+    for r in csv.DictReader(io.StringIO(text)):
+        if None in r or any(r.get(k) is None for k in TRIAL_FIELDS) or r["outcome"] not in OUTCOMES:
+            continue
+        try:
+            int(r["trial"])
+        except ValueError:
+            continue
+        rows.append(r)
+    return rows
+
+
+def write_csv(path: Path, fields, rows) -> None:
+    tmp = path.with_name(path.name + ".part")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: _fmt(r.get(k)) for k in fields})
+    os.replace(tmp, path)
+
+
+def write_summary(path: Path, summary: list[dict]) -> None:
+    write_csv(path, SUMMARY_FIELDS, summary)
+
+
+class TraceWriter:
+    def __init__(self, path: Path) -> None:
+        self.fh = open(path, "a", newline="")
+        self.w = csv.writer(self.fh)
+
+    def write(self, rows: list[tuple]) -> None:
+        self.w.writerows(rows)
+        self.fh.flush()
+
+    def close(self) -> None:
+        self.fh.close()
+
+
+def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
+    """Merge ``traces.part.csv`` into ``traces.csv.gz``, keeping traces of finished trials only."""
+    part, final = out / "traces.part.csv", out / "traces.csv.gz"
+    rows: dict[tuple, list] = {}
+    if final.exists():
+        with gzip.open(final, "rt", newline="") as fh:
+            r = csv.reader(fh)
+            next(r, None)
+            for row in r:
+                rows.setdefault(tuple(row[:5]), []).append(row)
+    if part.exists():
+        fresh: dict[tuple, list] = {}
+        with open(part, newline="") as fh:
+            for row in csv.reader(fh):
+                if len(row) == len(TRACE_FIELDS):
+                    fresh.setdefault(tuple(row[:5]), []).append(row)
+        rows.update(fresh)  # a trial rerun after an interruption replaces its old trace
+    keep_s = {tuple(str(x) for x in k) for k in keep}
+    order = sorted((k for k in rows if k in keep_s),
+                   key=lambda k: sort_key(dict(zip(TRIAL_KEY, k)), method_order))
+    tmp = out / "traces.csv.gz.part"
+    with open(tmp, "wb") as raw, gzip.GzipFile(fileobj=raw, mode="wb", mtime=0) as gz:
+        text = io.TextIOWrapper(gz, newline="")
+        w = csv.writer(text)
+        w.writerow(TRACE_FIELDS)
+        for k in order:
+            w.writerows(rows[k])
+        text.flush()
+        text.detach()
+    os.replace(tmp, final)
+    if part.exists():
+        part.unlink()
+
+
+def read_traces(path: Path):
+    import pandas as pd
+    return pd.read_csv(path, dtype={"graph": str}, keep_default_na=False, na_values={"steer": [""], "throttle": [""]})
+
+
+def _cell(summary: list[dict], method: str, graph: str, density: str, command: str) -> dict | None:
+    for s in summary:
+        if (s["method"], s["graph"], s["density"], s["command"]) == (method, graph, density, command):
+            return s
+    return None
+
+
+def format_table1(summary: list[dict]) -> str:
+    """Paper Table 1 layout: per density and method, SR and CR per command and average,
+    and the mean navigation time per command."""
+    methods = list(dict.fromkeys((s["method"], s["graph"]) for s in summary))
+    densities = [d for d in DENSITIES if any(s["density"] == d for s in summary)]
+    densities += sorted({s["density"] for s in summary} - set(densities))
+    head = (f"{'setup':7s} {'method':22s} | {'SR F':>6s} {'SR L':>6s} {'SR R':>6s} {'SR avg':>6s} | "
+            f"{'CR F':>6s} {'CR L':>6s} {'CR R':>6s} {'CR avg':>6s} | {'t F':>5s} {'t L':>5s} {'t R':>5s}")
+    lines = [head, "-" * len(head)]
+    for d in densities:
+        for m, g in methods:
+            cells = [_cell(summary, m, g, d, c) for c in COMMANDS]
+            if not any(cells):
+                continue
+            sr = [c["success_rate"] if c else math.nan for c in cells]
+            cr = [c["collision_rate"] if c else math.nan for c in cells]
+            nt = [c["nav_time_mean_s"] if c else math.nan for c in cells]
+            present = [x for x in sr if not math.isnan(x)]
+            avg_sr = sum(present) / len(present)
+            present_c = [x for x in cr if not math.isnan(x)]
+            avg_cr = sum(present_c) / len(present_c)
+            name = f"{m}[{g}]" if g and m == "gcil" and g != "n-close" else m
+            f = lambda x, w=6, p=1: f"{'-':>{w}s}" if math.isnan(x) else f"{x:{w}.{p}f}"
+            lines.append(f"{d:7s} {name:22s} | {' '.join(f(x) for x in sr)} {f(avg_sr)} | "
+                         f"{' '.join(f(x) for x in cr)} {f(avg_cr)} | {' '.join(f(x, 5) for x in nt)}")
+    lines.append("SR/CR: success/collision rate (%); t: mean navigation time of successful trials (s)")
+    return "\n".join(lines)
+
+
+def format_table2(summary: list[dict]) -> str:
+    """Paper Table 2 layout: SR (with 95 % interval) and CR per graph strategy."""
+    lines = [f"{'graph strategy':18s} {'n':>4s} {'SR %':>6s} {'95 % CI':>14s} {'CR %':>6s} {'t s':>6s}"]
+    for s in summary:
+        if s["method"] != "gcil":
+            continue
+        lines.append(f"{s['graph']:18s} {s['n']:4d} {s['success_rate']:6.1f} "
+                     f"{'[' + format(s['success_lo'], '.1f') + ', ' + format(s['success_hi'], '.1f') + ']':>14s} "
+                     f"{s['collision_rate']:6.1f} {s['nav_time_mean_s']:6.1f}")
+    return "\n".join(lines)

@@ -1,0 +1,116 @@
+"""Running benchmark trials: the job list, trial seeds, and the per-process worker.
+
+Each worker process owns one SUMO (libsumo allows one per process), builds each method
+once and keeps it; a job is one trial. A trial that raises inside SUMO becomes an
+``error`` row carrying the message, and the worker restarts its simulation.
+"""
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .methods import MethodSpec, build
+
+DENSITIES = ("easy", "middle", "hard")
+COMMANDS = ("forward", "left", "right")
+
+
+@dataclass(frozen=True)
+class Job:
+    method: MethodSpec
+    density: str
+    command: str
+    trial: int
+    seed: int
+    net: str
+    net_label: str
+    junction: str | None
+    traces: bool
+    """Record the ego trace (and, for trial 0, every actor's path)."""
+
+    @property
+    def key(self) -> tuple:
+        return (self.method.name, self.method.graph, self.density, self.command, self.trial)
+
+
+def trial_seed(run_seed: int, density: str, command: str, trial: int) -> int:
+    """The SUMO / scene seed of a trial: the same for every method, so methods meet the same traffic."""
+    ss = np.random.SeedSequence([run_seed, DENSITIES.index(density), COMMANDS.index(command), trial])
+    return int(ss.generate_state(1, dtype=np.uint32)[0] & 0x7FFFFFFF)
+
+
+_STATE: dict = {}
+
+
+def _init_worker() -> None:
+    try:
+        import torch
+        torch.set_num_threads(1)  # one process per core; torch threads would oversubscribe
+    except ImportError:
+        pass
+
+
+def _sim(net: str):
+    from sumo_bridge.sim import Simulation
+    sim = _STATE.get("sim")
+    if sim is None:
+        sim = _STATE["sim"] = Simulation(net)
+    return sim
+
+
+def _policy(spec: MethodSpec):
+    cache = _STATE.setdefault("policies", {})
+    if spec not in cache:
+        cache[spec] = build(spec)
+    return cache[spec]
+
+
+def run_job(job: Job) -> tuple[dict, list[tuple]]:
+    """One trial: (trial row, trace rows)."""
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.errors import GcilError
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+
+    t0 = time.perf_counter()
+    scene = f"{job.density}-{job.command}"
+    row = {"method": job.method.name, "graph": job.method.graph, "density": job.density,
+           "command": job.command, "trial": job.trial, "seed": job.seed, "net": job.net_label, "scene": scene}
+    traces: list[tuple] = []
+    try:
+        junction = Junction.from_net(job.net, job.junction)
+        spec = make_trial(get_scene(scene), junction, job.seed)
+        policy = _policy(job.method)
+        full = job.traces and job.trial == 0
+        res = run_trial(_sim(job.net), spec, policy, record=job.traces, record_agents=full)
+        row.update(outcome=res.outcome, nav_time_s=res.nav_time_s, steps=res.steps,
+                   collision_with=res.collision_with, collision_vclass=res.collision_vclass,
+                   collision_kind=res.collision_kind, sumo_collision_step=res.sumo_collision_step, error="")
+        if job.traces and res.log is not None:
+            k = job.key
+            for t, steer, thr, x, y, yaw, v in res.log:
+                traces.append(k + ("ego", f"{t:.2f}", f"{x:.3f}", f"{y:.3f}", f"{yaw:.4f}", f"{v:.3f}",
+                                   f"{steer:.4f}", f"{thr:.4f}"))
+            if full and res.agent_log is not None:
+                for (t, *_), agents in zip(res.log, res.agent_log):
+                    for a in agents:
+                        traces.append(k + (a.id, f"{t:.2f}", f"{a.x:.3f}", f"{a.y:.3f}", f"{a.yaw:.4f}",
+                                           f"{a.speed:.3f}", "", ""))
+    except GcilError as exc:
+        row.update(outcome="error", steps=0, error=str(exc).splitlines()[0][:300] if str(exc) else type(exc).__name__)
+        traces = []
+        sim = _STATE.pop("sim", None)
+        if sim is not None:
+            sim.close()
+    row["wall_s"] = time.perf_counter() - t0
+    row["worker"] = os.getpid()
+    return row, traces
+
+
+def close_worker() -> None:
+    sim = _STATE.pop("sim", None)
+    if sim is not None:
+        sim.close()

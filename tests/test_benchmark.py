@@ -1,0 +1,124 @@
+"""The benchmark CLI end to end with real SUMO (subprocesses), resume, and bad input."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
+
+
+def bench(*args, timeout=300):
+    return subprocess.run(BENCH + list(args), capture_output=True, text=True, timeout=timeout, cwd=REPO)
+
+
+def without_wall_clock(path):
+    return pd.read_csv(path, dtype=str, keep_default_na=False).drop(columns=["wall_s"])
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("bench") / "a"
+    res = bench("--density", "easy", "hard", "--command", "left", "--method", "gcil", "expert", "blind",
+                "--trials", "2", "--workers", "2", "--out", str(out), "--quiet")
+    assert res.returncode == 0, res.stderr
+    return out, res
+
+
+def test_cli_writes_the_documented_files(small_run):
+    out, res = small_run
+    trials = pd.read_csv(out / "trials.csv", dtype={"graph": str})
+    trials["graph"] = trials["graph"].fillna("")
+    assert len(trials) == 3 * 2 * 2
+    for col in ("method", "graph", "density", "command", "trial", "seed", "outcome", "nav_time_s", "steps", "net"):
+        assert col in trials.columns
+    assert set(trials["outcome"]) <= {"success", "collision", "timeout", "off_route", "error"}
+    assert (trials["net"] == "networks/test/test.net.xml").all()
+    assert set(trials.loc[trials["method"] == "gcil", "graph"]) == {"n-close"}
+    assert set(trials.loc[trials["method"] != "gcil", "graph"]) == {""}
+    # the same traffic for every method: seeds depend on (density, command, trial) only
+    seeds = trials.groupby(["density", "trial"])["seed"].nunique()
+    assert (seeds == 1).all() and trials["seed"].nunique() == 4
+    ok = trials[trials["outcome"] == "success"]
+    assert (ok["nav_time_s"] > 0).all() and trials.loc[trials["outcome"] != "success", "nav_time_s"].isna().all()
+    summary = pd.read_csv(out / "summary.csv")
+    assert len(summary) == 6 and (summary["n"] == 2).all()
+    for col in ("success_rate", "success_lo", "success_hi", "collision_rate", "collision_lo", "collision_hi",
+                "nav_time_mean_s"):
+        assert col in summary.columns
+    assert ((summary["success_lo"] <= summary["success_rate"]) & (summary["success_rate"] <= summary["success_hi"])).all()
+    run = json.loads((out / "run.json").read_text())
+    assert run["config"]["seed"] == 0 and run["config"]["trials_per_scene"] == 2
+    assert run["versions"]["torch"] and run["versions"]["eclipse-sumo"] and run["git_commit"]
+    assert all(m["checkpoint_sha256"] for m in run["config"]["methods"] if m["method"] == "gcil")
+    assert "SR F" in res.stdout and "expert" in res.stdout and "blind" in res.stdout
+
+
+def test_same_command_twice_gives_identical_trials(small_run, tmp_path):
+    out, _ = small_run
+    res = bench("--density", "easy", "hard", "--command", "left", "--method", "gcil", "expert", "blind",
+                "--trials", "2", "--workers", "1", "--out", str(tmp_path / "b"), "--quiet")
+    assert res.returncode == 0, res.stderr
+    pd.testing.assert_frame_equal(without_wall_clock(out / "trials.csv"), without_wall_clock(tmp_path / "b" / "trials.csv"))
+    assert (out / "summary.csv").read_bytes() == (tmp_path / "b" / "summary.csv").read_bytes()
+    assert (out / "traces.csv.gz").read_bytes() == (tmp_path / "b" / "traces.csv.gz").read_bytes()
+
+
+def test_plots_are_written_from_the_result_files(small_run):
+    out, _ = small_run
+    res = subprocess.run([sys.executable, str(REPO / "evaluation" / "plots.py"), str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    for name in ("rates.png", "control_curves.png", "topdown_hard-left_trial0.png"):
+        assert (out / name).stat().st_size > 20_000
+
+
+def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path):
+    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+    full = bench(*args, "--out", str(tmp_path / "full"))
+    assert full.returncode == 0, full.stderr
+    part = tmp_path / "part"
+    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        trials = part / "trials.csv"
+        if trials.exists() and len(trials.read_text().splitlines()) >= 6:  # header + 5 trials
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)  # the whole run, workers included
+    proc.wait()
+    n_before = len((part / "trials.csv").read_text().splitlines()) - 1
+    assert 5 <= n_before < 24, "the kill came too late to test anything"
+    again = bench(*args, "--out", str(part))
+    assert again.returncode == 2 and "--resume" in again.stderr  # never overwrites a run silently
+    res = bench(*args, "--out", str(part), "--resume")
+    assert res.returncode == 0, res.stderr
+    pd.testing.assert_frame_equal(without_wall_clock(tmp_path / "full" / "trials.csv"),
+                                  without_wall_clock(part / "trials.csv"))
+    assert (tmp_path / "full" / "summary.csv").read_bytes() == (part / "summary.csv").read_bytes()
+    assert (tmp_path / "full" / "traces.csv.gz").read_bytes() == (part / "traces.csv.gz").read_bytes()
+    assert not (part / "traces.part.csv").exists()
+    assert json.loads((part / "run.json").read_text())["resumed"] == 1
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--density", "extreme"], "unknown density 'extreme'"),
+    (["--density", "hard", "--method", "gat"], "unknown method 'gat'"),
+    (["--density", "hard", "--trials", "0"], "--trials must be at least 1"),
+    (["--density", "hard", "--checkpoint", "missing.pt"], "checkpoint missing.pt does not exist"),
+    (["--density", "hard", "--net", "README.md"], "README.md"),
+    (["--density", "hard", "--workers", "0"], "--workers must be at least 1"),
+    (["--ablation", "--method", "expert"], "--ablation runs gcil only"),
+])
+def test_bad_input_is_one_line_exit_2(tmp_path, args, needle):
+    res = bench(*args, "--out", str(tmp_path / "x"))
+    assert res.returncode == 2, res.stderr
+    assert needle in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+    assert "Traceback" not in res.stderr

@@ -1,0 +1,62 @@
+"""Benchmark metrics against hand-computed values (pure)."""
+import math
+
+import pytest
+
+from evaluation.metrics import summarise, summarise_group, wilson
+
+
+@pytest.mark.parametrize("k,n,lo,hi", [
+    (0, 10, 0.0, 0.2775),      # textbook values (Newcombe 1998, Agresti & Coull 1998)
+    (5, 10, 0.2366, 0.7634),
+    (10, 10, 0.7225, 1.0),
+    (0, 70, 0.0, 3.8415 / 73.8415),   # 0 successes: upper = z^2 / (n + z^2)
+    (70, 70, 70 / 73.8415, 1.0),
+])
+def test_wilson_matches_hand_computed_bounds(k, n, lo, hi):
+    got = wilson(k, n)
+    assert got == pytest.approx((lo, hi), abs=1e-4)
+
+
+@pytest.mark.parametrize("k,n", [(1, 70), (17, 35), (40, 70), (69, 70)])
+def test_wilson_bounds_solve_the_score_equation(k, n):
+    z = 1.959963984540054
+    p_hat = k / n
+    for p in wilson(k, n):  # |p_hat - p| = z sqrt(p (1 - p) / n) at both ends
+        assert abs(p_hat - p) == pytest.approx(z * math.sqrt(p * (1 - p) / n), rel=1e-9)
+
+
+def test_wilson_rejects_bad_counts_and_empty_groups():
+    with pytest.raises(ValueError):
+        wilson(5, 4)
+    assert all(math.isnan(x) for x in wilson(0, 0))
+
+
+def test_group_rates_intervals_and_nav_time():
+    outcomes = ["success"] * 5 + ["collision"] * 3 + ["timeout", "error"]
+    times = [10.0, 12.0, 14.0, 16.0, 18.0] + [math.nan] * 5
+    row = summarise_group(outcomes, times)
+    assert row["n"] == 10
+    assert (row["success_rate"], row["collision_rate"], row["timeout_rate"], row["error_rate"],
+            row["off_route_rate"]) == (50.0, 30.0, 10.0, 10.0, 0.0)
+    assert (row["success_lo"], row["success_hi"]) == pytest.approx((23.66, 76.34), abs=0.01)
+    assert row["nav_time_mean_s"] == 14.0
+    assert row["nav_time_std_s"] == pytest.approx(math.sqrt(10.0))
+
+
+def test_nav_time_counts_successes_only_and_nan_without_any():
+    row = summarise_group(["collision", "success"], [3.0, 20.0])
+    assert row["nav_time_mean_s"] == 20.0
+    assert math.isnan(summarise_group(["collision", "timeout"], [1.0, 2.0])["nav_time_mean_s"])
+    with pytest.raises(ValueError, match="unknown outcome"):
+        summarise_group(["crash"], [1.0])
+
+
+def test_summarise_groups_by_method_graph_density_command():
+    rows = [{"method": m, "graph": g, "density": "hard", "command": "forward", "outcome": o, "nav_time_s": t}
+            for m, g, o, t in [("gcil", "n-close", "success", "11.5"), ("gcil", "n-close", "collision", ""),
+                               ("gcil", "star", "success", "9.5"), ("expert", "", "success", "13")]]
+    out = summarise(rows)
+    assert [(r["method"], r["graph"], r["n"]) for r in out] == [("gcil", "n-close", 2), ("gcil", "star", 1),
+                                                                ("expert", "", 1)]
+    assert out[0]["success_rate"] == 50.0 and out[0]["nav_time_mean_s"] == 11.5
