@@ -34,7 +34,8 @@ from evaluation.metrics import summarise  # noqa: E402
 from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
-DENSITY_CHOICES = ("easy", "middle", "hard", "all")
+DENSITY_CHOICES = ("easy", "middle", "hard", "all", "train")
+TEST_DENSITIES = ("easy", "middle", "hard")
 ABLATION_GRAPHS = ("n-close", "fully-connected", "star", "unweighted")
 
 
@@ -68,7 +69,8 @@ def _label(path: Path) -> str:
 
 def parse(argv: list[str]) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="python evaluation/benchmark.py", description=__doc__.splitlines()[0])
-    ap.add_argument("--density", nargs="+", default=None, help="easy, middle, hard or all (several allowed)")
+    ap.add_argument("--density", nargs="+", default=None,
+                    help="easy, middle, hard or all (several allowed); train: the training scenes on the training junction")
     ap.add_argument("--method", nargs="+", default=None,
                     help=f"methods (known: {', '.join(M.METHODS)}; default: {' '.join(M.DEFAULT_METHODS)})")
     ap.add_argument("--command", nargs="+", default=None, help="forward, left, right (default: all three)")
@@ -89,7 +91,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 def plan(args) -> dict:
     """Validate the options into a run configuration (raises GcilError on bad input)."""
-    from sumo_bridge import TEST_NET
+    from sumo_bridge import TEST_NET, TRAIN_NET
     from sumo_bridge.junction import Junction
 
     if args.ablation:
@@ -106,7 +108,9 @@ def plan(args) -> dict:
         for d in args.density:
             if d not in DENSITY_CHOICES:
                 raise ConfigError(f"unknown density {d!r}; known: {', '.join(DENSITY_CHOICES)}")
-        densities = list(R.DENSITIES) if "all" in args.density else list(dict.fromkeys(args.density))
+        densities = list(TEST_DENSITIES) if "all" in args.density else list(dict.fromkeys(args.density))
+        if "train" in densities and len(densities) > 1:
+            raise ConfigError("--density train plays the training junction; run it apart from the test densities")
         commands = list(dict.fromkeys(args.command or R.COMMANDS))
         for c in commands:
             if c not in R.COMMANDS:
@@ -121,7 +125,7 @@ def plan(args) -> dict:
     workers = (os.cpu_count() or 1) if args.workers is None else args.workers
     if workers < 1:
         raise ConfigError("--workers must be at least 1")
-    net = Path(args.net) if args.net else TEST_NET
+    net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
     specs = M.resolve(names, args.checkpoint, graphs)
     if args.out:

@@ -23,7 +23,7 @@ TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "sc
                             "collision_vclass", "collision_kind", "sumo_collision_step", "error", "wall_s")
 WALL_CLOCK_FIELDS = ("wall_s",)
 TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
-DENSITIES = ("easy", "middle", "hard")
+DENSITIES = ("easy", "middle", "hard", "train")
 COMMANDS = ("forward", "left", "right")
 
 

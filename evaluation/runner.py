@@ -14,7 +14,7 @@ import numpy as np
 
 from .methods import MethodSpec, build
 
-DENSITIES = ("easy", "middle", "hard")
+DENSITIES = ("easy", "middle", "hard", "train")  # append only: the index feeds trial seeds
 COMMANDS = ("forward", "left", "right")
 
 

@@ -18,7 +18,7 @@ from sumo_bridge.errors import ConfigError
 
 from . import checkpoint as C
 from .batching import single
-from .graphs import adjacency
+from .graphs import adjacency_one, check_strategy
 from .models import COMMANDS, CILModel
 
 BACKENDS = ("numpy", "torch")
@@ -93,6 +93,9 @@ class LearnedPolicy:
             raise ConfigError("a gcil model needs its graph strategy")
         self.model, self.graph, self.backend = model.eval(), graph, backend
         self.name = name or model.kind
+        self._gcil = model.kind == "gcil"
+        if self._gcil:
+            check_strategy(graph)
         self._np = NumpyForward(model) if backend == "numpy" else None
 
     @classmethod
@@ -103,7 +106,7 @@ class LearnedPolicy:
     def act_features(self, x_ego: np.ndarray, x_agents: np.ndarray, positions: np.ndarray,
                      command: str) -> tuple[float, float]:
         branch = COMMANDS.index(command)
-        adj = adjacency(positions, strategy=self.graph) if self.model.kind == "gcil" else None
+        adj = adjacency_one(positions, self.graph) if self._gcil else None
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)
         else:

@@ -26,6 +26,14 @@ COLLECT_ARGS = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--no
 TRAIN_ARGS = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
 
 
+def _relative(path: Path) -> str:
+    """``path`` relative to the working directory when inside it, so recorded commands stay portable."""
+    try:
+        return str(path.relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
 def train_args(name: str, data: Path, out: Path, iterations: int | None) -> list[str]:
     kind, graph = SHIPPED[name]
     args = ["--data", str(data), "--model", kind] + (["--graph", graph] if graph else [])
@@ -37,7 +45,7 @@ def train_args(name: str, data: Path, out: Path, iterations: int | None) -> list
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m gcil.ship", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=str(CHECKPOINT_DIR), help="checkpoint folder (default: gcil/checkpoints)")
+    ap.add_argument("--out", default=_relative(CHECKPOINT_DIR), help="checkpoint folder (default: gcil/checkpoints)")
     ap.add_argument("--data", default="data/expert-noisy.npz",
                     help="dataset; collected with the shipped recipe when missing (default: data/expert-noisy.npz)")
     ap.add_argument("--only", nargs="+", help=f"train these only (known: {', '.join(SHIPPED)})")

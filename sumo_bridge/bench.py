@@ -1,6 +1,6 @@
 """Simulation throughput: bare SUMO stepping against the closed loop, in one run.
 
-    python -m sumo_bridge.bench [--scene hard-forward] [--trials 20] [--policy blind] [--json]
+    python -m sumo_bridge.bench [--scene hard-forward] [--trials 20] [--policy blind gcil] [--json]
 
 For each trial seed the scene is spawned twice in the same SUMO process: once driven
 by each policy through :func:`~sumo_bridge.episode.run_trial` (observe, act, bicycle
@@ -82,8 +82,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scene", default="hard-forward", help="scene preset (default: hard-forward)")
     ap.add_argument("--trials", type=int, default=20, help="trial seeds to measure (default: 20)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed (default: 0)")
-    ap.add_argument("--policy", nargs="+", default=["blind"],
-                    help=f"policies in the loop (default: blind; known: {', '.join(sorted(POLICIES))})")
+    ap.add_argument("--policy", nargs="+", default=["blind", "gcil"],
+                    help=f"policies in the loop (default: blind gcil; known: {', '.join(sorted(POLICIES))})")
     ap.add_argument("--backend", default="libsumo", choices=["libsumo", "traci"])
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = ap.parse_args(argv)

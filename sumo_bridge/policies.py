@@ -63,7 +63,19 @@ def _expert(**kwargs):
     return ExpertPolicy(**kwargs)
 
 
-POLICIES: dict[str, Callable[..., object]] = {"blind": BlindPolicy, "expert": _expert}
+def _learned(kind: str) -> Callable[..., object]:
+    def factory(checkpoint=None, **kwargs):
+        # the learned models live in gcil (torch); imported only when asked for
+        from gcil.policy import LearnedPolicy
+        from gcil.shipped import shipped_checkpoint
+        return LearnedPolicy.from_checkpoint(checkpoint or shipped_checkpoint(kind), kind=kind, **kwargs)
+    return factory
+
+
+POLICIES: dict[str, Callable[..., object]] = {"blind": BlindPolicy, "expert": _expert,
+                                              "gcil": _learned("gcil"), "nn-cil": _learned("nn-cil"),
+                                              "set-cil": _learned("set-cil")}
+"""Rule-based policies, and the shipped learned models (``gcil.shipped``) by kind."""
 
 
 def make_policy(name: str, **kwargs):

@@ -2,6 +2,8 @@ import json
 import subprocess
 import sys
 
+from gcil.shipped import shipped_checkpoint
+
 
 def test_bench_json_reports_bare_and_loop_rates_from_one_run():
     res = subprocess.run([sys.executable, "-m", "sumo_bridge.bench", "--trials", "2", "--json"],
@@ -9,6 +11,7 @@ def test_bench_json_reports_bare_and_loop_rates_from_one_run():
     assert res.returncode == 0, res.stderr
     r = json.loads(res.stdout)
     assert r["bare_steps_per_s"] > 0 and r["loop_steps_per_s"]["blind"] > 0
+    assert r["loop_steps_per_s"]["gcil"] > 0  # the shipped G-CIL is in the default loop
     # the ratio is of the two rates printed beside it (rounding aside)
     assert abs(r["ratio_loop_to_bare"]["blind"] - r["loop_steps_per_s"]["blind"] / r["bare_steps_per_s"]) < 2e-3
 
@@ -17,3 +20,13 @@ def test_bench_bad_input_exit_2():
     res = subprocess.run([sys.executable, "-m", "sumo_bridge.bench", "--scene", "nowhere"],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and "unknown scene" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_inference_bench_times_both_backends_of_a_checkpoint():
+    res = subprocess.run([sys.executable, "-m", "gcil.bench", "--checkpoints", str(shipped_checkpoint("gcil")),
+                          "--calls", "30", "--json"], capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    row = json.loads(res.stdout)["rows"][0]
+    assert row["kind"] == "gcil" and row["graph"] == "n-close"
+    assert row["numpy_us"] > 0 and row["torch_us"] > 0
+    assert abs(row["torch_over_numpy"] - row["torch_us"] / row["numpy_us"]) < 1e-9

@@ -159,3 +159,17 @@ def test_checkpoint_errors_are_one_line(tmp_path):
     torch.save({"weights": torch.zeros(2)}, tmp_path / "other.pt")
     with pytest.raises(C.CheckpointError, match="not a gcil checkpoint"):
         C.load(tmp_path / "other.pt")
+
+
+def test_shipped_checkpoints_load_and_match_their_provenance():
+    import json
+
+    from gcil.shipped import CHECKPOINT_DIR, SHIPPED, shipped_checkpoint
+    prov = json.loads((CHECKPOINT_DIR / "PROVENANCE.json").read_text())
+    for name, (kind, graph) in SHIPPED.items():
+        model, blob = C.load(shipped_checkpoint(name), kind)
+        assert blob["graph"] == graph
+        p = prov["checkpoints"][name]
+        assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
+        assert p["command"] == blob["meta"]["made_by"]
+        assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
