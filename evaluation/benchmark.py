@@ -127,6 +127,15 @@ def plan(args) -> dict:
         raise ConfigError("--workers must be at least 1")
     net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
+    available = junction.ego_approach().commands
+    skipped = [c for c in commands if c not in available]
+    if skipped:
+        print(f"note: junction {junction.junction_id!r} of {_label(net)} has no {' or '.join(skipped)} movement "
+              f"from the ego's approach; skipping {', '.join(skipped)}", file=sys.stderr)
+        commands = [c for c in commands if c in available]
+        if not commands:
+            raise ConfigError(f"none of the requested commands exists at junction {junction.junction_id!r}; "
+                              f"it has: {', '.join(available)}")
     specs = M.resolve(names, args.checkpoint, graphs)
     if args.out:
         out = Path(args.out)

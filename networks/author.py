@@ -1,0 +1,223 @@
+#!/usr/bin/env python
+"""Author an unsignalled junction from a few parameters, or check any SUMO network.
+
+    python networks/author.py new --name skew --arms 0 75 180 255 [--lengths 100]
+                                  [--lanes 1] [--lane-width 3.2] [--speed 13.89]
+                                  [--type priority] [--radius 6] [--major 0 180] [--out DIR]
+    python networks/author.py check NET [--junction ID]
+
+``new`` writes ``<out>/<name>.nod.xml`` and ``.edg.xml`` (plain XML, editable, rebuilt by
+``python networks/build.py`` when under ``networks/``), builds ``<name>.net.xml`` with
+netconvert (the shipped nets' options) and records the parameters in
+``<name>.params.json``. Arms are bearings in degrees, counter-clockwise from east (the
+ego comes from the arm closest to 270, south). The major road (priority 2) is the pair
+of arms given by ``--major`` (default: the most nearly opposite pair without the ego's
+arm, so the ego is on a minor road as in the shipped junctions); other arms are minor.
+
+``check`` reads any ``.net.xml`` and reports its usable unsignalled junction, its
+approaches, the commands that exist from each, and which scene densities fit. A file
+that is not a network, a net without an unsignalled junction, several candidates
+without ``--junction`` or an unknown id: one line on stderr and exit 2.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+from itertools import combinations
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE.parent))
+sys.path.insert(0, str(HERE))
+
+from build import BASE_OPTIONS  # noqa: E402
+
+from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
+
+UNSIGNALLED = ("priority", "right_before_left", "left_before_right", "allway_stop", "priority_stop")
+CHECK_SEEDS = 20
+
+
+def _major_pair(arms: list[float]) -> tuple[int, int]:
+    """The most nearly opposite pair of arms that leaves out the ego's arm (closest to 270)."""
+    def gap(ij):
+        return abs((arms[ij[0]] - arms[ij[1]]) % 360.0 - 180.0)
+    ego = min(range(len(arms)), key=lambda k: min((arms[k] - 270.0) % 360.0, (270.0 - arms[k]) % 360.0))
+    pairs = [ij for ij in combinations(range(len(arms)), 2) if ego not in ij]
+    return min(pairs, key=gap)
+
+
+def validate(p: dict) -> dict:
+    arms = [float(a) % 360.0 for a in p["arms"]]
+    if not 3 <= len(arms) <= 6:
+        raise ConfigError(f"--arms needs 3 to 6 bearings, got {len(arms)}")
+    srt = sorted(arms)
+    gaps = [(srt[(i + 1) % len(srt)] - srt[i]) % 360.0 for i in range(len(srt))]
+    if min(gaps) < 30.0:
+        raise ConfigError(f"--arms must be at least 30 degrees apart (closest pair {min(gaps):.0f} degrees)")
+    lengths = [float(x) for x in p["lengths"]]
+    if len(lengths) == 1:
+        lengths = lengths * len(arms)
+    if len(lengths) != len(arms):
+        raise ConfigError(f"--lengths takes one value or one per arm ({len(arms)}), got {len(lengths)}")
+    if min(lengths) < 30.0:
+        raise ConfigError("--lengths must be at least 30 m (scenes need room for the agents)")
+    if not 1 <= p["lanes"] <= 4:
+        raise ConfigError("--lanes must be 1 to 4 per direction")
+    if not 2.5 <= p["lane_width"] <= 5.0:
+        raise ConfigError("--lane-width must be within 2.5-5.0 m")
+    if not 2.0 <= p["speed"] <= 40.0:
+        raise ConfigError("--speed must be within 2-40 m/s")
+    if p["type"] not in UNSIGNALLED:
+        raise ConfigError(f"--type {p['type']!r} is not an unsignalled junction type; known: {', '.join(UNSIGNALLED)}")
+    if not 0.0 <= p["radius"] <= 30.0:
+        raise ConfigError("--radius must be within 0-30 m")
+    if p["major"] is None:
+        i, j = _major_pair(arms)
+    else:
+        m = [float(a) % 360.0 for a in p["major"]]
+        if len(m) != 2 or any(min(abs(a - b) % 360.0, 360 - abs(a - b) % 360.0) > 1e-6 for a, b in
+                              [(m[0], min(arms, key=lambda x: abs(x - m[0]))), (m[1], min(arms, key=lambda x: abs(x - m[1])))]):
+            raise ConfigError("--major takes two of the --arms bearings")
+        i, j = arms.index(min(arms, key=lambda x: abs(x - m[0]))), arms.index(min(arms, key=lambda x: abs(x - m[1])))
+        if i == j:
+            raise ConfigError("--major takes two different arms")
+    return {**p, "arms": arms, "lengths": lengths, "major": [arms[i], arms[j]]}
+
+
+def plain_xml(p: dict) -> tuple[str, str]:
+    """(nodes, edges) plain XML for netconvert."""
+    nodes = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<!-- authored by networks/author.py: arms {p["arms"]} deg, lengths {p["lengths"]} m -->',
+             "<nodes>", f'    <node id="C" x="0.00" y="0.00" type="{p["type"]}" radius="{p["radius"]:g}"/>']
+    edges = ['<?xml version="1.0" encoding="UTF-8"?>', "<edges>"]
+    for k, (bearing, length) in enumerate(zip(p["arms"], p["lengths"])):
+        a = math.radians(bearing)
+        nid = f"A{k}"
+        nodes.append(f'    <node id="{nid}" x="{length * math.cos(a):.2f}" y="{length * math.sin(a):.2f}" type="priority"/>')
+        prio = 2 if bearing in p["major"] else 1
+        for eid, frm, to in ((f"{nid}_in", nid, "C"), (f"{nid}_out", "C", nid)):
+            edges.append(f'    <edge id="{eid}" from="{frm}" to="{to}" numLanes="{p["lanes"]}" '
+                         f'speed="{p["speed"]:g}" width="{p["lane_width"]:g}" priority="{prio}"/>')
+    nodes.append("</nodes>")
+    edges.append("</edges>")
+    return "\n".join(nodes) + "\n", "\n".join(edges) + "\n"
+
+
+def build_net(folder: Path, name: str) -> Path:
+    import sumolib  # noqa: F401  (sets SUMO_HOME)
+    from sumolib import checkBinary
+    out = folder / f"{name}.net.xml"
+    cmd = [checkBinary("netconvert"), "--node-files", str(folder / f"{name}.nod.xml"),
+           "--edge-files", str(folder / f"{name}.edg.xml")] + BASE_OPTIONS + ["--output-file", str(out)]
+    res = subprocess.run(cmd, capture_output=True, text=True)
+    if res.returncode != 0:
+        first = (res.stderr.strip().splitlines() or ["no message"])[0]
+        raise GcilError(f"netconvert failed for {name}: {first}")
+    return out
+
+
+def new(args) -> int:
+    p = validate({"arms": args.arms, "lengths": args.lengths, "lanes": args.lanes, "lane_width": args.lane_width,
+                  "speed": args.speed, "type": args.type, "radius": args.radius, "major": args.major})
+    if not args.name.replace("-", "").replace("_", "").isalnum():
+        raise ConfigError(f"--name {args.name!r} must be letters, digits, '-' or '_'")
+    folder = Path(args.out) if args.out else HERE / args.name
+    folder.mkdir(parents=True, exist_ok=True)
+    nod, edg = plain_xml(p)
+    (folder / f"{args.name}.nod.xml").write_text(nod)
+    (folder / f"{args.name}.edg.xml").write_text(edg)
+    net = build_net(folder, args.name)
+    params = {"made_by": "python networks/author.py " + " ".join(sys.argv[1:] if args.argv is None else args.argv),
+              "name": args.name, **p}
+    (folder / f"{args.name}.params.json").write_text(json.dumps(params, indent=2) + "\n")
+    print(f"wrote {net}")
+    return check_report(net, None)
+
+
+def density_fit(junction) -> dict:
+    """scene name -> '' when it fits, else the reason (from real scene sampling)."""
+    from sumo_bridge.errors import SceneError
+    from sumo_bridge.scenes import SCENES, make_trial
+    out = {}
+    for name, preset in SCENES.items():
+        if preset.net != "test":
+            continue
+        reason = ""
+        for seed in range(CHECK_SEEDS):
+            try:
+                make_trial(preset, junction, seed)
+            except SceneError as exc:
+                reason = str(exc)
+                break
+        out[name] = reason
+    return out
+
+
+def check_report(net: Path, junction_id: str | None) -> int:
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import COMMANDS, SCENES, make_trial
+    j = Junction.from_net(net, junction_id)
+    ego = j.ego_approach()
+    print(f"{net}: junction {j.junction_id!r} (type {j.junction_type}), {len(j.approaches)} approaches")
+    print(f"{'approach':12s} {'bearing':>8s} {'lanes':>5s} {'length m':>9s}  commands")
+    for a in j.approaches:
+        mark = "  <- ego" if a is ego else ""
+        print(f"{a.edge_id:12s} {a.bearing_deg:8.1f} {a.num_lanes:5d} {a.lane_length_m:9.1f}  "
+              f"{', '.join(a.commands) or '-'}{mark}")
+    roles = j.roles(ego)
+    print("roles seen from the ego: " + ", ".join(f"{r} = {a.edge_id}" for r, a in roles.items()))
+    fit = density_fit(j)
+    print(f"{'scene':15s} status")
+    for name, reason in fit.items():
+        preset = SCENES[name]
+        if preset.command not in ego.commands:
+            status = f"skipped: no {preset.command} movement from the ego's approach"
+        elif reason:
+            status = f"does not fit: {reason}"
+        else:
+            spec = make_trial(preset, j, 0)
+            status = f"fits ({len(spec.agents)} of {len(preset.agents)} agents; " \
+                     f"{len(preset.agents) - len(spec.agents)} skipped for missing arms or movements)" \
+                if len(spec.agents) < len(preset.agents) else f"fits ({len(spec.agents)} agents)"
+        print(f"{name:15s} {status}")
+    missing = [c for c in COMMANDS if c not in ego.commands]
+    if missing:
+        print(f"commands without a movement from the ego's approach (skipped by the benchmark): {', '.join(missing)}")
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python networks/author.py", description=__doc__.splitlines()[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    n = sub.add_parser("new", help="author a junction from parameters")
+    n.add_argument("--name", required=True, help="name of the junction (folder and file names)")
+    n.add_argument("--arms", nargs="+", type=float, required=True,
+                   help="arm bearings in degrees, counter-clockwise from east (3 to 6)")
+    n.add_argument("--lengths", nargs="+", type=float, default=[100.0], help="arm lengths (m): one or one per arm")
+    n.add_argument("--lanes", type=int, default=1, help="lanes per direction (default: 1)")
+    n.add_argument("--lane-width", type=float, default=3.2, help="lane width (m, default: 3.2)")
+    n.add_argument("--speed", type=float, default=13.89, help="speed limit (m/s, default: 13.89)")
+    n.add_argument("--type", default="priority", help=f"junction type ({', '.join(UNSIGNALLED)}; default: priority)")
+    n.add_argument("--radius", type=float, default=6.0, help="corner radius (m, default: 6)")
+    n.add_argument("--major", nargs=2, type=float, help="bearings of the two arms of the major road")
+    n.add_argument("--out", help="output folder (default: networks/<name>)")
+    c = sub.add_parser("check", help="report what a .net.xml supports")
+    c.add_argument("net", help="a SUMO .net.xml")
+    c.add_argument("--junction", help="junction id when the net has several candidates")
+    args = ap.parse_args(argv)
+    args.argv = argv
+    try:
+        if args.cmd == "new":
+            return new(args)
+        return check_report(Path(args.net), args.junction)
+    except GcilError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
