@@ -164,9 +164,17 @@ def run_config(cfg: dict, argv: list[str]) -> dict:
     spec_json = [{"method": s.name, "graph": s.graph, "checkpoint": _label(Path(s.checkpoint)) if s.checkpoint else "",
                   "checkpoint_sha256": hashlib.sha256(Path(s.checkpoint).read_bytes()).hexdigest()
                   if s.checkpoint else ""} for s in cfg["specs"]]
+    from dataclasses import asdict
+
+    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.expert import ExpertConfig
     return {"densities": cfg["densities"], "commands": cfg["commands"], "methods": spec_json,
             "trials_per_scene": cfg["trials"], "seed": cfg["seed"], "net": cfg["net_label"],
-            "junction": cfg["junction"], "ablation": cfg["ablation"]}
+            "junction": cfg["junction"], "ablation": cfg["ablation"],
+            "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
+                           "SeedSequence([seed, density index, command index, trial])",
+            "ego_config": asdict(EgoConfig()), "trial_config": asdict(TrialConfig()),
+            "expert_config": asdict(ExpertConfig())}
 
 
 def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:

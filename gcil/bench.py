@@ -1,11 +1,11 @@
-"""Per-step inference time of the shipped (or given) checkpoints, both backends.
+"""Per-step inference time of the shipped (or given) checkpoints, every backend.
 
     python -m gcil.bench [--checkpoints checkpoints/*.pt] [--agents 7] [--calls 3000] [--json]
 
 Times one ``act`` on one observation (graph building + forward pass + the command's
 branch), as the closed loop calls it, on real recorded states when ``--data`` is given,
 otherwise on random states with ``--agents`` agents. Prints the median per call (us) for
-the numpy and the torch backends and their ratio, measured in the same run.
+the numba (default), numpy and torch backends and their ratios, measured in the same run.
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ import torch
 
 from sumo_bridge.errors import GcilError
 
-from .policy import LearnedPolicy
+from .policy import BACKENDS, LearnedPolicy
 from .shipped import SHIPPED, shipped_checkpoint
 
 
@@ -76,11 +76,13 @@ def main(argv: list[str] | None = None) -> int:
         obs = states(1000, args.agents, data=args.data)
         rows = []
         for p in paths:
-            fast = LearnedPolicy.from_checkpoint(p, backend="numpy")
-            ref = LearnedPolicy.from_checkpoint(p, backend="torch")
-            us_np, us_t = time_policy(fast, obs, args.calls), time_policy(ref, obs, args.calls)
-            rows.append({"checkpoint": Path(p).name, "kind": fast.model.kind, "graph": fast.graph,
-                         "numpy_us": us_np, "torch_us": us_t, "torch_over_numpy": us_t / us_np})
+            us = {}
+            for backend in BACKENDS:
+                pol = LearnedPolicy.from_checkpoint(p, backend=backend)
+                us[backend] = time_policy(pol, obs, args.calls)
+            rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
+                         **{f"{b}_us": v for b, v in us.items()},
+                         "numpy_over_numba": us["numpy"] / us["numba"], "torch_over_numba": us["torch"] / us["numba"]})
     except GcilError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -91,9 +93,10 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     print(f"per-step inference, median us per call ({res['agents']} agents, {args.calls} calls; "
           f"torch threads {res['torch_threads']})")
-    print(f"{'checkpoint':28s} {'numpy':>8s} {'torch':>8s} {'torch/numpy':>12s}")
+    print(f"{'checkpoint':26s} {'numba':>8s} {'numpy':>8s} {'torch':>8s} {'numpy/numba':>12s} {'torch/numba':>12s}")
     for r in rows:
-        print(f"{r['checkpoint']:28s} {r['numpy_us']:8.1f} {r['torch_us']:8.1f} {r['torch_over_numpy']:12.2f}")
+        print(f"{r['checkpoint']:26s} {r['numba_us']:8.1f} {r['numpy_us']:8.1f} {r['torch_us']:8.1f} "
+              f"{r['numpy_over_numba']:12.2f} {r['torch_over_numba']:12.2f}")
     return 0
 
 

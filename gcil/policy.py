@@ -1,11 +1,16 @@
 """Closed-loop inference: a trained model as a policy with the bridge's ``act`` interface.
 
 One observation per step is a tiny problem (a graph of at most ~10 nodes, ~70k weights),
-where torch's per-operator dispatch dominates. The default ``numpy`` backend copies the
-weights out once and runs the forward pass as plain numpy matrix products on float64,
-computing only the command's branch; ``torch`` runs the module under
-``torch.inference_mode``. Both give the same actions (tested); ``python -m gcil.bench``
-measures them.
+where per-operation overhead dominates: torch's dispatch most, numpy's (~40 calls of
+1-5 us) next. Backends, all computing only the command's branch on float64 weights
+copied out once:
+
+- ``numba`` (default): graph building and the forward pass in compiled kernels
+  (:mod:`gcil._fast`), a handful of calls per step;
+- ``numpy``: the same arithmetic as numpy matrix products (the readable reference);
+- ``torch``: the module itself under ``torch.inference_mode``.
+
+All three give the same actions (tested); ``python -m gcil.bench`` measures them.
 """
 from __future__ import annotations
 
@@ -21,7 +26,7 @@ from .batching import single
 from .graphs import adjacency_one, check_strategy
 from .models import COMMANDS, CILModel
 
-BACKENDS = ("numpy", "torch")
+BACKENDS = ("numba", "numpy", "torch")
 
 
 def _dense(seq) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -86,7 +91,7 @@ class NumpyForward:
 class LearnedPolicy:
     """``act(obs, command) -> (steer, throttle)`` from a trained model."""
 
-    def __init__(self, model: CILModel, graph: str | None, backend: str = "numpy", name: str | None = None) -> None:
+    def __init__(self, model: CILModel, graph: str | None, backend: str = "numba", name: str | None = None) -> None:
         if backend not in BACKENDS:
             raise ConfigError(f"unknown inference backend {backend!r}; known: {', '.join(BACKENDS)}")
         if model.kind == "gcil" and graph is None:
@@ -96,16 +101,24 @@ class LearnedPolicy:
         self._gcil = model.kind == "gcil"
         if self._gcil:
             check_strategy(graph)
-        self._np = NumpyForward(model) if backend == "numpy" else None
+        self._np = NumpyForward(model) if backend in ("numpy", "numba") else None
+        self._fast = None
+        if backend == "numba":
+            from ._fast import CompiledForward
+            from .graphs import ALPHA_M, NEAREST
+            self._fast = CompiledForward(self._np, graph, ALPHA_M, NEAREST)
 
     @classmethod
-    def from_checkpoint(cls, path: str | Path, kind: str | None = None, backend: str = "numpy") -> "LearnedPolicy":
+    def from_checkpoint(cls, path: str | Path, kind: str | None = None, backend: str = "numba") -> "LearnedPolicy":
         model, blob = C.load(path, kind)
         return cls(model, blob["graph"], backend)
 
     def act_features(self, x_ego: np.ndarray, x_agents: np.ndarray, positions: np.ndarray,
                      command: str) -> tuple[float, float]:
         branch = COMMANDS.index(command)
+        if self._fast is not None:
+            out = self._fast(x_ego, x_agents, positions, branch)
+            return float(out[0]), float(out[1])
         adj = adjacency_one(positions, self.graph) if self._gcil else None
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)

@@ -28,5 +28,5 @@ def test_inference_bench_times_both_backends_of_a_checkpoint():
     assert res.returncode == 0, res.stderr
     row = json.loads(res.stdout)["rows"][0]
     assert row["kind"] == "gcil" and row["graph"] == "n-close"
-    assert row["numpy_us"] > 0 and row["torch_us"] > 0
-    assert abs(row["torch_over_numpy"] - row["torch_us"] / row["numpy_us"]) < 1e-9
+    assert row["numba_us"] > 0 and row["numpy_us"] > 0 and row["torch_us"] > 0
+    assert abs(row["torch_over_numba"] - row["torch_us"] / row["numba_us"]) < 1e-9

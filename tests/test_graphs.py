@@ -123,3 +123,16 @@ def test_single_graph_fast_path_equals_batched(strategy):
         np.testing.assert_allclose(adjacency_one(pos, strategy), adjacency(pos, strategy=strategy), rtol=1e-12)
     pos = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])  # ties: lower index wins
     np.testing.assert_array_equal(adjacency_one(pos, strategy), adjacency(pos, strategy=strategy))
+
+
+@pytest.mark.parametrize("strategy", STRATEGIES)
+def test_compiled_adjacency_equals_batched(strategy):
+    from gcil._fast import STRATEGY_CODES
+    from gcil._fast import adjacency as compiled
+    rng = np.random.default_rng(2)
+    for n in (1, 2, 4, 9):
+        pos = rng.uniform(-40, 40, (n, 2))
+        np.testing.assert_allclose(compiled(pos, STRATEGY_CODES[strategy], 10.0, 3),
+                                   adjacency(pos, strategy=strategy), rtol=1e-12)
+    pos = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])  # ties: lower index wins
+    np.testing.assert_array_equal(compiled(pos, STRATEGY_CODES[strategy], 10.0, 3), adjacency(pos, strategy=strategy))

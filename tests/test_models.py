@@ -5,7 +5,7 @@ import torch
 
 from gcil import checkpoint as C
 from gcil.batching import pad_steps, with_adjacency
-from gcil.graphs import adjacency
+from gcil.graphs import STRATEGIES, adjacency
 from gcil.models import GCIL, KINDS, make_model, nearest_agents
 from gcil.policy import LearnedPolicy
 from sumo_bridge.errors import ConfigError
@@ -106,18 +106,19 @@ def test_zero_agents_and_padded_batches_match_single_graphs(kind):
     assert torch.isfinite(batched).all()
 
 
-@pytest.mark.parametrize("kind", KINDS)
-def test_numpy_inference_equals_torch(kind):
+@pytest.mark.parametrize("kind,graph", [("gcil", g) for g in STRATEGIES] + [("nn-cil", None), ("set-cil", None)])
+def test_numba_and_numpy_inference_equal_torch(kind, graph):
     torch.manual_seed(6)
     m = make_model(kind)
     m.set_scales([10, 5, 5, 3, 4, 1], [20, 15, 15, 4, 5, 5])
-    graph = "n-close" if kind == "gcil" else None
-    fast, ref = LearnedPolicy(m, graph, "numpy"), LearnedPolicy(m, graph, "torch")
-    for n in (0, 1, 2, 7):
+    compiled, plain, ref = (LearnedPolicy(m, graph, b) for b in ("numba", "numpy", "torch"))
+    for n in (0, 1, 2, 3, 7, 11):
         x_ego, x_agents, pos = scene(n, seed=20 + n)
         for cmd in ("forward", "left", "right"):
-            np.testing.assert_allclose(fast.act_features(x_ego, x_agents, pos, cmd),
-                                       ref.act_features(x_ego, x_agents, pos, cmd), rtol=1e-5, atol=1e-6)
+            want = ref.act_features(x_ego, x_agents, pos, cmd)
+            np.testing.assert_allclose(plain.act_features(x_ego, x_agents, pos, cmd), want, rtol=1e-5, atol=1e-6)
+            np.testing.assert_allclose(compiled.act_features(x_ego, x_agents, pos, cmd),
+                                       plain.act_features(x_ego, x_agents, pos, cmd), rtol=1e-12, atol=1e-12)
 
 
 def test_bad_names_are_errors():

@@ -1,0 +1,214 @@
+"""Compiled (numba) kernels for one observation per step: graph building and the forward pass.
+
+At ~10 nodes and ~70k weights, numpy spends most of a step in per-call overhead (about
+1-5 us per operation on this class of machine, ~40 calls per step); these kernels do
+the same arithmetic in one compiled call per stage. Semantics equal
+:func:`gcil.graphs.adjacency` (ties go to the lower node index) and the numpy forward
+pass of :mod:`gcil.policy`; both equalities are tested. Compiled on first use and
+cached on disk (``cache=True``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+STRATEGY_CODES = {"n-close": 0, "fully-connected": 1, "star": 2, "unweighted": 3}
+
+
+@njit(cache=True)
+def adjacency(pos, code, alpha_m, nearest):
+    n = pos.shape[0]
+    a = np.zeros((n, n))
+    inv = -1.0 / (alpha_m * alpha_m)
+    weighted = code == 0 or code == 2
+    if code == 1:
+        for i in range(n):
+            for j in range(n):
+                a[i, j] = 1.0 / n
+        return a
+    d2 = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            dx = pos[i, 0] - pos[j, 0]
+            dy = pos[i, 1] - pos[j, 1]
+            d2[i, j] = dx * dx + dy * dy
+    for j in range(n):
+        a[0, j] = math.exp(d2[0, j] * inv) if weighted else 1.0
+    if code == 2:
+        for i in range(1, n):
+            a[i, 0] = math.exp(d2[i, 0] * inv)
+    else:
+        k = min(nearest, n - 1)
+        taken = np.zeros(n, dtype=np.bool_)
+        for i in range(1, n):
+            taken[:] = False
+            taken[i] = True
+            for _ in range(k):
+                best, bj = np.inf, -1
+                for j in range(n):
+                    if not taken[j] and d2[i, j] < best:
+                        best, bj = d2[i, j], j
+                taken[bj] = True
+                a[i, bj] = math.exp(best * inv) if weighted else 1.0
+    for i in range(n):
+        a[i, i] = 1.0
+        s = 0.0
+        for j in range(n):
+            s += a[i, j]
+        for j in range(n):
+            a[i, j] /= s
+    return a
+
+
+@njit(cache=True)
+def dense_relu(x, w, b):
+    """ReLU(x @ w + b) for a vector ``x`` (w is (in, out))."""
+    out = b.copy()
+    for i in range(w.shape[0]):
+        xi = x[i]
+        if xi != 0.0:
+            for j in range(w.shape[1]):
+                out[j] += xi * w[i, j]
+    for j in range(out.shape[0]):
+        if out[j] < 0.0:
+            out[j] = 0.0
+    return out
+
+
+@njit(cache=True)
+def control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+    z = dense_relu(p, t0, b0)
+    z = dense_relu(z, t1, b1)
+    z = dense_relu(z, t2, b2)
+    z = dense_relu(z, t3, b3)
+    z = dense_relu(z, w1, c1)
+    out = c2.copy()
+    for i in range(w2.shape[0]):
+        for j in range(2):
+            out[j] += z[i] * w2[i, j]
+    out[0] = math.tanh(out[0])
+    out[1] = math.tanh(out[1])
+    return out
+
+
+@njit(cache=True)
+def _matmul(a, b):
+    """a @ b with loops: numba's own matmul needs SciPy's BLAS, which the project does not."""
+    out = np.zeros((a.shape[0], b.shape[1]))
+    for i in range(a.shape[0]):
+        for k in range(a.shape[1]):
+            aik = a[i, k]
+            if aik != 0.0:
+                for j in range(b.shape[1]):
+                    out[i, j] += aik * b[k, j]
+    return out
+
+
+@njit(cache=True)
+def gcil_perception(xe, xa, adj, g1, g2, g3):
+    n = xa.shape[0] + 1
+    h = np.zeros((n, 12))
+    for i in range(n):
+        h[i, :6] = xe
+    for i in range(1, n):
+        h[i, 6:] = xa[i - 1]
+    for w in (g1, g2):
+        h = _matmul(adj, _matmul(h, w))
+        for i in range(h.shape[0]):
+            for j in range(h.shape[1]):
+                if h[i, j] < 0.0:
+                    h[i, j] = 0.0
+    # last layer: only the ego's row is needed, ReLU(A[0] H W3)
+    agg = np.zeros(h.shape[1])
+    for j in range(n):
+        if adj[0, j] != 0.0:
+            for c in range(h.shape[1]):
+                agg[c] += adj[0, j] * h[j, c]
+    out = np.zeros(16)
+    last = dense_relu(agg, g3, np.zeros(g3.shape[1]))
+    out[:10] = last
+    out[10:] = xe
+    return out
+
+
+@njit(cache=True)
+def nn_input(xe, xa, nearest):
+    """[x_ego, x_1 .. x_n] of the ``nearest`` agents by distance (stable), zero slots when fewer."""
+    out = np.zeros(6 * (nearest + 1))
+    out[:6] = xe
+    m = xa.shape[0]
+    taken = np.zeros(m, dtype=np.bool_)
+    for slot in range(min(nearest, m)):
+        best, bj = np.inf, -1
+        for j in range(m):
+            if not taken[j] and xa[j, 0] < best:
+                best, bj = xa[j, 0], j
+        if bj < 0:  # NaN distances: keep the order
+            for j in range(m):
+                if not taken[j]:
+                    bj = j
+                    break
+        taken[bj] = True
+        out[6 * (slot + 1):6 * (slot + 2)] = xa[bj]
+    return out
+
+
+@njit(cache=True)
+def mlp3(x, w1, b1, w2, b2, w3, b3):
+    return dense_relu(dense_relu(dense_relu(x, w1, b1), w2, b2), w3, b3)
+
+
+@njit(cache=True)
+def set_sum(xe, xa, w1, b1, w2, b2, w3, b3):
+    out = mlp3(xe, w1, b1, w2, b2, w3, b3)
+    for i in range(xa.shape[0]):
+        out += mlp3(xa[i], w1, b1, w2, b2, w3, b3)
+    return out
+
+
+class CompiledForward:
+    """The forward pass of :class:`gcil.policy.NumpyForward`'s weights in the kernels above."""
+
+    def __init__(self, ref, graph: str | None, alpha_m: float, nearest: int) -> None:
+        c = np.ascontiguousarray
+        self.kind = ref.kind
+        self.es, self.as_ = c(ref.ego_scale), c(ref.agent_scale)
+        self.trunk = tuple(c(x) for wb in ref.trunk for x in wb)
+        self.branches = [tuple(c(x) for wb in br for x in wb) for br in ref.branches]
+        if self.kind == "gcil":
+            self.code, self.alpha, self.k = STRATEGY_CODES[graph], float(alpha_m), int(nearest)
+            self.gcn = tuple(c(w) for w in ref.gcn)
+        elif self.kind == "nn-cil":
+            self.nearest = ref.nearest
+            self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
+        else:
+            self.phi = tuple(c(x) for wb in ref.phi for x in wb)
+
+    def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
+        xe = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
+        xa = np.ascontiguousarray(x_agents, dtype=np.float64).reshape(-1, 6) / self.as_
+        if self.kind == "gcil":
+            adj = adjacency(np.ascontiguousarray(positions, dtype=np.float64), self.code, self.alpha, self.k)
+            p = gcil_perception(xe, xa, adj, *self.gcn)
+        elif self.kind == "nn-cil":
+            p = mlp3(nn_input(xe, xa, self.nearest), *self.mlp)
+        else:
+            p = set_sum(xe, xa, *self.phi)
+        return control(p, *self.trunk, *self.branches[branch])
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) every kernel with the closed loop's types."""
+    pos = np.zeros((3, 2))
+    pos[1, 0], pos[2, 1] = 5.0, 7.0
+    for code in STRATEGY_CODES.values():
+        adjacency(pos, code, 10.0, 3)
+    w = np.zeros((12, 4))
+    gcil_perception(np.zeros(6), np.zeros((2, 6)), adjacency(pos, 0, 10.0, 3), w, np.zeros((4, 4)), np.zeros((4, 10)))
+    dense_relu(np.zeros(3), np.zeros((3, 2)), np.zeros(2))
+    z = (np.zeros((6, 2)), np.zeros(2))
+    mlp3(nn_input(np.zeros(6), np.zeros((1, 6)), 1)[:6], *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
+    set_sum(np.zeros(6), np.zeros((1, 6)), *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
+    control(np.zeros(2), *[np.zeros((2, 2)) if i % 2 == 0 else np.zeros(2) for i in range(12)])
