@@ -56,7 +56,8 @@ def resolve(names: list[str], overrides: list[str] | None = None,
             specs.append(MethodSpec(n))
             continue
         if n == "gcil":
-            wanted = graphs or tuple(g for (k, g) in chosen if k == "gcil") or ("n-close",)
+            from gcil.graphs import STRATEGIES
+            wanted = graphs or tuple(g for g in STRATEGIES if ("gcil", g) in chosen) or ("n-close",)
             for g in wanted:
                 path = chosen.get(("gcil", g)) or str(graph_checkpoint(g))
                 specs.append(MethodSpec("gcil", g, path))

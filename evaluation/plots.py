@@ -107,7 +107,7 @@ def rates(summary, out: Path) -> Path:
     n = int(summary["n"].max())
     axes[0].set_title(f"success and collision rates, 95 % Wilson intervals (n = {n} per bar)")
     axes[1].set_xticks(x, scenes, rotation=30, ha="right")
-    axes[0].legend(fontsize=7, ncol=min(5, len(methods)))
+    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.005, 1.0))
     fig.tight_layout()
     path = out / "rates.png"
     fig.savefig(path, dpi=110)
