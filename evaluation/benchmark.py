@@ -222,7 +222,7 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
         writer.write(row)
         done[R.key_of({k: str(v) for k, v in row.items()})] = row
         bar.update()
-        bar.set_postfix(last=f"{row['method']} {row['density']}-{row['command']} {row['outcome']}")
+        bar.set_postfix(last=f"{row['method']} {row['density']}-{row['command']} {row['outcome']}", refresh=False)
 
     try:
         if cfg["workers"] == 1 or len(pending) <= 1:

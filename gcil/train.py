@@ -187,7 +187,7 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
                 if ev["val_loss"] < best["val_loss"]:
                     best = {**ev, "iteration": it}
                     best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
-                bar.set_postfix(val=f"{ev['val_loss']:.4f}", best=f"{best['val_loss']:.4f}")
+                bar.set_postfix(val=f"{ev['val_loss']:.4f}", best=f"{best['val_loss']:.4f}", refresh=False)
     finally:
         fh.close()
         bar.close()
