@@ -99,12 +99,12 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
                     for a in agents:
                         traces.append(k + (a.id, f"{t:.2f}", f"{a.x:.3f}", f"{a.y:.3f}", f"{a.yaw:.4f}",
                                            f"{a.speed:.3f}", "", ""))
-    except GcilError as exc:
-        row.update(outcome="error", steps=0, error=str(exc).splitlines()[0][:300] if str(exc) else type(exc).__name__)
+    except Exception as exc:  # noqa: BLE001 - one failed trial must not end the run
+        msg = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+        kind = "" if isinstance(exc, GcilError) else f"{type(exc).__name__}: "
+        row.update(outcome="error", steps=0, error=(kind + msg)[:300] or type(exc).__name__)
         traces = []
-        sim = _STATE.pop("sim", None)
-        if sim is not None:
-            sim.close()
+        close_worker()  # the next trial starts a fresh SUMO
     row["wall_s"] = time.perf_counter() - t0
     row["worker"] = os.getpid()
     return row, traces

@@ -122,3 +122,54 @@ def test_bad_input_is_one_line_exit_2(tmp_path, args, needle):
     assert res.returncode == 2, res.stderr
     assert needle in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
     assert "Traceback" not in res.stderr
+
+
+ERROR_SCRIPT = r'''
+import json
+from sumo_bridge import TEST_NET
+from evaluation.methods import MethodSpec
+from evaluation.runner import Job, _STATE, run_job, trial_seed
+
+class Boom:
+    def act(self, obs, command):
+        if obs.step > 5:
+            raise RuntimeError("policy exploded")
+        return 0.0, 0.5
+
+bad = MethodSpec("blind")
+_STATE["policies"] = {bad: Boom()}
+job = lambda spec, i: Job(spec, "hard", "right", i, trial_seed(0, "hard", "right", i), str(TEST_NET),
+                          "test", None, False)
+rows = [run_job(job(bad, 0))[0], run_job(job(MethodSpec("expert"), 1))[0]]
+print(json.dumps(rows))
+'''
+
+
+def test_a_trial_that_raises_is_an_error_row_and_the_worker_goes_on():
+    res = subprocess.run([sys.executable, "-c", ERROR_SCRIPT], capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    failed, after = json.loads(res.stdout.strip().splitlines()[-1])
+    assert failed["outcome"] == "error" and "RuntimeError: policy exploded" in failed["error"]
+    assert after["outcome"] == "success" and after["error"] == ""  # a fresh SUMO for the next trial
+
+
+def test_benchmark_needs_junction_when_a_net_has_several(tmp_path):
+    from sumolib import checkBinary
+    nodes, edges = [], []
+    for name, cx in (("P", 0), ("Q", 500)):
+        nodes.append(f'<node id="{name}" x="{cx}" y="0" type="priority"/>')
+        for k, (dx, dy) in enumerate([(80, 0), (0, 80), (-80, 0), (0, -80)]):
+            nodes.append(f'<node id="{name}{k}" x="{cx + dx}" y="{dy}"/>')
+            edges += [f'<edge id="{name}{k}i" from="{name}{k}" to="{name}"/>',
+                      f'<edge id="{name}{k}o" from="{name}" to="{name}{k}"/>']
+    (tmp_path / "n.nod.xml").write_text("<nodes>" + "".join(nodes) + "</nodes>")
+    (tmp_path / "n.edg.xml").write_text("<edges>" + "".join(edges) + "</edges>")
+    subprocess.run([checkBinary("netconvert"), "-n", str(tmp_path / "n.nod.xml"), "-e", str(tmp_path / "n.edg.xml"),
+                    "-o", str(tmp_path / "n.net.xml"), "--no-warnings"], check=True, capture_output=True)
+    res = bench("--density", "easy", "--net", str(tmp_path / "n.net.xml"), "--out", str(tmp_path / "r"))
+    assert res.returncode == 2 and "choose one with --junction ID" in res.stderr
+    res = bench("--density", "easy", "--command", "left", "--method", "expert", "--trials", "1", "--workers", "1",
+                "--net", str(tmp_path / "n.net.xml"), "--junction", "Q", "--out", str(tmp_path / "r"), "--quiet")
+    assert res.returncode == 0, res.stderr
+    run = json.loads((tmp_path / "r" / "run.json").read_text())
+    assert run["config"]["junction"] == "Q"
