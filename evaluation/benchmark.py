@@ -262,7 +262,7 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
     if status:
         return status
 
-    order = [s.name for s in cfg["specs"]]
+    order = [(s.name, s.graph) for s in cfg["specs"]]
     rows = sorted((r for k, r in done.items() if k in wanted), key=lambda r: R.sort_key(r, order))
     R.write_csv(trials_path, R.TRIAL_FIELDS, rows)
     R.fold_traces(out, wanted, order)

@@ -31,8 +31,11 @@ def key_of(row: dict) -> tuple:
     return (row["method"], row["graph"], row["density"], row["command"], int(row["trial"]))
 
 
-def sort_key(row: dict, method_order: list[str]) -> tuple:
-    m = method_order.index(row["method"]) if row["method"] in method_order else len(method_order)
+def sort_key(row: dict, method_order: list[tuple[str, str]]) -> tuple:
+    """Canonical order: methods as the run lists them ((method, graph) pairs), then density,
+    command, trial."""
+    mg = (row["method"], row["graph"])
+    m = method_order.index(mg) if mg in method_order else len(method_order)
     d = DENSITIES.index(row["density"]) if row["density"] in DENSITIES else len(DENSITIES)
     return (m, row["method"], row["graph"], d, row["density"], COMMANDS.index(row["command"]), int(row["trial"]))
 
