@@ -195,5 +195,6 @@ def format_table2(summary: list[dict]) -> str:
             continue
         lines.append(f"{s['graph']:18s} {s['n']:4d} {s['success_rate']:6.1f} "
                      f"{'[' + format(s['success_lo'], '.1f') + ', ' + format(s['success_hi'], '.1f') + ']':>14s} "
-                     f"{s['collision_rate']:6.1f} {s['nav_time_mean_s']:6.1f}")
+                     f"{s['collision_rate']:6.1f} "
+                     + (f"{'-':>6s}" if math.isnan(s['nav_time_mean_s']) else f"{s['nav_time_mean_s']:6.1f}"))
     return "\n".join(lines)

@@ -60,3 +60,20 @@ def test_summarise_groups_by_method_graph_density_command():
     assert [(r["method"], r["graph"], r["n"]) for r in out] == [("gcil", "n-close", 2), ("gcil", "star", 1),
                                                                 ("expert", "", 1)]
     assert out[0]["success_rate"] == 50.0 and out[0]["nav_time_mean_s"] == 11.5
+
+
+def test_tables_in_the_papers_layout():
+    from evaluation.report import format_table1, format_table2
+    rows = []
+    for cmd, outs in (("forward", ["success", "collision"]), ("left", ["success", "success"]),
+                      ("right", ["collision", "collision"])):
+        rows += [{"method": "gcil", "graph": "n-close", "density": "hard", "command": cmd, "outcome": o,
+                  "nav_time_s": "10" if o == "success" else ""} for o in outs]
+    t1 = format_table1(summarise(rows)).splitlines()
+    line = next(ln for ln in t1 if ln.startswith("hard"))
+    # SR F L R avg = 50 100 0 50; CR = 50 0 100 50; nav time of successes only
+    assert line.split("|")[1].split() == ["50.0", "100.0", "0.0", "50.0"]
+    assert line.split("|")[2].split() == ["50.0", "0.0", "100.0", "50.0"]
+    assert line.split("|")[3].split() == ["10.0", "10.0", "-"]
+    t2 = format_table2(summarise([r for r in rows if r["command"] == "right"])).splitlines()
+    assert t2[1].split() == ["n-close", "2", "0.0", "[0.0,", "65.8]", "100.0", "-"]
