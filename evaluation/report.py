@@ -123,12 +123,20 @@ def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
             for row in r:
                 rows.setdefault(tuple(row[:5]), []).append(row)
     if part.exists():
+        # each trial's trace is one contiguous block; a later block of the same trial (a
+        # rerun after an interruption cut the first one short) replaces the earlier one
         fresh: dict[tuple, list] = {}
+        prev = None
         with open(part, newline="") as fh:
             for row in csv.reader(fh):
-                if len(row) == len(TRACE_FIELDS):
-                    fresh.setdefault(tuple(row[:5]), []).append(row)
-        rows.update(fresh)  # a trial rerun after an interruption replaces its old trace
+                if len(row) != len(TRACE_FIELDS):
+                    continue
+                key = tuple(row[:5])
+                if key != prev:
+                    fresh[key] = []
+                    prev = key
+                fresh[key].append(row)
+        rows.update(fresh)
     keep_s = {tuple(str(x) for x in k) for k in keep}
     order = sorted((k for k in rows if k in keep_s),
                    key=lambda k: sort_key(dict(zip(TRIAL_KEY, k)), method_order))
