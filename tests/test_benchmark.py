@@ -79,33 +79,66 @@ def test_plots_are_written_from_the_result_files(small_run):
         assert (out / name).stat().st_size > 20_000
 
 
-def test_resume_after_a_kill_equals_an_uninterrupted_run(tmp_path):
-    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
-    full = bench(*args, "--out", str(tmp_path / "full"))
-    assert full.returncode == 0, full.stderr
-    part = tmp_path / "part"
-    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
+RESUME_ARGS = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def full_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("full") / "full"
+    res = bench(*RESUME_ARGS, "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def _wait_for_rows(trials, n, deadline_s=120):
+    deadline = time.time() + deadline_s
     while time.time() < deadline:
-        trials = part / "trials.csv"
-        if trials.exists() and len(trials.read_text().splitlines()) >= 6:  # header + 5 trials
-            break
+        if trials.exists() and len(trials.read_text().splitlines()) >= n + 1:
+            return
         time.sleep(0.05)
+
+
+def _assert_equal_runs(a, b):
+    pd.testing.assert_frame_equal(without_wall_clock(a / "trials.csv"), without_wall_clock(b / "trials.csv"))
+    assert (a / "summary.csv").read_bytes() == (b / "summary.csv").read_bytes()
+    assert (a / "traces.csv.gz").read_bytes() == (b / "traces.csv.gz").read_bytes()
+    assert not (b / "traces.part.csv").exists()
+
+
+def test_resume_after_a_kill_equals_an_uninterrupted_run(full_run, tmp_path):
+    part = tmp_path / "part"
+    proc = subprocess.Popen(BENCH + RESUME_ARGS + ["--out", str(part)], cwd=REPO, start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _wait_for_rows(part / "trials.csv", 5)
     os.killpg(proc.pid, signal.SIGKILL)  # the whole run, workers included
     proc.wait()
     n_before = len((part / "trials.csv").read_text().splitlines()) - 1
     assert 5 <= n_before < 24, "the kill came too late to test anything"
-    again = bench(*args, "--out", str(part))
+    again = bench(*RESUME_ARGS, "--out", str(part))
     assert again.returncode == 2 and "--resume" in again.stderr  # never overwrites a run silently
-    res = bench(*args, "--out", str(part), "--resume")
+    res = bench(*RESUME_ARGS, "--out", str(part), "--resume")
     assert res.returncode == 0, res.stderr
-    pd.testing.assert_frame_equal(without_wall_clock(tmp_path / "full" / "trials.csv"),
-                                  without_wall_clock(part / "trials.csv"))
-    assert (tmp_path / "full" / "summary.csv").read_bytes() == (part / "summary.csv").read_bytes()
-    assert (tmp_path / "full" / "traces.csv.gz").read_bytes() == (part / "traces.csv.gz").read_bytes()
-    assert not (part / "traces.part.csv").exists()
+    _assert_equal_runs(full_run, part)
     assert json.loads((part / "run.json").read_text())["resumed"] == 1
+
+
+def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run, tmp_path):
+    part = tmp_path / "part"
+    proc = subprocess.Popen(BENCH + RESUME_ARGS + ["--out", str(part)], cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    _wait_for_rows(part / "trials.csv", 3)
+    kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    workers = [k for k in kids if "spawn_main" in Path(f"/proc/{k}/cmdline").read_text(errors="ignore")]
+    assert workers, "no worker process found"
+    os.kill(int(workers[0]), signal.SIGKILL)
+    _, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the run finished before the worker was killed")
+    assert proc.returncode == 1 and "a worker process died" in err and "--resume" in err
+    assert "Traceback" not in err
+    res = bench(*RESUME_ARGS, "--out", str(part), "--resume")
+    assert res.returncode == 0, res.stderr
+    _assert_equal_runs(full_run, part)
 
 
 @pytest.mark.parametrize("args,needle", [
