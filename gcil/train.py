@@ -1,7 +1,7 @@
 """Train one model (kind x graph strategy) on expert demonstrations into a checkpoint.
 
     python -m gcil.train --data data/expert.npz --model gcil [--graph n-close]
-                         --out checkpoints/gcil.pt [--iterations 3000] [--seed 0]
+                         --out gcil.pt [--iterations 12000] [--seed 0]
 
 Three buffers, one per command; every minibatch (512) is drawn equally from them (the
 remainder of 512 / 3 rotates between commands). Adam; loss ``MSE(steer) + MSE(throttle)``
@@ -38,7 +38,7 @@ from .models import COMMANDS, KINDS, check_kind, make_model
 class TrainConfig:
     """Optimisation settings; every field is recorded in the checkpoint."""
 
-    iterations: int = 3000
+    iterations: int = 12000
     """Minibatch updates."""
     batch_size: int = 512
     """Samples per update, drawn equally from the three command buffers."""
@@ -48,7 +48,7 @@ class TrainConfig:
     weight_decay: float = 0.0
     val_fraction: float = 0.1
     """Share of each command's episodes held out for validation."""
-    eval_every: int = 100
+    eval_every: int = 250
     """Iterations between validation passes (and curve rows)."""
     only_success: bool = False
     """Train on successful expert episodes only."""
