@@ -156,9 +156,13 @@ def topdown(traces, trials, out: Path, scene: str | None, trial: int) -> Path | 
         raise ConfigError(f"trial {trial} of {want[0]}-{want[1]} has no trace; trial 0 of every scene does")
     net_rel = trials["net"].iloc[0]
     net_file = Path(net_rel) if Path(net_rel).is_absolute() else REPO / net_rel
-    fig, axes = plt.subplots(1, len(methods), figsize=(4.6 * len(methods), 4.8), squeeze=False)
+    ncols = min(3, len(methods))
+    nrows = -(-len(methods) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 4.6 * nrows + 0.4), squeeze=False)
     cx, cy = float(sel["x"].median()), float(sel["y"].median())  # one view for every panel
-    for ax, (m, g) in zip(axes[0], methods):
+    for ax in axes.ravel()[len(methods):]:
+        ax.axis("off")
+    for ax, (m, g) in zip(axes.ravel(), methods):
         draw_net(ax, net_file)
         t = sel[(sel["method"] == m) & (sel["graph"] == g)]
         row = trials[(trials["method"] == m) & (trials["graph"] == g) & (trials["density"] == want[0])
@@ -177,7 +181,8 @@ def topdown(traces, trials, out: Path, scene: str | None, trial: int) -> Path | 
         outcome = row["outcome"].iloc[0] if len(row) else "?"
         ax.set_title(f"{_label(m, g)}: {outcome}", fontsize=9)
         ax.set_xlabel("x (m)")
-    axes[0, 0].set_ylabel("y (m)")
+    for row in axes:
+        row[0].set_ylabel("y (m)")
     fig.suptitle(f"{want[0]}-{want[1]}, trial {trial} (ego red, agents grey; o start, s end)", fontsize=10)
     fig.tight_layout()
     path = out / f"topdown_{want[0]}-{want[1]}_trial{trial}.png"
