@@ -6,8 +6,6 @@ has the bridge's ``act(observation, command)`` interface.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-
 from sumo_bridge.errors import ConfigError
 
 LEARNED = ("gcil", "nn-cil", "set-cil")
@@ -69,8 +67,6 @@ def resolve(names: list[str], overrides: list[str] | None = None,
     for s in specs:
         if s.checkpoint:
             read(s.checkpoint)  # missing or corrupt: fail before any trial runs
-            if not Path(s.checkpoint).is_file():
-                raise ConfigError(f"checkpoint {s.checkpoint} does not exist")
     return specs
 
 

@@ -41,11 +41,17 @@ UNSIGNALLED = ("priority", "right_before_left", "left_before_right", "allway_sto
 CHECK_SEEDS = 20
 
 
+def _gap(a: float, b: float) -> float:
+    """Angle between two bearings (deg, 0-180)."""
+    d = (a - b) % 360.0
+    return min(d, 360.0 - d)
+
+
 def _major_pair(arms: list[float]) -> tuple[int, int]:
     """The most nearly opposite pair of arms that leaves out the ego's arm (closest to 270)."""
     def gap(ij):
         return abs((arms[ij[0]] - arms[ij[1]]) % 360.0 - 180.0)
-    ego = min(range(len(arms)), key=lambda k: min((arms[k] - 270.0) % 360.0, (270.0 - arms[k]) % 360.0))
+    ego = min(range(len(arms)), key=lambda k: _gap(arms[k], 270.0))
     pairs = [ij for ij in combinations(range(len(arms)), 2) if ego not in ij]
     return min(pairs, key=gap)
 
@@ -78,11 +84,15 @@ def validate(p: dict) -> dict:
     if p["major"] is None:
         i, j = _major_pair(arms)
     else:
-        m = [float(a) % 360.0 for a in p["major"]]
-        if len(m) != 2 or any(min(abs(a - b) % 360.0, 360 - abs(a - b) % 360.0) > 1e-6 for a, b in
-                              [(m[0], min(arms, key=lambda x: abs(x - m[0]))), (m[1], min(arms, key=lambda x: abs(x - m[1])))]):
+        def arm_of(bearing: float) -> int:
+            b = float(bearing) % 360.0
+            k = min(range(len(arms)), key=lambda n: _gap(arms[n], b))
+            if _gap(arms[k], b) > 1e-6:
+                raise ConfigError(f"--major {bearing:g} is not one of the --arms bearings")
+            return k
+        if len(p["major"]) != 2:
             raise ConfigError("--major takes two of the --arms bearings")
-        i, j = arms.index(min(arms, key=lambda x: abs(x - m[0]))), arms.index(min(arms, key=lambda x: abs(x - m[1])))
+        i, j = arm_of(p["major"][0]), arm_of(p["major"][1])
         if i == j:
             raise ConfigError("--major takes two different arms")
     return {**p, "arms": arms, "lengths": lengths, "major": [arms[i], arms[j]]}
