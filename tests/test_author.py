@@ -155,6 +155,7 @@ def test_check_accepts_a_chosen_junction_of_several(bad_nets):
     (["--arms", "0", "10", "180"], "at least 30 degrees apart"),
     (["--arms", "0", "90", "180", "--type", "traffic_light"], "not an unsignalled junction type"),
     (["--arms", "0", "90", "180", "--lengths", "50", "60"], "one value or one per arm"),
+    (["--arms", "0", "90", "180", "270", "--major", "45", "270"], "--major 45 is not one of the --arms bearings"),
 ])
 def test_new_rejects_bad_parameters(tmp_path, args, needle):
     res = run(AUTHOR + ["new", "--name", "x", "--out", str(tmp_path / "x")] + args)
