@@ -25,6 +25,7 @@ WALL_CLOCK_FIELDS = ("wall_s",)
 TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
 DENSITIES = ("easy", "middle", "hard", "train")
 COMMANDS = ("forward", "left", "right")
+PAPER_ORDER = ("forward", "right", "left")  # the column order of the paper's Table 1
 
 
 def key_of(row: dict) -> tuple:
@@ -167,17 +168,17 @@ def _cell(summary: list[dict], method: str, graph: str, density: str, command: s
 
 
 def format_table1(summary: list[dict]) -> str:
-    """Paper Table 1 layout: per density and method, SR and CR per command and average,
-    and the mean navigation time per command."""
+    """Paper Table 1 layout: per density and method, SR and CR per command (Forward,
+    Right, Left, as the paper orders them) and average, and the mean navigation time."""
     methods = list(dict.fromkeys((s["method"], s["graph"]) for s in summary))
     densities = [d for d in DENSITIES if any(s["density"] == d for s in summary)]
     densities += sorted({s["density"] for s in summary} - set(densities))
-    head = (f"{'setup':7s} {'method':22s} | {'SR F':>6s} {'SR L':>6s} {'SR R':>6s} {'SR avg':>6s} | "
-            f"{'CR F':>6s} {'CR L':>6s} {'CR R':>6s} {'CR avg':>6s} | {'t F':>5s} {'t L':>5s} {'t R':>5s}")
+    head = (f"{'setup':7s} {'method':22s} | {'SR F':>6s} {'SR R':>6s} {'SR L':>6s} {'SR avg':>6s} | "
+            f"{'CR F':>6s} {'CR R':>6s} {'CR L':>6s} {'CR avg':>6s} | {'t F':>5s} {'t R':>5s} {'t L':>5s}")
     lines = [head, "-" * len(head)]
     for d in densities:
         for m, g in methods:
-            cells = [_cell(summary, m, g, d, c) for c in COMMANDS]
+            cells = [_cell(summary, m, g, d, c) for c in PAPER_ORDER]
             if not any(cells):
                 continue
             sr = [c["success_rate"] if c else math.nan for c in cells]

@@ -71,9 +71,9 @@ def test_tables_in_the_papers_layout():
                   "nav_time_s": "10" if o == "success" else ""} for o in outs]
     t1 = format_table1(summarise(rows)).splitlines()
     line = next(ln for ln in t1 if ln.startswith("hard"))
-    # SR F L R avg = 50 100 0 50; CR = 50 0 100 50; nav time of successes only
-    assert line.split("|")[1].split() == ["50.0", "100.0", "0.0", "50.0"]
-    assert line.split("|")[2].split() == ["50.0", "0.0", "100.0", "50.0"]
-    assert line.split("|")[3].split() == ["10.0", "10.0", "-"]
+    # the paper's column order F, R, L: SR = 50 0 100, avg 50; CR = 50 100 0; nav time of successes
+    assert line.split("|")[1].split() == ["50.0", "0.0", "100.0", "50.0"]
+    assert line.split("|")[2].split() == ["50.0", "100.0", "0.0", "50.0"]
+    assert line.split("|")[3].split() == ["10.0", "-", "10.0"]
     t2 = format_table2(summarise([r for r in rows if r["command"] == "right"])).splitlines()
     assert t2[1].split() == ["n-close", "2", "0.0", "[0.0,", "65.8]", "100.0", "-"]
