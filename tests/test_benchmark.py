@@ -146,7 +146,8 @@ def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run
     (["--density", "hard", "--method", "gat"], "unknown method 'gat'"),
     (["--density", "hard", "--trials", "0"], "--trials must be at least 1"),
     (["--density", "hard", "--checkpoint", "missing.pt"], "checkpoint missing.pt does not exist"),
-    (["--density", "hard", "--net", "README.md"], "README.md"),
+    (["--density", "hard", "--net", "README.md"], "README.md is not well-formed XML"),
+    (["--density", "hard", "--net", "pyproject.toml.missing"], "pyproject.toml.missing does not exist; pass a SUMO .net.xml"),
     (["--density", "hard", "--workers", "0"], "--workers must be at least 1"),
     (["--ablation", "--method", "expert"], "--ablation runs gcil only"),
 ])
