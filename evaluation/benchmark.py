@@ -185,11 +185,12 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
     out: Path = cfg["out"]
     trials_path, run_path = out / "trials.csv", out / "run.json"
     config = run_config(cfg, argv)
+    previous = json.loads(run_path.read_text()) if run_path.exists() else {}
     if out.exists() and (trials_path.exists() or run_path.exists()):
         if not resume:
             raise ConfigError(f"{out} already holds a run; add --resume to continue it or choose another --out")
-        if run_path.exists():
-            old = json.loads(run_path.read_text()).get("config")
+        if previous:
+            old = previous.get("config")
             if old is not None and old != config:
                 raise ConfigError(f"--resume: {out} holds a run with another configuration; "
                                   "repeat its options or choose another --out")
@@ -200,9 +201,9 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
     meta = {"made_by": "python evaluation/benchmark.py " + " ".join(argv), "config": config,
             "workers": cfg["workers"], "started": started, "finished": None, "git_commit": _git_commit(),
             "versions": _versions(), "platform": platform.platform(), "cpus": os.cpu_count()}
-    if run_path.exists():
-        meta["started"] = json.loads(run_path.read_text()).get("started", started)
-        meta["resumed"] = json.loads(run_path.read_text()).get("resumed", 0) + 1
+    if previous:
+        meta["started"] = previous.get("started", started)
+        meta["resumed"] = previous.get("resumed", 0) + 1
     run_path.write_text(json.dumps(meta, indent=2) + "\n")
 
     jobs = jobs_for(cfg)

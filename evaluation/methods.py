@@ -65,8 +65,8 @@ def resolve(names: list[str], overrides: list[str] | None = None,
         if k not in names:
             raise ConfigError(f"--checkpoint holds a {k} model but --method does not include {k}")
     for s in specs:
-        if s.checkpoint:
-            read(s.checkpoint)  # missing or corrupt: fail before any trial runs
+        if s.checkpoint and s.checkpoint not in chosen.values():
+            read(s.checkpoint)  # a shipped one missing or corrupt: fail before any trial runs
     return specs
 
 

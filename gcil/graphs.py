@@ -82,31 +82,3 @@ def adjacency(positions: np.ndarray, mask: np.ndarray | None = None, strategy: s
     rows = a.sum(-1, keepdims=True)
     return np.divide(a, rows, out=np.zeros_like(a), where=rows > 0)
 
-
-def adjacency_one(positions: np.ndarray, strategy: str = "n-close", alpha_m: float = ALPHA_M,
-                  nearest: int = NEAREST) -> np.ndarray:
-    """:func:`adjacency` of one unpadded graph (N, 2) -> (N, N), with fewer numpy calls:
-    the closed loop's per-step path. Equal to :func:`adjacency` (tested)."""
-    pos = np.asarray(positions, dtype=float)
-    n = len(pos)
-    diff = pos[:, None, :] - pos[None, :, :]
-    d2 = (diff * diff).sum(-1)
-    if strategy == "fully-connected":
-        return np.full((n, n), 1.0 / n)
-    w = np.exp(d2 * (-1.0 / (alpha_m * alpha_m))) if strategy in ("n-close", "star") else np.ones((n, n))
-    a = np.zeros((n, n))
-    a[0] = w[0]
-    if strategy == "star":
-        a[1:, 0] = w[1:, 0]
-    elif n > 1:
-        k = min(nearest, n - 1)
-        far = d2[1:].copy()
-        far[np.arange(n - 1), np.arange(1, n)] = np.inf
-        rows = np.arange(1, n)[:, None]
-        idx = np.argsort(far, axis=1, kind="stable")[:, :k]
-        a[rows, idx] = w[rows, idx]
-    if strategy not in STRATEGIES:
-        check_strategy(strategy)
-    np.fill_diagonal(a, 1.0)
-    a /= a.sum(1, keepdims=True)
-    return a

@@ -23,7 +23,7 @@ from sumo_bridge.errors import ConfigError
 
 from . import checkpoint as C
 from .batching import single
-from .graphs import adjacency_one, check_strategy
+from .graphs import adjacency, check_strategy
 from .models import COMMANDS, CILModel
 
 BACKENDS = ("numba", "numpy", "torch")
@@ -119,7 +119,7 @@ class LearnedPolicy:
         if self._fast is not None:
             out = self._fast(x_ego, x_agents, positions, branch)
             return float(out[0]), float(out[1])
-        adj = adjacency_one(positions, self.graph) if self._gcil else None
+        adj = adjacency(np.asarray(positions, dtype=float), strategy=self.graph) if self._gcil else None
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)
         else:

@@ -149,27 +149,30 @@ def new(args) -> int:
 
 
 def density_fit(junction) -> dict:
-    """scene name -> '' when it fits, else the reason (from real scene sampling)."""
+    """scene name -> (reason it does not fit or '', agents placed in seed 0's trial), from
+    real scene sampling over CHECK_SEEDS seeds."""
     from sumo_bridge.errors import SceneError
     from sumo_bridge.scenes import SCENES, make_trial
     out = {}
     for name, preset in SCENES.items():
         if preset.net != "test":
             continue
-        reason = ""
+        reason, placed = "", 0
         for seed in range(CHECK_SEEDS):
             try:
-                make_trial(preset, junction, seed)
+                spec = make_trial(preset, junction, seed)
             except SceneError as exc:
                 reason = str(exc)
                 break
-        out[name] = reason
+            if seed == 0:
+                placed = len(spec.agents)
+        out[name] = (reason, placed)
     return out
 
 
 def check_report(net: Path, junction_id: str | None) -> int:
     from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import COMMANDS, SCENES, make_trial
+    from sumo_bridge.scenes import COMMANDS, SCENES
     j = Junction.from_net(net, junction_id)
     ego = j.ego_approach()
     print(f"{net}: junction {j.junction_id!r} (type {j.junction_type}), {len(j.approaches)} approaches")
@@ -182,17 +185,17 @@ def check_report(net: Path, junction_id: str | None) -> int:
     print("roles seen from the ego: " + ", ".join(f"{r} = {a.edge_id}" for r, a in roles.items()))
     fit = density_fit(j)
     print(f"{'scene':15s} status")
-    for name, reason in fit.items():
+    for name, (reason, placed) in fit.items():
         preset = SCENES[name]
+        total = len(preset.agents)
         if preset.command not in ego.commands:
             status = f"skipped: no {preset.command} movement from the ego's approach"
         elif reason:
             status = f"does not fit: {reason}"
+        elif placed < total:
+            status = f"fits ({placed} of {total} agents; {total - placed} skipped for missing arms or movements)"
         else:
-            spec = make_trial(preset, j, 0)
-            status = f"fits ({len(spec.agents)} of {len(preset.agents)} agents; " \
-                     f"{len(preset.agents) - len(spec.agents)} skipped for missing arms or movements)" \
-                if len(spec.agents) < len(preset.agents) else f"fits ({len(spec.agents)} agents)"
+            status = f"fits ({placed} agents)"
         print(f"{name:15s} {status}")
     missing = [c for c in COMMANDS if c not in ego.commands]
     if missing:

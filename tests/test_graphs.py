@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from gcil.batching import pad_steps, with_adjacency
-from gcil.graphs import STRATEGIES, adjacency, adjacency_one
+from gcil.graphs import STRATEGIES, adjacency
 from sumo_bridge.errors import ConfigError
 
 # ego at the origin, agents at 3 m east, 4 m north, 20 m east: pairwise distances
@@ -113,16 +113,6 @@ def test_pad_steps_places_agents_and_masks():
     np.testing.assert_array_equal(b["positions"][2], [[2, 2], [7, 0], [2, 2]])
     adj = with_adjacency(b, "n-close")["adj"]
     np.testing.assert_allclose(adj[1], [[1, 0, 0], [0, 0, 0], [0, 0, 0]])
-
-
-@pytest.mark.parametrize("strategy", STRATEGIES)
-def test_single_graph_fast_path_equals_batched(strategy):
-    rng = np.random.default_rng(1)
-    for n in (1, 2, 3, 4, 8, 12):
-        pos = rng.uniform(-40, 40, (n, 2))
-        np.testing.assert_allclose(adjacency_one(pos, strategy), adjacency(pos, strategy=strategy), rtol=1e-12)
-    pos = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])  # ties: lower index wins
-    np.testing.assert_array_equal(adjacency_one(pos, strategy), adjacency(pos, strategy=strategy))
 
 
 @pytest.mark.parametrize("strategy", STRATEGIES)
