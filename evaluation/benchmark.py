@@ -1,4 +1,4 @@
-"""The evaluation protocol (SPEC section 8): every method on the test scenes, with intervals.
+"""The evaluation protocol (docs/method.md): every method on the test scenes, with intervals.
 
     python evaluation/benchmark.py --density hard
     python evaluation/benchmark.py --density all --method gcil nn-cil set-cil expert blind
@@ -22,6 +22,7 @@ import platform
 import subprocess
 import sys
 import time
+from dataclasses import asdict, dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -31,11 +32,12 @@ if __package__ in (None, ""):  # run as a script: make the repository importable
 from evaluation import methods as M  # noqa: E402
 from evaluation import report as R  # noqa: E402
 from evaluation.metrics import summarise  # noqa: E402
-from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
+from sumo_bridge.vocabulary import COMMANDS, TEST_DENSITIES  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
-DENSITY_CHOICES = ("easy", "middle", "hard", "all", "train")
-TEST_DENSITIES = ("easy", "middle", "hard")
+DENSITY_CHOICES = TEST_DENSITIES + ("all", "train")
 ABLATION_GRAPHS = ("n-close", "fully-connected", "star", "unweighted")
 
 
@@ -89,44 +91,53 @@ def parse(argv: list[str]) -> argparse.Namespace:
     return ap.parse_args(argv)
 
 
-def plan(args) -> dict:
-    """Validate the options into a run configuration (raises GcilError on bad input)."""
-    from sumo_bridge import TEST_NET, TRAIN_NET
-    from sumo_bridge.junction import Junction
+@dataclass(frozen=True)
+class RunPlan:
+    """A validated benchmark run: what to play, with what, where the results go."""
 
+    densities: list[str]
+    commands: list[str]
+    specs: list[M.MethodSpec]
+    trials: int
+    """Trials per (method, density, command) cell."""
+    seed: int
+    """Run seed; every trial seed derives from it (:func:`evaluation.runner.trial_seed`)."""
+    workers: int
+    net: Path
+    """Absolute path of the network played."""
+    net_label: str
+    """The network as recorded in the results (relative to the repository when inside it)."""
+    junction: str
+    out: Path
+    ablation: bool
+
+
+def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, ...] | None]:
+    """(densities, commands, method names, trials, graphs) from the options."""
     if args.ablation:
         if args.method not in (None, ["gcil"]):
             raise ConfigError("--ablation runs gcil only; drop --method")
-        densities, commands, names = ["hard"], ["forward"], ["gcil"]
         if args.density not in (None, ["hard"]) or args.command not in (None, ["forward"]):
             raise ConfigError("--ablation is hard / forward; drop --density and --command")
-        trials = 35 if args.trials is None else args.trials
-        graphs = ABLATION_GRAPHS
-    else:
-        if args.density is None:
-            raise ConfigError("--density is required: easy, middle, hard or all (or use --ablation)")
-        for d in args.density:
-            if d not in DENSITY_CHOICES:
-                raise ConfigError(f"unknown density {d!r}; known: {', '.join(DENSITY_CHOICES)}")
-        densities = list(TEST_DENSITIES) if "all" in args.density else list(dict.fromkeys(args.density))
-        if "train" in densities and len(densities) > 1:
-            raise ConfigError("--density train plays the training junction; run it apart from the test densities")
-        commands = list(dict.fromkeys(args.command or R.COMMANDS))
-        for c in commands:
-            if c not in R.COMMANDS:
-                raise ConfigError(f"unknown command {c!r}; known: {', '.join(R.COMMANDS)}")
-        names = M.check_methods(args.method or list(M.DEFAULT_METHODS))
-        trials = 70 if args.trials is None else args.trials
-        graphs = None
-    if trials < 1:
-        raise ConfigError("--trials must be at least 1")
-    if args.seed < 0:
-        raise ConfigError("--seed must be a non-negative integer")
-    workers = (os.cpu_count() or 1) if args.workers is None else args.workers
-    if workers < 1:
-        raise ConfigError("--workers must be at least 1")
-    net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
-    junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
+        return ["hard"], ["forward"], ["gcil"], 35 if args.trials is None else args.trials, ABLATION_GRAPHS
+    if args.density is None:
+        raise ConfigError("--density is required: easy, middle, hard or all (or use --ablation)")
+    for d in args.density:
+        if d not in DENSITY_CHOICES:
+            raise ConfigError(f"unknown density {d!r}; known: {', '.join(DENSITY_CHOICES)}")
+    densities = list(TEST_DENSITIES) if "all" in args.density else list(dict.fromkeys(args.density))
+    if "train" in densities and len(densities) > 1:
+        raise ConfigError("--density train plays the training junction; run it apart from the test densities")
+    commands = list(dict.fromkeys(args.command or COMMANDS))
+    for c in commands:
+        if c not in COMMANDS:
+            raise ConfigError(f"unknown command {c!r}; known: {', '.join(COMMANDS)}")
+    names = M.check_methods(args.method or list(M.DEFAULT_METHODS))
+    return densities, commands, names, 70 if args.trials is None else args.trials, None
+
+
+def _playable_commands(junction, net: Path, commands: list[str]) -> list[str]:
+    """The requested commands the junction has from the ego's approach (a note for the rest)."""
     available = junction.ego_approach().commands
     skipped = [c for c in commands if c not in available]
     if skipped:
@@ -136,55 +147,65 @@ def plan(args) -> dict:
         if not commands:
             raise ConfigError(f"none of the requested commands exists at junction {junction.junction_id!r}; "
                               f"it has: {', '.join(available)}")
+    return commands
+
+
+def plan(args) -> RunPlan:
+    """Validate the options into a run plan (raises GcilError on bad input)."""
+    from sumo_bridge import TEST_NET, TRAIN_NET
+    from sumo_bridge.junction import Junction
+
+    densities, commands, names, trials, graphs = _scenes_of(args)
+    if trials < 1:
+        raise ConfigError("--trials must be at least 1")
+    if args.seed < 0:
+        raise ConfigError("--seed must be a non-negative integer")
+    workers = (os.cpu_count() or 1) if args.workers is None else args.workers
+    if workers < 1:
+        raise ConfigError("--workers must be at least 1")
+    net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
+    junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
+    commands = _playable_commands(junction, net, commands)
     specs = M.resolve(names, args.checkpoint, graphs)
     if args.out:
         out = Path(args.out)
     else:
         tag = "ablation" if args.ablation else "-".join(densities)
         out = REPO / "results" / f"benchmark-{tag}-seed{args.seed}"
-    return {"densities": densities, "commands": commands, "specs": specs, "trials": trials, "seed": args.seed,
-            "workers": workers, "net": net.resolve(), "net_label": _label(net), "junction": junction.junction_id,
-            "out": out, "ablation": bool(args.ablation)}
+    return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
+                   junction.junction_id, out, bool(args.ablation))
 
 
-def jobs_for(cfg: dict) -> list:
+def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
-    jobs = []
-    for spec in cfg["specs"]:
-        for d in cfg["densities"]:
-            for c in cfg["commands"]:
-                for i in range(cfg["trials"]):
-                    jobs.append(Job(spec, d, c, i, trial_seed(cfg["seed"], d, c, i), str(cfg["net"]),
-                                    cfg["net_label"], cfg["junction"], traces=(c == "left" or i == 0)))
-    return jobs
+    return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, p.junction,
+                traces=(c == "left" or i == 0))
+            for spec in p.specs for d in p.densities for c in p.commands for i in range(p.trials)]
 
 
-def run_config(cfg: dict, argv: list[str]) -> dict:
+def run_config(p: RunPlan) -> dict:
+    """What decides the run's results (compared on --resume)."""
     import hashlib
-    spec_json = [{"method": s.name, "graph": s.graph, "checkpoint": _label(Path(s.checkpoint)) if s.checkpoint else "",
-                  "checkpoint_sha256": hashlib.sha256(Path(s.checkpoint).read_bytes()).hexdigest()
-                  if s.checkpoint else ""} for s in cfg["specs"]]
-    from dataclasses import asdict
 
     from sumo_bridge.config import EgoConfig, TrialConfig
     from sumo_bridge.expert import ExpertConfig
-    return {"densities": cfg["densities"], "commands": cfg["commands"], "methods": spec_json,
-            "trials_per_scene": cfg["trials"], "seed": cfg["seed"], "net": cfg["net_label"],
-            "junction": cfg["junction"], "ablation": cfg["ablation"],
+    spec_json = [{"method": s.name, "graph": s.graph, "checkpoint": _label(Path(s.checkpoint)) if s.checkpoint else "",
+                  "checkpoint_sha256": hashlib.sha256(Path(s.checkpoint).read_bytes()).hexdigest()
+                  if s.checkpoint else ""} for s in p.specs]
+    return {"densities": p.densities, "commands": p.commands, "methods": spec_json,
+            "trials_per_scene": p.trials, "seed": p.seed, "net": p.net_label,
+            "junction": p.junction, "ablation": p.ablation,
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
             "ego_config": asdict(EgoConfig()), "trial_config": asdict(TrialConfig()),
             "expert_config": asdict(ExpertConfig())}
 
 
-def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
-    from tqdm import tqdm
-
-    from evaluation.runner import run_job
-
-    out: Path = cfg["out"]
+def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
+    """Check ``p.out`` against ``resume``, write and return the run's metadata."""
+    out = p.out
     trials_path, run_path = out / "trials.csv", out / "run.json"
-    config = run_config(cfg, argv)
+    config = run_config(p)
     previous = json.loads(run_path.read_text()) if run_path.exists() else {}
     if out.exists() and (trials_path.exists() or run_path.exists()):
         if not resume:
@@ -199,24 +220,55 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
     out.mkdir(parents=True, exist_ok=True)
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     meta = {"made_by": "python evaluation/benchmark.py " + " ".join(argv), "config": config,
-            "workers": cfg["workers"], "started": started, "finished": None, "git_commit": _git_commit(),
+            "workers": p.workers, "started": started, "finished": None, "git_commit": _git_commit(),
             "versions": _versions(), "platform": platform.platform(), "cpus": os.cpu_count()}
     if previous:
         meta["started"] = previous.get("started", started)
         meta["resumed"] = previous.get("resumed", 0) + 1
     run_path.write_text(json.dumps(meta, indent=2) + "\n")
+    return meta
 
-    jobs = jobs_for(cfg)
-    done = {R.key_of(r): r for r in R.read_trials(trials_path)}
-    wanted = {j.key for j in jobs}
-    if trials_path.exists():  # drop a torn line and anything foreign before appending
-        R.write_csv(trials_path, R.TRIAL_FIELDS, [r for k, r in done.items() if k in wanted])
+
+def _run_serial(pending, record) -> None:
+    from evaluation.runner import _init_worker, close_worker, run_job
+    _init_worker()
+    try:
+        for j in pending:
+            record(*run_job(j))
+    finally:
+        close_worker()
+
+
+def _run_pool(pending, record, workers: int) -> bool:
+    """Run ``pending`` in worker processes; False if a worker died (the rest stay pending)."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    from evaluation.runner import _init_worker, run_job
+    ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)),
+                             mp_context=mp.get_context("spawn"), initializer=_init_worker)
+    ok = True
+    try:
+        futures = [ex.submit(run_job, j) for j in pending]
+        for f in as_completed(futures):
+            record(*f.result())
+    except BrokenProcessPool:
+        ok = False
+    finally:
+        ex.shutdown(wait=ok, cancel_futures=True)
+    return ok
+
+
+def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
+    """Play the jobs not in ``done``, appending rows and traces as they finish; exit status."""
+    from tqdm import tqdm
+
+    trials_path = p.out / "trials.csv"
     pending = [j for j in jobs if j.key not in done]
-    writer, tracer = R.TrialWriter(trials_path), R.TraceWriter(out / "traces.part.csv")
+    writer, tracer = R.TrialWriter(trials_path), R.TraceWriter(p.out / "traces.part.csv")
     bar = tqdm(total=len(jobs), initial=len(jobs) - len(pending), unit="trial", disable=not progress,
                desc="benchmark", dynamic_ncols=True)
-    t0 = time.perf_counter()
-    status = 0
 
     def record(row, traces):
         tracer.write(traces)  # the trace first: a row on disk always has its trace
@@ -225,33 +277,14 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
         bar.update()
         bar.set_postfix(last=f"{row['method']} {row['density']}-{row['command']} {row['outcome']}", refresh=False)
 
+    status = 0
     try:
-        if cfg["workers"] == 1 or len(pending) <= 1:
-            from evaluation.runner import _init_worker, close_worker
-            _init_worker()
-            try:
-                for j in pending:
-                    record(*run_job(j))
-            finally:
-                close_worker()
-        else:
-            import multiprocessing as mp
-            from concurrent.futures import ProcessPoolExecutor, as_completed
-            from concurrent.futures.process import BrokenProcessPool
-
-            from evaluation.runner import _init_worker
-            ex = ProcessPoolExecutor(max_workers=min(cfg["workers"], len(pending)),
-                                     mp_context=mp.get_context("spawn"), initializer=_init_worker)
-            try:
-                futures = [ex.submit(run_job, j) for j in pending]
-                for f in as_completed(futures):
-                    record(*f.result())
-            except BrokenProcessPool:
-                print(f"\nerror: a worker process died; {len(done)} of {len(jobs)} trials are saved in "
-                      f"{trials_path}; continue with --resume", file=sys.stderr)
-                status = 1
-            finally:
-                ex.shutdown(wait=status == 0, cancel_futures=True)
+        if p.workers == 1 or len(pending) <= 1:
+            _run_serial(pending, record)
+        elif not _run_pool(pending, record, p.workers):
+            print(f"\nerror: a worker process died; {len(done)} of {len(jobs)} trials are saved in "
+                  f"{trials_path}; continue with --resume", file=sys.stderr)
+            status = 1
     except KeyboardInterrupt:
         print(f"\ninterrupted: {len(done)} of {len(jobs)} trials are saved in {trials_path}; "
               "continue with the same command and --resume", file=sys.stderr)
@@ -260,38 +293,50 @@ def execute(cfg: dict, argv: list[str], resume: bool, progress: bool) -> int:
         writer.close()
         tracer.close()
         bar.close()
-    if status:
-        return status
+    return status
 
-    order = [(s.name, s.graph) for s in cfg["specs"]]
+
+def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> None:
+    """Canonical trials.csv, folded traces, summary.csv, final run.json; print the table."""
+    out = p.out
+    trials_path = out / "trials.csv"
+    order = [(s.name, s.graph) for s in p.specs]
     rows = sorted((r for k, r in done.items() if k in wanted), key=lambda r: R.sort_key(r, order))
     R.write_csv(trials_path, R.TRIAL_FIELDS, rows)
     R.fold_traces(out, wanted, order)
     summary = summarise(R.read_trials(trials_path))
     R.write_summary(out / "summary.csv", summary)
     meta["finished"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
-    meta["wall_s_last_session"] = round(time.perf_counter() - t0, 1)
+    meta["wall_s_last_session"] = round(wall_s, 1)
     meta["outcomes"] = {o: sum(1 for r in rows if r["outcome"] == o) for o in sorted({r["outcome"] for r in rows})}
-    run_path.write_text(json.dumps(meta, indent=2) + "\n")
-    print(R.format_table2(summary) if cfg["ablation"] else R.format_table1(summary))
+    (out / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
+    print(R.format_table2(summary) if p.ablation else R.format_table1(summary))
     errors = meta["outcomes"].get("error", 0)
-    print(f"{len(rows)} trials in {meta['wall_s_last_session']} s with {cfg['workers']} workers"
+    print(f"{len(rows)} trials in {meta['wall_s_last_session']} s with {p.workers} workers"
           + (f"; {errors} errors (see the error column)" if errors else "") + f"; results in {_label(out)}")
-    return 0
 
 
+def execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
+    """Run (or resume) the plan: open the folder, play what is missing, finish the files."""
+    meta = _open_run(p, argv, resume)
+    trials_path = p.out / "trials.csv"
+    jobs = jobs_for(p)
+    done = {R.key_of(r): r for r in R.read_trials(trials_path)}
+    wanted = {j.key for j in jobs}
+    if trials_path.exists():  # drop a torn line and anything foreign before appending
+        R.write_csv(trials_path, R.TRIAL_FIELDS, [r for k, r in done.items() if k in wanted])
+    t0 = time.perf_counter()
+    status = _play(p, jobs, done, progress)
+    if status == 0:
+        _finish(p, meta, done, wanted, time.perf_counter() - t0)
+    return status
+
+
+@guarded
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parse(argv)
-    try:
-        cfg = plan(args)
-        return execute(cfg, argv, args.resume, progress=not args.quiet)
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except BrokenPipeError:  # output piped into `head`: the results are already written
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+    return execute(plan(args), argv, args.resume, progress=not args.quiet)
 
 
 if __name__ == "__main__":

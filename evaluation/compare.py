@@ -1,4 +1,4 @@
-"""Our benchmark beside the paper's tables (SPEC section 9), as Markdown.
+"""Our benchmark beside the paper's tables (docs/method.md, section 7), as Markdown.
 
     python evaluation/compare.py results/benchmark [--ablation results/ablation] [--out FILE]
 
@@ -15,9 +15,10 @@ from pathlib import Path
 if __package__ in (None, ""):
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
 
-# SPEC section 9: SR F / R / L / avg and CR avg, per density and method
+# the paper's figures (docs/method.md, section 7): SR F / R / L / avg and CR avg, per density and method
 PAPER = {
     ("easy", "gcil"): (78.57, 57.14, 75.71, 70.47, 29.53),
     ("easy", "nn-cil"): (55.71, 84.29, 81.43, 73.81, 22.38),
@@ -78,21 +79,18 @@ def table2(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python evaluation/compare.py", description=__doc__.splitlines()[0])
     ap.add_argument("dir", help="results folder of the full protocol")
     ap.add_argument("--ablation", help="results folder of the --ablation run")
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     args = ap.parse_args(argv)
-    try:
-        text = [f"<!-- made by: python evaluation/compare.py {' '.join(argv if argv is not None else sys.argv[1:])} -->",
-                "", "## Table 1: success rates (%) per command and average", "",
-                table1(_read(Path(args.dir) / "summary.csv"))]
-        if args.ablation:
-            text += ["", "## Table 2: graph ablation, hard / Forward", "", table2(_read(Path(args.ablation) / "summary.csv"))]
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    text = [f"<!-- made by: python evaluation/compare.py {' '.join(argv if argv is not None else sys.argv[1:])} -->",
+            "", "## Table 1: success rates (%) per command and average", "",
+            table1(_read(Path(args.dir) / "summary.csv"))]
+    if args.ablation:
+        text += ["", "## Table 2: graph ablation, hard / Forward", "", table2(_read(Path(args.ablation) / "summary.csv"))]
     md = "\n".join(text) + "\n"
     if args.out:
         Path(args.out).write_text(md)

@@ -1,17 +1,57 @@
-"""The benchmark's methods: the learned models (from checkpoints) and the rule-based rows.
+"""The one registry of methods: every driver the benchmark, the survey and the loop bench run.
 
-A method is built from a :class:`MethodSpec` (name, graph, checkpoint path); everything
-has the bridge's ``act(observation, command)`` interface.
+A method is a name: the learned models (``gcil``, ``nn-cil``, ``set-cil``, built from a
+checkpoint, the shipped one unless given) and the rule-based drivers of the bridge
+(``expert``, ``blind``). Everything built here has the bridge's
+``act(observation, command) -> (steer, throttle)`` interface. The benchmark resolves
+names into :class:`MethodSpec` (name, graph, checkpoint) so that workers can rebuild
+the same policy from plain data.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
+
 from sumo_bridge.errors import ConfigError
 
 LEARNED = ("gcil", "nn-cil", "set-cil")
-RULE_BASED = ("expert", "blind")
-METHODS = LEARNED + RULE_BASED
+
+
+def _blind(**kwargs):
+    from sumo_bridge.policies import BlindPolicy
+    return BlindPolicy(**kwargs)
+
+
+def _expert(**kwargs):
+    from sumo_bridge.expert import ExpertPolicy
+    return ExpertPolicy(**kwargs)
+
+
+RULE_BASED: dict[str, Callable[..., object]] = {"expert": _expert, "blind": _blind}
+"""Rule-based drivers by name (privileged state; no checkpoint)."""
+METHODS = LEARNED + tuple(RULE_BASED)
 DEFAULT_METHODS = ("gcil", "nn-cil", "set-cil", "expert")
+
+
+def check_methods(names: list[str]) -> list[str]:
+    """``names`` without repeats; an unknown name lists the known ones."""
+    for n in names:
+        if n not in METHODS:
+            raise ConfigError(f"unknown method {n!r}; known: {', '.join(METHODS)}")
+    return list(dict.fromkeys(names))
+
+
+def make_policy(name: str, checkpoint=None, **kwargs):
+    """Build a method by name: a learned one from ``checkpoint`` (default: the shipped
+    checkpoint of its kind), a rule-based one with its config ``kwargs``."""
+    check_methods([name])
+    if name in LEARNED:
+        from gcil.policy import LearnedPolicy
+        from gcil.shipped import shipped_checkpoint
+        return LearnedPolicy.from_checkpoint(checkpoint or shipped_checkpoint(name), kind=name, **kwargs)
+    if checkpoint is not None:
+        raise ConfigError(f"{name} is rule-based and takes no checkpoint")
+    return RULE_BASED[name](**kwargs)
 
 
 @dataclass(frozen=True)
@@ -27,19 +67,9 @@ class MethodSpec:
         return f"{self.name}[{self.graph}]" if self.graph else self.name
 
 
-def check_methods(names: list[str]) -> list[str]:
-    for n in names:
-        if n not in METHODS:
-            raise ConfigError(f"unknown method {n!r}; known: {', '.join(METHODS)}")
-    return list(dict.fromkeys(names))
-
-
-def resolve(names: list[str], overrides: list[str] | None = None,
-            graphs: tuple[str, ...] | None = None) -> list[MethodSpec]:
-    """Method specs with their checkpoints: shipped unless ``overrides`` holds one of that
-    kind (and, for gcil, graph). ``graphs``: run gcil once per strategy (the ablation)."""
+def _chosen_checkpoints(overrides: list[str] | None) -> dict[tuple[str, str], str]:
+    """(kind, graph) -> checkpoint path of the user's ``--checkpoint`` files (each read once)."""
     from gcil.checkpoint import read
-    from gcil.shipped import graph_checkpoint, shipped_checkpoint
 
     chosen: dict[tuple[str, str], str] = {}
     for path in overrides or []:
@@ -48,17 +78,25 @@ def resolve(names: list[str], overrides: list[str] | None = None,
         if key in chosen:
             raise ConfigError(f"two --checkpoint files for {key[0]} {key[1]}".strip() + "; give one per model")
         chosen[key] = str(path)
+    return chosen
+
+
+def resolve(names: list[str], overrides: list[str] | None = None,
+            graphs: tuple[str, ...] | None = None) -> list[MethodSpec]:
+    """Method specs with their checkpoints: shipped unless ``overrides`` holds one of that
+    kind (and, for gcil, graph). ``graphs``: run gcil once per strategy (the ablation)."""
+    from gcil.checkpoint import read
+    from gcil.graphs import STRATEGIES
+    from gcil.shipped import graph_checkpoint, shipped_checkpoint
+
+    chosen = _chosen_checkpoints(overrides)
     specs = []
     for n in check_methods(names):
         if n not in LEARNED:
             specs.append(MethodSpec(n))
-            continue
-        if n == "gcil":
-            from gcil.graphs import STRATEGIES
+        elif n == "gcil":
             wanted = graphs or tuple(g for g in STRATEGIES if ("gcil", g) in chosen) or ("n-close",)
-            for g in wanted:
-                path = chosen.get(("gcil", g)) or str(graph_checkpoint(g))
-                specs.append(MethodSpec("gcil", g, path))
+            specs += [MethodSpec("gcil", g, chosen.get(("gcil", g)) or str(graph_checkpoint(g))) for g in wanted]
         else:
             specs.append(MethodSpec(n, "", chosen.get((n, "")) or str(shipped_checkpoint(n))))
     for (k, g) in chosen:
@@ -72,8 +110,4 @@ def resolve(names: list[str], overrides: list[str] | None = None,
 
 def build(spec: MethodSpec):
     """The policy object for ``spec``."""
-    if spec.name in LEARNED:
-        from gcil.policy import LearnedPolicy
-        return LearnedPolicy.from_checkpoint(spec.checkpoint, kind=spec.name)
-    from sumo_bridge.policies import make_policy
-    return make_policy(spec.name)
+    return make_policy(spec.name, spec.checkpoint or None)

@@ -10,7 +10,8 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 
-OUTCOMES = ("success", "collision", "timeout", "off_route", "error")
+from sumo_bridge.vocabulary import OUTCOMES
+
 Z95 = 1.959963984540054  # two-sided 95 % normal quantile
 GROUP_KEYS = ("method", "graph", "density", "command")
 SUMMARY_FIELDS = GROUP_KEYS + (

@@ -23,7 +23,8 @@ if __package__ in (None, ""):
 import numpy as np  # noqa: E402
 
 from evaluation import report as R  # noqa: E402
-from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 COLOURS = {"gcil": "C0", "nn-cil": "C1", "set-cil": "C2", "expert": "k", "blind": "C3"}
@@ -191,29 +192,26 @@ def topdown(traces, trials, out: Path, scene: str | None, trial: int) -> Path | 
     return path
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python evaluation/plots.py", description=__doc__.splitlines()[0])
     ap.add_argument("dir", help="a results folder written by evaluation/benchmark.py")
     ap.add_argument("--scene", help="scene of the top-down picture, e.g. hard-left (default: hard-left if run)")
     ap.add_argument("--trial", type=int, default=0, help="trial of the top-down picture (default: 0)")
     args = ap.parse_args(argv)
-    try:
-        import pandas as pd
-        d = Path(args.dir)
-        need = [d / "trials.csv", d / "summary.csv", d / "traces.csv.gz"]
-        missing = [p.name for p in need if not p.exists()]
-        if missing:
-            raise ConfigError(f"{d} is not a finished benchmark folder (missing {', '.join(missing)}); "
-                              "run evaluation/benchmark.py first (or finish it with --resume)")
-        trials = pd.read_csv(d / "trials.csv", dtype={"graph": str}, keep_default_na=False)
-        summary = pd.read_csv(d / "summary.csv", dtype={"graph": str}, keep_default_na=False,
-                              na_values={c: [""] for c in ("success_rate", "success_lo", "success_hi",
-                                                           "collision_rate", "collision_lo", "collision_hi")})
-        traces = R.read_traces(d / "traces.csv.gz")
-        made = [rates(summary, d), control_curves(traces, trials, d), topdown(traces, trials, d, args.scene, args.trial)]
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    import pandas as pd
+    d = Path(args.dir)
+    need = [d / "trials.csv", d / "summary.csv", d / "traces.csv.gz"]
+    missing = [p.name for p in need if not p.exists()]
+    if missing:
+        raise ConfigError(f"{d} is not a finished benchmark folder (missing {', '.join(missing)}); "
+                          "run evaluation/benchmark.py first (or finish it with --resume)")
+    trials = pd.read_csv(d / "trials.csv", dtype={"graph": str}, keep_default_na=False)
+    summary = pd.read_csv(d / "summary.csv", dtype={"graph": str}, keep_default_na=False,
+                          na_values={c: [""] for c in ("success_rate", "success_lo", "success_hi",
+                                                       "collision_rate", "collision_lo", "collision_hi")})
+    traces = R.read_traces(d / "traces.csv.gz")
+    made = [rates(summary, d), control_curves(traces, trials, d), topdown(traces, trials, d, args.scene, args.trial)]
     for p in made:
         if p is not None:
             print(p)

@@ -16,15 +16,15 @@ import math
 import os
 from pathlib import Path
 
-from .metrics import GROUP_KEYS, OUTCOMES, SUMMARY_FIELDS
+from sumo_bridge.vocabulary import COMMANDS, DENSITIES, OUTCOMES
+
+from .metrics import SUMMARY_FIELDS
 
 TRIAL_KEY = ("method", "graph", "density", "command", "trial")
 TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "scene", "collision_with",
                             "collision_vclass", "collision_kind", "sumo_collision_step", "error", "wall_s")
 WALL_CLOCK_FIELDS = ("wall_s",)
 TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
-DENSITIES = ("easy", "middle", "hard", "train")
-COMMANDS = ("forward", "left", "right")
 PAPER_ORDER = ("forward", "right", "left")  # the column order of the paper's Table 1
 
 

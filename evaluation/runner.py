@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sumo_bridge.vocabulary import COMMANDS, DENSITIES
+
 from .methods import MethodSpec, build
 
-DENSITIES = ("easy", "middle", "hard", "train")  # append only: the index feeds trial seeds
-COMMANDS = ("forward", "left", "right")
 
 
 @dataclass(frozen=True)

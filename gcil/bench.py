@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
 
 from .policy import BACKENDS, LearnedPolicy
@@ -61,6 +62,7 @@ def time_policy(policy: LearnedPolicy, obs: list, calls: int, blocks: int = 15) 
     return statistics.median(times)
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m gcil.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--checkpoints", nargs="+", help="checkpoint files (default: the shipped ones)")
@@ -69,23 +71,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--calls", type=int, default=3000, help="timed calls per model and backend (default: 3000)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
-    try:
-        if args.agents < 0 or args.calls < 15:
-            raise GcilError("--agents must be >= 0 and --calls >= 15")
-        paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
-        obs = states(1000, args.agents, data=args.data)
-        rows = []
-        for p in paths:
-            us = {}
-            for backend in BACKENDS:
-                pol = LearnedPolicy.from_checkpoint(p, backend=backend)
-                us[backend] = time_policy(pol, obs, args.calls)
-            rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
-                         **{f"{b}_us": v for b, v in us.items()},
-                         "numpy_over_numba": us["numpy"] / us["numba"], "torch_over_numba": us["torch"] / us["numba"]})
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    if args.agents < 0 or args.calls < 15:
+        raise GcilError("--agents must be >= 0 and --calls >= 15")
+    paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
+    obs = states(1000, args.agents, data=args.data)
+    rows = []
+    for p in paths:
+        us = {}
+        for backend in BACKENDS:
+            pol = LearnedPolicy.from_checkpoint(p, backend=backend)
+            us[backend] = time_policy(pol, obs, args.calls)
+        rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
+                     **{f"{b}_us": v for b, v in us.items()},
+                     "numpy_over_numba": us["numpy"] / us["numba"], "torch_over_numba": us["torch"] / us["numba"]})
     res = {"agents": args.agents if not args.data else "dataset", "calls": args.calls,
            "torch_threads": torch.get_num_threads(), "rows": rows}
     if args.json:

@@ -16,14 +16,15 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
+from sumo_bridge.vocabulary import COMMANDS
 
 from . import dataset as D
 
@@ -66,10 +67,66 @@ class NoisyExpert:
         return ex_s, ex_t
 
 
+_STEP_COLUMNS = ("ego_features", "agent_features", "ego_positions", "agent_positions", "command", "action",
+                 "executed_action", "noisy", "episode", "t_s")
+
+
+class _Columns:
+    """The dataset's columns, grown one episode at a time (schema: :mod:`gcil.dataset`)."""
+
+    def __init__(self) -> None:
+        self.cols: dict[str, list] = {k: [] for k in _STEP_COLUMNS}
+        self.offsets = [0]
+        self.episodes: dict[str, list] = {"scene": [], "outcome": [], "seed": [], "steps": []}
+
+    def add_episode(self, rows, cmd_index: int, scene: str, outcome: str, seed: int) -> None:
+        cols, e = self.cols, len(self.episodes["seed"])
+        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy in rows:
+            cols["ego_features"].append(x_ego)
+            cols["agent_features"].append(x_agents)
+            cols["ego_positions"].append(ego_xy)
+            cols["agent_positions"].append(np.asarray(agent_xy, dtype=float).reshape(-1, 2))
+            cols["command"].append(cmd_index)
+            cols["action"].append(label)
+            cols["executed_action"].append(executed)
+            cols["noisy"].append(noisy)
+            cols["episode"].append(e)
+            cols["t_s"].append(t_s)
+            self.offsets.append(self.offsets[-1] + len(x_agents))
+        for k, v in (("scene", scene), ("outcome", outcome), ("seed", seed), ("steps", len(rows))):
+            self.episodes[k].append(v)
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        cols, ep, f32 = self.cols, self.episodes, np.float32
+
+        def stacked(key: str, width: int) -> np.ndarray:
+            return (np.concatenate(cols[key]).astype(f32) if cols[key] else np.zeros((0, width), f32)).reshape(-1, width)
+        return {
+            "ego_features": np.asarray(cols["ego_features"], dtype=f32).reshape(-1, 6),
+            "agent_features": stacked("agent_features", 6),
+            "agent_offsets": np.asarray(self.offsets, dtype=np.int64),
+            "ego_positions": np.asarray(cols["ego_positions"], dtype=f32).reshape(-1, 2),
+            "agent_positions": stacked("agent_positions", 2),
+            "command": np.asarray(cols["command"], dtype=np.int8),
+            "action": np.asarray(cols["action"], dtype=f32).reshape(-1, 2),
+            "executed_action": np.asarray(cols["executed_action"], dtype=f32).reshape(-1, 2),
+            "noisy": np.asarray(cols["noisy"], dtype=bool),
+            "episode": np.asarray(cols["episode"], dtype=np.int32),
+            "t_s": np.asarray(cols["t_s"], dtype=f32),
+            "episode_scene": np.asarray(ep["scene"], dtype=str),
+            "episode_outcome": np.asarray(ep["outcome"], dtype=str),
+            "episode_seed": np.asarray(ep["seed"], dtype=np.int64),
+            "episode_steps": np.asarray(ep["steps"], dtype=np.int64),
+        }
+
+
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | None,
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True) -> dict:
+    from dataclasses import asdict
+
     from tqdm import tqdm
 
+    from sumo_bridge import features as F
     from sumo_bridge import shipped_net
     from sumo_bridge.config import EgoConfig, TrialConfig
     from sumo_bridge.episode import run_trial
@@ -81,11 +138,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | N
     presets = [get_scene(s) for s in scenes]
     ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(), ExpertConfig()
     expert = ExpertPolicy(ego_cfg, expert_cfg)
-    cols: dict[str, list] = {k: [] for k in ("ego_features", "agent_features", "ego_positions",
-                                             "agent_positions", "command", "action", "executed_action",
-                                             "noisy", "episode", "t_s")}
-    offsets = [0]
-    ep_scene, ep_outcome, ep_seed, ep_steps = [], [], [], []
+    data = _Columns()
     t0 = time.perf_counter()
     total_steps = 0
     bar = tqdm(total=len(presets) * episodes, unit="episode", disable=not progress)
@@ -93,32 +146,14 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | N
     try:
         for preset in presets:
             junction = Junction.from_net(net or shipped_net(preset.net))
-            cmd_index = D.COMMANDS.index(preset.command)
+            cmd_index = COMMANDS.index(preset.command)
             for i in range(episodes):
-                trial_seed = seed + i
-                spec = make_trial(preset, junction, trial_seed, trial_cfg)
+                spec = make_trial(preset, junction, seed + i, trial_cfg)
                 # noise stream per (run seed, scene, episode): independent of the order
-                rng = np.random.default_rng([seed, D.COMMANDS.index(preset.command), i,
-                                             sum(map(ord, preset.name))])
+                rng = np.random.default_rng([seed, cmd_index, i, sum(map(ord, preset.name))])
                 wrapper = NoisyExpert(expert, rng, noise_prob, noise_max, trial_cfg.step_length_s)
                 res = run_trial(sim, spec, wrapper, ego_cfg, trial_cfg, record=False)
-                e = len(ep_seed)
-                for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy in wrapper.rows:
-                    cols["ego_features"].append(x_ego)
-                    cols["agent_features"].append(x_agents)
-                    cols["ego_positions"].append(ego_xy)
-                    cols["agent_positions"].append(np.asarray(agent_xy, dtype=float).reshape(-1, 2))
-                    cols["command"].append(cmd_index)
-                    cols["action"].append(label)
-                    cols["executed_action"].append(executed)
-                    cols["noisy"].append(noisy)
-                    cols["episode"].append(e)
-                    cols["t_s"].append(t_s)
-                    offsets.append(offsets[-1] + len(x_agents))
-                ep_scene.append(preset.name)
-                ep_outcome.append(res.outcome)
-                ep_seed.append(trial_seed)
-                ep_steps.append(len(wrapper.rows))
+                data.add_episode(wrapper.rows, cmd_index, preset.name, res.outcome, seed + i)
                 total_steps += len(wrapper.rows)
                 bar.update()
                 bar.set_postfix(steps=total_steps)
@@ -126,41 +161,20 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | N
         sim.close()
         bar.close()
     wall = time.perf_counter() - t0
-    f32 = np.float32
-    arrays = {
-        "ego_features": np.asarray(cols["ego_features"], dtype=f32).reshape(-1, 6),
-        "agent_features": (np.concatenate(cols["agent_features"]).astype(f32) if cols["agent_features"]
-                           else np.zeros((0, 6), f32)).reshape(-1, 6),
-        "agent_offsets": np.asarray(offsets, dtype=np.int64),
-        "ego_positions": np.asarray(cols["ego_positions"], dtype=f32).reshape(-1, 2),
-        "agent_positions": (np.concatenate(cols["agent_positions"]).astype(f32) if cols["agent_positions"]
-                            else np.zeros((0, 2), f32)).reshape(-1, 2),
-        "command": np.asarray(cols["command"], dtype=np.int8),
-        "action": np.asarray(cols["action"], dtype=f32).reshape(-1, 2),
-        "executed_action": np.asarray(cols["executed_action"], dtype=f32).reshape(-1, 2),
-        "noisy": np.asarray(cols["noisy"], dtype=bool),
-        "episode": np.asarray(cols["episode"], dtype=np.int32),
-        "t_s": np.asarray(cols["t_s"], dtype=f32),
-        "episode_scene": np.asarray(ep_scene, dtype=str),
-        "episode_outcome": np.asarray(ep_outcome, dtype=str),
-        "episode_seed": np.asarray(ep_seed, dtype=np.int64),
-        "episode_steps": np.asarray(ep_steps, dtype=np.int64),
-    }
-    from dataclasses import asdict
-
-    from sumo_bridge import features as F
+    arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
             "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "net": net,
             "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
-            "commands": list(D.COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
+            "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
             "expert_config": asdict(expert_cfg)}
     digest = D.save(out, arrays, meta)
-    outcomes = {o: int((arrays["episode_outcome"] == o).sum()) for o in sorted(set(ep_outcome))}
-    return {"out": str(out), "sha256": digest, "steps": total_steps, "episodes": len(ep_seed),
+    outcomes = {o: int((arrays["episode_outcome"] == o).sum()) for o in sorted(set(data.episodes["outcome"]))}
+    return {"out": str(out), "sha256": digest, "steps": total_steps, "episodes": len(data.episodes["seed"]),
             "outcomes": outcomes, "wall_s": wall, "steps_per_s": total_steps / wall if wall else 0.0}
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(prog="python -m gcil.collect", description=__doc__.splitlines()[0])
@@ -175,32 +189,28 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
+    from sumo_bridge.scenes import get_scene
+    if args.episodes < 1:
+        raise GcilError("--episodes must be at least 1")
+    if args.seed < 0:
+        raise GcilError("--seed must be a non-negative integer")
+    if args.noise_prob < 0 or not (0 <= args.noise_max <= 2):
+        raise GcilError("--noise-prob must be >= 0 and --noise-max within [0, 2]")
+    for s in args.scenes:
+        get_scene(s)
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
+    if out.is_dir():
+        raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
+    if args.net:
+        from sumo_bridge.junction import Junction
+        Junction.from_net(args.net)
     try:
-        from sumo_bridge.scenes import get_scene
-        if args.episodes < 1:
-            raise GcilError("--episodes must be at least 1")
-        if args.seed < 0:
-            raise GcilError("--seed must be a non-negative integer")
-        if args.noise_prob < 0 or not (0 <= args.noise_max <= 2):
-            raise GcilError("--noise-prob must be >= 0 and --noise-max within [0, 2]")
-        for s in args.scenes:
-            get_scene(s)
-        out = Path(args.out)
-        if not out.parent.is_dir():
-            raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
-        if out.is_dir():
-            raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
-        if args.net:
-            from sumo_bridge.junction import Junction
-            Junction.from_net(args.net)
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet)
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
     except OSError as exc:
-        print(f"error: cannot write {args.out}: {exc.strerror}", file=sys.stderr)
-        return 2
+        raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))
     return 0
 

@@ -9,7 +9,7 @@ Schema (T steps, A agent rows over all steps, E episodes):
 | ``agent_offsets`` | (T + 1,) int64 | step t's agents are rows ``offsets[t]:offsets[t+1]`` |
 | ``ego_positions`` | (T, 2) float32 | ego centre, world frame (m), for graph building |
 | ``agent_positions`` | (A, 2) float32 | agent centres, world frame (m) |
-| ``command`` | (T,) int8 | index into ``COMMANDS`` (forward, left, right) |
+| ``command`` | (T,) int8 | index into ``sumo_bridge.vocabulary.COMMANDS`` (forward, left, right) |
 | ``action`` | (T, 2) float32 | the expert's (steer, throttle) at this state: the label |
 | ``executed_action`` | (T, 2) float32 | what was applied (differs from ``action`` under noise) |
 | ``noisy`` | (T,) bool | whether the executed action was perturbed |
@@ -35,7 +35,6 @@ import numpy as np
 from sumo_bridge.errors import GcilError
 
 SCHEMA_VERSION = 1
-COMMANDS = ("forward", "left", "right")
 ARRAY_KEYS = ("ego_features", "agent_features", "agent_offsets", "ego_positions", "agent_positions",
               "command", "action", "executed_action", "noisy", "episode", "t_s", "episode_scene",
               "episode_outcome", "episode_seed", "episode_steps")

@@ -1,4 +1,4 @@
-"""Graph building over the ego (node 0) and its agents (SPEC section 5): pure numpy.
+"""Graph building over the ego (node 0) and its agents (docs/method.md, section 3): pure numpy.
 
 Every strategy returns a row-normalised adjacency ``A`` with self-loops: row ``i`` holds
 the weights node ``i`` aggregates from, so ``A @ H`` averages neighbours into node ``i``.

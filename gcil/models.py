@@ -1,4 +1,4 @@
-"""G-CIL and its baselines (SPEC section 6) in torch.
+"""G-CIL and its baselines (docs/method.md, section 4) in torch.
 
 All three share the branched control module of the paper: the perception vector
 ``p`` (16-d) goes through FC 128, 256, 64, 64 (ReLU), then one branch per command
@@ -29,9 +29,9 @@ import torch
 from torch import nn
 
 from sumo_bridge.errors import ConfigError
+from sumo_bridge.vocabulary import COMMANDS
 
 KINDS = ("gcil", "nn-cil", "set-cil")
-COMMANDS = ("forward", "left", "right")
 
 DEFAULT_HPARAMS = {
     "gcil": {"gcn_widths": [32, 32, 10]},
@@ -104,7 +104,7 @@ class GCIL(CILModel):
         super().__init__(**hparams)
         widths = [12] + list(self.hparams["gcn_widths"])
         if widths[-1] != 10:
-            raise ConfigError(f"GCIL: the last GCN width must be 10 (SPEC section 6), got {widths[-1]}")
+            raise ConfigError(f"GCIL: the last GCN width must be 10 (docs/method.md), got {widths[-1]}")
         self.gcn = nn.ParameterList(
             nn.Parameter(nn.init.xavier_uniform_(torch.empty(a, b))) for a, b in zip(widths[:-1], widths[1:]))
 

@@ -16,7 +16,8 @@ import json
 import sys
 from pathlib import Path
 
-from sumo_bridge.errors import ConfigError, GcilError
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
 
 from . import collect, train
 from . import dataset as D
@@ -43,6 +44,7 @@ def train_args(name: str, data: Path, out: Path, iterations: int | None) -> list
     return args + ["--quiet"]
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m gcil.ship", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=_relative(CHECKPOINT_DIR), help="checkpoint folder (default: gcil/checkpoints)")
@@ -51,44 +53,40 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", nargs="+", help=f"train these only (known: {', '.join(SHIPPED)})")
     ap.add_argument("--iterations", type=int, help="override the recipe's iterations (quick trials only)")
     args = ap.parse_args(argv)
-    try:
-        out, data = Path(args.out), Path(args.data)
-        names = args.only or list(SHIPPED)
-        for n in names:
-            if n not in SHIPPED:
-                raise ConfigError(f"unknown checkpoint {n!r}; known: {', '.join(SHIPPED)}")
-        out.mkdir(parents=True, exist_ok=True)
-        prov_path = out / "PROVENANCE.json"
-        prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
-        collect_cmd = ["--out", str(data)] + COLLECT_ARGS + ["--quiet"]
-        if not data.exists():
-            data.parent.mkdir(parents=True, exist_ok=True)
-            print("collecting: python -m gcil.collect " + " ".join(collect_cmd), flush=True)
-            if collect.main(collect_cmd) != 0:
-                return 2
-        digest = D.file_hash(data)
-        prov["dataset"] = {"command": "python -m gcil.collect " + " ".join(collect_cmd), "sha256": digest,
-                           "steps": D.load(data).num_steps}
-        for n in names:
-            cmd = train_args(n, data, out, args.iterations)
-            print("training: python -m gcil.train " + " ".join(cmd), flush=True)
-            if train.main(cmd) != 0:
-                return 2
-            from .checkpoint import read
-            blob = read(out / f"{n}.pt")
-            m = blob["meta"]
-            prov["checkpoints"][n] = {"kind": blob["kind"], "graph": blob["graph"],
-                                      "command": "python -m gcil.train " + " ".join(cmd),
-                                      "seed": m["train_config"]["seed"], "dataset_sha256": m["dataset"]["sha256"],
-                                      "best_val_loss": m["metrics"]["best"]["val_loss"],
-                                      "best_iteration": m["metrics"]["best"]["iteration"],
-                                      "train_wall_s": round(m["metrics"]["train_wall_s"], 1),
-                                      "torch": m["versions"]["torch"], "torch_threads": m["torch_threads"]}
-            prov["made_by"] = "python -m gcil.ship " + " ".join(argv if argv is not None else sys.argv[1:])
-            prov_path.write_text(json.dumps(prov, indent=2, sort_keys=True) + "\n")
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    out, data = Path(args.out), Path(args.data)
+    names = args.only or list(SHIPPED)
+    for n in names:
+        if n not in SHIPPED:
+            raise ConfigError(f"unknown checkpoint {n!r}; known: {', '.join(SHIPPED)}")
+    out.mkdir(parents=True, exist_ok=True)
+    prov_path = out / "PROVENANCE.json"
+    prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
+    collect_cmd = ["--out", str(data)] + COLLECT_ARGS + ["--quiet"]
+    if not data.exists():
+        data.parent.mkdir(parents=True, exist_ok=True)
+        print("collecting: python -m gcil.collect " + " ".join(collect_cmd), flush=True)
+        if collect.main(collect_cmd) != 0:
+            return 2
+    digest = D.file_hash(data)
+    prov["dataset"] = {"command": "python -m gcil.collect " + " ".join(collect_cmd), "sha256": digest,
+                       "steps": D.load(data).num_steps}
+    for n in names:
+        cmd = train_args(n, data, out, args.iterations)
+        print("training: python -m gcil.train " + " ".join(cmd), flush=True)
+        if train.main(cmd) != 0:
+            return 2
+        from .checkpoint import read
+        blob = read(out / f"{n}.pt")
+        m = blob["meta"]
+        prov["checkpoints"][n] = {"kind": blob["kind"], "graph": blob["graph"],
+                                  "command": "python -m gcil.train " + " ".join(cmd),
+                                  "seed": m["train_config"]["seed"], "dataset_sha256": m["dataset"]["sha256"],
+                                  "best_val_loss": m["metrics"]["best"]["val_loss"],
+                                  "best_iteration": m["metrics"]["best"]["iteration"],
+                                  "train_wall_s": round(m["metrics"]["train_wall_s"], 1),
+                                  "torch": m["versions"]["torch"], "torch_threads": m["torch_threads"]}
+        prov["made_by"] = "python -m gcil.ship " + " ".join(argv if argv is not None else sys.argv[1:])
+        prov_path.write_text(json.dumps(prov, indent=2, sort_keys=True) + "\n")
     return 0
 
 

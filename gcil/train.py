@@ -25,6 +25,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError, GcilError
 
 from . import checkpoint as C
@@ -130,30 +131,16 @@ def evaluate(model, data: dict, idx: torch.Tensor) -> dict:
 CURVE_FIELDS = ("iteration", "train_loss", "val_loss", "val_forward", "val_left", "val_right", "lr", "wall_s")
 
 
-def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
-          argv: list[str], progress: bool = True) -> dict:
+def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path, progress: bool,
+              kind: str) -> tuple[dict, dict, float]:
+    """The training loop: balanced minibatches, Adam with cosine decay, validation every
+    ``cfg.eval_every`` iterations into the curve CSV. Returns (best validation metrics,
+    the best weights, wall time s)."""
     from tqdm import tqdm
 
-    ds = D.load(data_path)
-    digest = D.file_hash(data_path)
-    rng = np.random.default_rng(cfg.seed)
-    torch.manual_seed(cfg.seed)
-    gen = torch.Generator().manual_seed(cfg.seed)
-    train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
-    data = prepare(ds, kind, graph)
-
-    model = make_model(kind)
-    tr = torch.from_numpy(np.flatnonzero(train_mask))
-    va = torch.from_numpy(np.flatnonzero(val_mask))
-    rows = ds["agent_offsets"]
-    agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(ds["ego_features"][train_mask].std(0), ds["agent_features"][agent_train].std(0))
-
-    buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, T_max=cfg.iterations,
                                                        eta_min=cfg.lr * cfg.lr_final_fraction)
-    curve_path = out.with_name(out.name + ".curve.csv")
     fh = open(curve_path, "w", newline="")
     writer = csv.DictWriter(fh, fieldnames=CURVE_FIELDS)
     writer.writeheader()
@@ -191,7 +178,29 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     finally:
         fh.close()
         bar.close()
-    wall = time.perf_counter() - t0
+    return best, best_state, time.perf_counter() - t0
+
+
+def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
+          argv: list[str], progress: bool = True) -> dict:
+    ds = D.load(data_path)
+    digest = D.file_hash(data_path)
+    rng = np.random.default_rng(cfg.seed)
+    torch.manual_seed(cfg.seed)
+    gen = torch.Generator().manual_seed(cfg.seed)
+    train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
+    data = prepare(ds, kind, graph)
+
+    model = make_model(kind)
+    tr = torch.from_numpy(np.flatnonzero(train_mask))
+    va = torch.from_numpy(np.flatnonzero(val_mask))
+    rows = ds["agent_offsets"]
+    agent_train = np.repeat(train_mask, np.diff(rows))
+    model.set_scales(ds["ego_features"][train_mask].std(0), ds["agent_features"][agent_train].std(0))
+
+    buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
+    curve_path = out.with_name(out.name + ".curve.csv")
+    best, best_state, wall = _optimise(model, data, buffers, va, cfg, gen, curve_path, progress, kind)
     model.load_state_dict(best_state)
     meta = {"made_by": "python -m gcil.train " + " ".join(argv), "train_config": asdict(cfg),
             "dataset": {"path": str(data_path), "sha256": digest, "steps": ds.num_steps,
@@ -231,6 +240,7 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
     plt.close(fig)
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
@@ -249,26 +259,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
-    try:
-        kind = check_kind(args.model)
-        if kind == "gcil":
-            graph = check_strategy(args.graph or "n-close")
-        elif args.graph is not None:
-            raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
-        else:
-            graph = None
-        cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
-                          val_fraction=args.val_fraction, eval_every=args.eval_every,
-                          only_success=args.only_success, seed=args.seed)
-        out = Path(args.out)
-        if not out.parent.is_dir():
-            raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
-        if out.is_dir():
-            raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
-        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet)
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    kind = check_kind(args.model)
+    if kind == "gcil":
+        graph = check_strategy(args.graph or "n-close")
+    elif args.graph is not None:
+        raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
+    else:
+        graph = None
+    cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
+                      val_fraction=args.val_fraction, eval_every=args.eval_every,
+                      only_success=args.only_success, seed=args.seed)
+    out = Path(args.out)
+    if not out.parent.is_dir():
+        raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
+    if out.is_dir():
+        raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
+    res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet)
     b = res["best"]
     print(f"{res['out']}: best val loss {b['val_loss']:.5f} at iteration {b['iteration']} "
           f"(forward {b['val_forward']:.5f}, left {b['val_left']:.5f}, right {b['val_right']:.5f}); "

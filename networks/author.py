@@ -24,27 +24,21 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import subprocess
 import sys
 from itertools import combinations
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent))
-sys.path.insert(0, str(HERE))
+if __package__ in (None, ""):  # run as a script: make the repository importable
+    sys.path.insert(0, str(HERE.parent))
 
-from build import BASE_OPTIONS  # noqa: E402
+from networks.build import run_netconvert  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
+from sumo_bridge.junction import AUTHOR_TYPES as UNSIGNALLED  # noqa: E402
+from sumo_bridge.junction import angle_gap as _gap  # noqa: E402
 
-from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
-
-UNSIGNALLED = ("priority", "right_before_left", "left_before_right", "allway_stop", "priority_stop")
 CHECK_SEEDS = 20
-
-
-def _gap(a: float, b: float) -> float:
-    """Angle between two bearings (deg, 0-180)."""
-    d = (a - b) % 360.0
-    return min(d, 360.0 - d)
 
 
 def _major_pair(arms: list[float]) -> tuple[int, int]:
@@ -117,19 +111,6 @@ def plain_xml(p: dict) -> tuple[str, str]:
     return "\n".join(nodes) + "\n", "\n".join(edges) + "\n"
 
 
-def build_net(folder: Path, name: str) -> Path:
-    import sumolib  # noqa: F401  (sets SUMO_HOME)
-    from sumolib import checkBinary
-    out = folder / f"{name}.net.xml"
-    cmd = [checkBinary("netconvert"), "--node-files", str(folder / f"{name}.nod.xml"),
-           "--edge-files", str(folder / f"{name}.edg.xml")] + BASE_OPTIONS + ["--output-file", str(out)]
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0:
-        first = (res.stderr.strip().splitlines() or ["no message"])[0]
-        raise GcilError(f"netconvert failed for {name}: {first}")
-    return out
-
-
 def new(args) -> int:
     p = validate({"arms": args.arms, "lengths": args.lengths, "lanes": args.lanes, "lane_width": args.lane_width,
                   "speed": args.speed, "type": args.type, "radius": args.radius, "major": args.major})
@@ -140,7 +121,7 @@ def new(args) -> int:
     nod, edg = plain_xml(p)
     (folder / f"{args.name}.nod.xml").write_text(nod)
     (folder / f"{args.name}.edg.xml").write_text(edg)
-    net = build_net(folder, args.name)
+    net = run_netconvert(folder, args.name)
     params = {"made_by": "python networks/author.py " + " ".join(sys.argv[1:] if args.argv is None else args.argv),
               "name": args.name, **p}
     (folder / f"{args.name}.params.json").write_text(json.dumps(params, indent=2) + "\n")
@@ -172,7 +153,8 @@ def density_fit(junction) -> dict:
 
 def check_report(net: Path, junction_id: str | None) -> int:
     from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import COMMANDS, SCENES
+    from sumo_bridge.scenes import SCENES
+    from sumo_bridge.vocabulary import COMMANDS
     j = Junction.from_net(net, junction_id)
     ego = j.ego_approach()
     print(f"{net}: junction {j.junction_id!r} (type {j.junction_type}), {len(j.approaches)} approaches")
@@ -203,6 +185,7 @@ def check_report(net: Path, junction_id: str | None) -> int:
     return 0
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python networks/author.py", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -223,13 +206,9 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("--junction", help="junction id when the net has several candidates")
     args = ap.parse_args(argv)
     args.argv = argv
-    try:
-        if args.cmd == "new":
-            return new(args)
-        return check_report(Path(args.net), args.junction)
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    if args.cmd == "new":
+        return new(args)
+    return check_report(Path(args.net), args.junction)
 
 
 if __name__ == "__main__":

@@ -16,9 +16,13 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+if __package__ in (None, ""):  # run as a script: make the repository importable
+    sys.path.insert(0, str(HERE.parent))
 
-# Options shared by every shipped net (see SUMO_NOTES): internal lanes with fine
-# geometry, no U-turns, keep our own coordinates.
+from sumo_bridge.cli import guarded  # noqa: E402
+
+# Options shared by every net the project builds: internal lanes with fine geometry (the
+# ego and the expert follow them), no U-turns, keep our own coordinates.
 BASE_OPTIONS = [
     "--no-turnarounds", "true",
     "--junctions.internal-link-detail", "8",
@@ -27,9 +31,10 @@ BASE_OPTIONS = [
 ]
 
 
-def netconvert_command(folder: Path, netconvert: str = "netconvert") -> list[str]:
-    """The netconvert call that builds ``folder/<name>.net.xml`` (pure; testable)."""
-    name = folder.name
+def netconvert_command(folder: Path, netconvert: str = "netconvert", name: str | None = None) -> list[str]:
+    """The netconvert call that builds ``folder/<name>.net.xml`` from the plain XML beside
+    it (``name`` defaults to the folder's name; pure, testable)."""
+    name = name or folder.name
     cmd = [netconvert,
            "--node-files", str(folder / f"{name}.nod.xml"),
            "--edge-files", str(folder / f"{name}.edg.xml")]
@@ -44,21 +49,26 @@ def netconvert_command(folder: Path, netconvert: str = "netconvert") -> list[str
     return cmd
 
 
+def run_netconvert(folder: Path, name: str | None = None) -> Path:
+    """Build ``folder/<name>.net.xml``; raises NetworkError with netconvert's first line."""
+    import sumolib  # noqa: F401  (sets SUMO_HOME)
+    from sumolib import checkBinary
+
+    from sumo_bridge.errors import NetworkError
+    name = name or folder.name
+    res = subprocess.run(netconvert_command(folder, checkBinary("netconvert"), name), capture_output=True, text=True)
+    if res.returncode != 0:
+        first = (res.stderr.strip().splitlines() or ["no message"])[0]
+        raise NetworkError(f"netconvert failed for {name}: {first}")
+    return folder / f"{name}.net.xml"
+
+
 def source_folders(root: Path = HERE) -> list[Path]:
     return sorted(p for p in root.iterdir()
                   if p.is_dir() and (p / f"{p.name}.nod.xml").exists())
 
 
-def build(folder: Path) -> Path:
-    import sumolib  # noqa: F401  (sets SUMO_HOME)
-    from sumolib import checkBinary
-    cmd = netconvert_command(folder, checkBinary("netconvert"))
-    res = subprocess.run(cmd, capture_output=True, text=True)
-    if res.returncode != 0:
-        raise RuntimeError(f"netconvert failed for {folder.name}: {res.stderr.strip()}")
-    return folder / f"{folder.name}.net.xml"
-
-
+@guarded
 def main(argv: list[str] | None = None) -> int:
     folders = {p.name: p for p in source_folders()}
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -69,11 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: unknown net {unknown[0]!r}; known: {', '.join(sorted(folders))}", file=sys.stderr)
         return 2
     for name in args.names or sorted(folders):
-        try:
-            out = build(folders[name])
-        except RuntimeError as exc:
-            print(f"error: {exc}", file=sys.stderr)
-            return 1
+        out = run_netconvert(folders[name])
         print(f"built {out.relative_to(HERE.parent)}")
     return 0
 

@@ -7,7 +7,7 @@ PY=${PY:-python}
 B="$PY evaluation/benchmark.py --quiet"
 fresh() { rm -rf "results/$1"; }
 
-# the protocol of SPEC section 8: 9 test scenes x 70 trials x 5 methods, and the ablation
+# the protocol (docs/method.md, section 6): 9 test scenes x 70 trials x 5 methods, and the ablation
 fresh benchmark;  $B --density all --method gcil nn-cil set-cil expert blind --out results/benchmark
 fresh ablation;   $B --ablation --out results/ablation
 # closed loop on the training scenes (unseen seeds), every shipped checkpoint

@@ -24,14 +24,12 @@ import numpy as np
 from . import features as F
 from .config import EgoConfig, TrialConfig
 from .errors import SimulationError
-from .geometry import Polyline, boxes_overlap, sumo_angle_to_yaw, wrap_angle, yaw_to_sumo_angle
+from .geometry import Polyline, boxes_overlap, wrap_angle, yaw_to_sumo_angle
 from .kinematics import EgoState, step as kin_step
-from .scenes import EGO_TYPE, AgentPlan, TrialSpec
+from .scenes import EGO_TYPE, TrialSpec
 from .sim import Simulation
 
 EGO_ID = "ego"
-OUTCOMES = ("success", "collision", "timeout", "off_route", "error")
-COLLISION_KINDS = ("rear_end_by_agent", "rear_end_by_ego", "side", "head_on")
 
 
 class AgentState(NamedTuple):
@@ -158,7 +156,7 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True) -> None:
     sim.step()
     _check_inserted(api, spec)
     for a in spec.agents:
-        # agents neither yield to the ego at the junction nor follow it (SUMO_NOTES);
+        # agents neither yield to the ego at the junction nor follow it (docs/method.md, section 8);
         # set before the ego exists, so not even their insertion sees it
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
         api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
@@ -228,6 +226,52 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
         raise
 
 
+class _Contact:
+    """First agent whose footprint overlaps the ego's, with a cheap distance pre-check."""
+
+    def __init__(self, ego_cfg: EgoConfig, sizes: dict) -> None:
+        self.length, self.width = ego_cfg.length_m, ego_cfg.width_m
+        self.half_diag = 0.5 * math.hypot(ego_cfg.length_m, ego_cfg.width_m)
+        self.sizes, self.n_sizes, self.reach2 = sizes, -1, 0.0
+
+    def first_hit(self, ego: EgoState, agents) -> AgentState | None:
+        if len(self.sizes) != self.n_sizes:  # a new agent type may be larger: widen the pre-check
+            self.n_sizes = len(self.sizes)
+            reach = self.half_diag + max((0.5 * math.hypot(sz[0], sz[1]) for sz in self.sizes.values()), default=0.0)
+            self.reach2 = reach * reach
+        ex, ey, reach2 = ego.x, ego.y, self.reach2
+        box = (ex, ey, ego.yaw, self.length, self.width)
+        for a in agents:
+            dx, dy = a.x - ex, a.y - ey
+            if dx * dx + dy * dy < reach2 and boxes_overlap(box, (a.x, a.y, a.yaw, a.length, a.width)):
+                return a
+        return None
+
+
+def _note_sumo_collision(result: TrialResult, collisions, k: int) -> None:
+    """Record the first step SUMO itself reports a collision involving the ego (cross-check)."""
+    for col in collisions:
+        if EGO_ID in (col.collider, col.victim):
+            result.sumo_collision_step = k
+            result.sumo_collision_with = col.victim if col.collider == EGO_ID else col.collider
+            return
+
+
+def _judge(result: TrialResult, ego: EgoState, hit, d_goal: float, proj, t: float, spec: TrialSpec,
+           cfg: TrialConfig) -> str | None:
+    """The outcome after a step (collision, success, off_route) or None to go on."""
+    if hit is not None:
+        result.collision_with, result.collision_vclass = hit.id, hit.vclass
+        result.collision_kind = collision_kind(ego, hit)
+        return "collision"
+    if d_goal <= cfg.goal_tolerance_m:
+        result.nav_time_s = t
+        return "success"
+    if abs(proj.lateral_m) > cfg.off_route_m or proj.s_m > spec.goal_s_m + cfg.goal_tolerance_m:
+        return "off_route"
+    return None
+
+
 def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialResult:
     dt = cfg.step_length_s
     path = spec.movement.path
@@ -239,7 +283,6 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
     agents = read_agents(api, sizes)
     proj = path.project(ego.x, ego.y)
     gx, gy = spec.goal_xy
-    tol, off = cfg.goal_tolerance_m, cfg.off_route_m
     reset = getattr(policy, "reset", None)
     if reset is not None:
         reset(spec)
@@ -249,9 +292,8 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
     agent_log = [] if record_agents else None
     result = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
     min_goal = math.hypot(gx - ego.x, gy - ego.y)
+    contact = _Contact(ego_cfg, sizes)
     wall0 = time.perf_counter()
-    ego_half_diag = 0.5 * math.hypot(ego_cfg.length_m, ego_cfg.width_m)
-    n_sizes, reach2 = -1, 0.0
     for k in range(1, cfg.max_steps + 1):
         obs = Observation((k - 1) * dt, k - 1, spec.command, ego, agents, spec.goal_xy, path,
                           proj.s_m, proj.lateral_m, spec.goal_s_m, ego_cfg.preferred_speed_mps, plans,
@@ -270,36 +312,12 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
         if agent_log is not None:
             agent_log.append(agents)
         if result.sumo_collision_step is None:
-            for col in get_collisions():
-                if EGO_ID in (col.collider, col.victim):
-                    result.sumo_collision_step = k
-                    result.sumo_collision_with = col.victim if col.collider == EGO_ID else col.collider
-                    break
-        hit = None
-        ex, ey = ego.x, ego.y
-        if len(sizes) != n_sizes:  # a new agent type may be larger: widen the pre-check
-            n_sizes = len(sizes)
-            reach = ego_half_diag + max((0.5 * math.hypot(sz[0], sz[1]) for sz in sizes.values()), default=0.0)
-            reach2 = reach * reach
-        for a in agents:
-            dx, dy = a.x - ex, a.y - ey
-            if dx * dx + dy * dy < reach2 and boxes_overlap(
-                    (ex, ey, ego.yaw, ego_cfg.length_m, ego_cfg.width_m), (a.x, a.y, a.yaw, a.length, a.width)):
-                hit = a
-                break
+            _note_sumo_collision(result, get_collisions(), k)
+        hit = contact.first_hit(ego, agents)
         proj = path.project(ego.x, ego.y, proj.index)
         d_goal = math.hypot(gx - ego.x, gy - ego.y)
         min_goal = min(min_goal, d_goal)
-        outcome = None
-        if hit is not None:
-            outcome = "collision"
-            result.collision_with, result.collision_vclass = hit.id, hit.vclass
-            result.collision_kind = collision_kind(ego, hit)
-        elif d_goal <= tol:
-            outcome = "success"
-            result.nav_time_s = t
-        elif abs(proj.lateral_m) > off or proj.s_m > spec.goal_s_m + tol:
-            outcome = "off_route"
+        outcome = _judge(result, ego, hit, d_goal, proj, t, spec, cfg)
         if outcome is not None:
             result.outcome = outcome
             break

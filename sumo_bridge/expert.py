@@ -33,9 +33,8 @@ from functools import lru_cache
 import numpy as np
 
 from .config import EgoConfig
-from .geometry import Polyline
 from .kinematics import clip_unit
-from .policies import PursuitConfig, pursuit_steer
+from .pursuit import PursuitConfig, pursuit_steer
 
 _VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
 
@@ -130,14 +129,23 @@ class ExpertPolicy:
     def target_speed(self, obs) -> tuple[float, float, bool]:
         """(target speed m/s, distance the ego centre must stop within m or inf, whether a
         follower is about to reach the ego)."""
-        cfg, ego_cfg = self.cfg, self.ego_cfg
-        e = obs.ego
-        v_pref = obs.preferred_speed_mps
-        s_e = obs.path_s_m
-        half_e = 0.5 * ego_cfg.length_m
-        goal_s = obs.goal_s_m
-        target = v_pref
-        must_stop_at = math.inf     # distance (ego centre) where the ego must have stopped
+        target, followers_close, crossing = self._leaders_and_followers(obs)
+        crossing = self._crossing_zones(obs, crossing)
+        v_go = self._go_speed(obs, target, crossing)
+        must_stop_at = self._stop_distance(obs, crossing, v_go, followers_close)
+        if must_stop_at < math.inf:
+            must_stop_at = self._back_off(obs, crossing, must_stop_at)
+            d = max(0.0, must_stop_at)
+            target = min(target, math.sqrt(2.0 * self.cfg.comfort_brake_mps2 * d))
+        return target, must_stop_at, followers_close
+
+    def _leaders_and_followers(self, obs) -> tuple[float, bool, list]:
+        """Agents on the ego's own stretch: leaders cap the speed, followers press it.
+        Returns (speed the leaders allow, a follower is about to reach the ego, the other
+        agents with their plans)."""
+        cfg, ego_cfg, e = self.cfg, self.ego_cfg, obs.ego
+        s_e, half_e = obs.path_s_m, 0.5 * ego_cfg.length_m
+        target = obs.preferred_speed_mps
         followers_close = False
         crossing = []
         for a in obs.agents:
@@ -155,21 +163,28 @@ class ExpertPolicy:
                 v_safe = math.sqrt(max(0.0, 2.0 * cfg.comfort_brake_mps2 * max(gap, 0.0)) + a.speed * a.speed)
                 target = min(target, max(0.0, min(v_follow, v_safe)))
             elif on_path:
-                # follower on our stretch: it ignores us; would it reach a stopped ego soon?
+                # follower on our stretch: would it reach a stopped ego soon?
                 gap = s_e - pe.s_m - half_e - 0.5 * a.length
                 if gap < cfg.follower_horizon_s * a.speed:
                     followers_close = True
             else:
                 crossing.append((a, plan))
-        ego_move = obs.movement
-        # per crossing agent, once: its progress on its own path, top speed, zones
-        crossing = [(a, plan.movement.path.project(a.x, a.y).s_m,
-                     _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
-                     conflict_zones(ego_move, plan.movement, ego_cfg.width_m, a.width, cfg.zone_margin_m))
-                    for a, plan in crossing]
-        # going on means at most what the leaders allow: time the zones with that speed;
-        # an agent that will merge in ahead of the ego caps it as well
-        v_go = max(min(v_pref, target), 1.0)
+        return target, followers_close, crossing
+
+    def _crossing_zones(self, obs, crossing) -> list:
+        """Per crossing agent, once: (agent, its progress on its path, top speed, zones)."""
+        cfg, ego_move = self.cfg, obs.movement
+        return [(a, plan.movement.path.project(a.x, a.y).s_m,
+                 _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
+                 conflict_zones(ego_move, plan.movement, self.ego_cfg.width_m, a.width, cfg.zone_margin_m))
+                for a, plan in crossing]
+
+    def _go_speed(self, obs, target: float, crossing) -> float:
+        """Going on means at most what the leaders allow: the zones are timed with that
+        speed; an agent that will merge in ahead of the ego caps it as well."""
+        cfg, e = self.cfg, obs.ego
+        s_e, half_e, goal_s = obs.path_s_m, 0.5 * self.ego_cfg.length_m, obs.goal_s_m
+        v_go = max(min(obs.preferred_speed_mps, target), 1.0)
         for a, s_a, top, zones in crossing:
             for z in zones:
                 if self._is_merge(z) and z.e0 < goal_s \
@@ -178,60 +193,75 @@ class ExpertPolicy:
                                              s_a - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
                                              cfg.startup_delay_s if a.speed < 0.5 else 0.0):
                         v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
+        return v_go
+
+    def _stop_distance(self, obs, crossing, v_go: float, followers_close: bool) -> float:
+        """Gap acceptance over every zone ahead: the distance (ego centre) within which the
+        ego must stop to yield, or inf when it can go."""
+        must_stop_at = math.inf
+        margin = self.cfg.pressed_margin_s if followers_close else self.cfg.margin_s
         for a, s_a, top, zones in crossing:
-            half_a = 0.5 * a.length
-            stopped = a.speed < 0.5
-            margin = cfg.pressed_margin_s if followers_close else cfg.margin_s
             for z in zones:
-                e0 = z.e0
-                e1 = min(z.e1, goal_s)
-                if e0 > goal_s:
-                    continue
-                d_in = e0 - half_e - s_e
-                d_out = e1 + half_e - s_e
-                if d_out <= 0.0:
-                    continue  # the ego is past this zone
-                a_in = z.a0 - half_a - s_a
-                # the agent has cleared a zone once its rear is past it, or, where the
-                # paths merge into one lane, past the merge point (then it leads the ego)
-                a_out = min(z.a1, z.a0 + cfg.merge_clear_m) + half_a - s_a
-                if a_out <= 0.0:
-                    continue  # the agent is past this zone
-                t_a_in = _time_to_cover(a_in, a.speed, cfg.agent_accel_mps2, max(top, a.speed))
-                if stopped and a_in > 0.0:
-                    t_a_in += cfg.startup_delay_s
-                t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
-                if d_in <= 0.0:
-                    continue  # committed: the ego's front is inside the zone
-                t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
-                t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
-                if self._is_merge(z):
-                    # a shared lane from here on: going first is fine if the agent, which
-                    # ignores the ego, never closes in on it before the ego's goal
-                    if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed),
-                                         s_a - z.a0, half_e + half_a, goal_s - e0,
-                                         cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
-                        continue
-                elif t_go_out + margin <= t_a_in:
-                    continue  # clears the zone before the agent arrives
-                if t_go_in >= t_a_out + margin:
-                    continue  # arrives after the agent has left
-                must_stop_at = min(must_stop_at, d_in - cfg.stop_buffer_m)
-        if must_stop_at < math.inf:
-            # never stop with the front inside another conflict zone: back off before it
-            spans = sorted({(z.e0, z.e1) for _, _, _, zones in crossing for z in zones})
-            moved = True
-            while moved:
-                moved = False
-                front = s_e + must_stop_at + half_e
-                for e0, e1 in spans:
-                    if e0 < front <= e1 + ego_cfg.length_m and e0 - half_e - s_e - cfg.stop_buffer_m > -half_e:
-                        new = e0 - half_e - s_e - cfg.stop_buffer_m
-                        if new < must_stop_at - 1e-6:
-                            must_stop_at, moved = new, True
-            d = max(0.0, must_stop_at)
-            target = min(target, math.sqrt(2.0 * cfg.comfort_brake_mps2 * d))
-        return target, must_stop_at, followers_close
+                if self._must_yield(obs, a, s_a, top, z, v_go, margin):
+                    d_in = z.e0 - 0.5 * self.ego_cfg.length_m - obs.path_s_m
+                    must_stop_at = min(must_stop_at, d_in - self.cfg.stop_buffer_m)
+        return must_stop_at
+
+    def _must_yield(self, obs, a, s_a: float, top: float, z: Zone, v_go: float, margin: float) -> bool:
+        """Whether the ego, going now at up to ``v_go``, would meet agent ``a`` in zone ``z``."""
+        cfg, ego_cfg, e = self.cfg, self.ego_cfg, obs.ego
+        s_e, half_e, goal_s = obs.path_s_m, 0.5 * ego_cfg.length_m, obs.goal_s_m
+        half_a = 0.5 * a.length
+        stopped = a.speed < 0.5
+        e0 = z.e0
+        e1 = min(z.e1, goal_s)
+        if e0 > goal_s:
+            return False
+        d_in = e0 - half_e - s_e
+        d_out = e1 + half_e - s_e
+        if d_out <= 0.0:
+            return False  # the ego is past this zone
+        a_in = z.a0 - half_a - s_a
+        # the agent has cleared a zone once its rear is past it, or, where the
+        # paths merge into one lane, past the merge point (then it leads the ego)
+        a_out = min(z.a1, z.a0 + cfg.merge_clear_m) + half_a - s_a
+        if a_out <= 0.0:
+            return False  # the agent is past this zone
+        t_a_in = _time_to_cover(a_in, a.speed, cfg.agent_accel_mps2, max(top, a.speed))
+        if stopped and a_in > 0.0:
+            t_a_in += cfg.startup_delay_s
+        t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
+        if d_in <= 0.0:
+            return False  # committed: the ego's front is inside the zone
+        t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
+        t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
+        if self._is_merge(z):
+            # a shared lane from here on: going first is fine if the agent, which
+            # ignores the ego, never closes in on it before the ego's goal
+            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed),
+                                 s_a - z.a0, half_e + half_a, goal_s - e0,
+                                 cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
+                return False
+        elif t_go_out + margin <= t_a_in:
+            return False  # clears the zone before the agent arrives
+        if t_go_in >= t_a_out + margin:
+            return False  # arrives after the agent has left
+        return True
+
+    def _back_off(self, obs, crossing, must_stop_at: float) -> float:
+        """Never stop with the front inside another conflict zone: back off before it."""
+        half_e, s_e, buf = 0.5 * self.ego_cfg.length_m, obs.path_s_m, self.cfg.stop_buffer_m
+        spans = sorted({(z.e0, z.e1) for _, _, _, zones in crossing for z in zones})
+        moved = True
+        while moved:
+            moved = False
+            front = s_e + must_stop_at + half_e
+            for e0, e1 in spans:
+                if e0 < front <= e1 + self.ego_cfg.length_m and e0 - half_e - s_e - buf > -half_e:
+                    new = e0 - half_e - s_e - buf
+                    if new < must_stop_at - 1e-6:
+                        must_stop_at, moved = new, True
+        return must_stop_at
 
     def _is_merge(self, z: Zone) -> bool:
         """A long zone: the two paths share a lane from the merge point on."""

@@ -1,4 +1,4 @@
-"""Per-step features of SPEC section 4, in the ego heading frame (pure numpy).
+"""Per-step features (docs/method.md, section 2) in the ego heading frame (pure numpy).
 
 Frame: origin at the ego centre, x forward along the ego's heading, y to its left;
 metres and m/s. Definitions (N agents):

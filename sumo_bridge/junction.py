@@ -16,11 +16,15 @@ from pathlib import Path
 
 from .errors import NetworkError, SceneError
 from .geometry import Polyline
+from .vocabulary import COMMANDS
 
-COMMANDS = ("forward", "left", "right")
 DIRECTION_TO_COMMAND = {"s": "forward", "l": "left", "L": "left", "r": "right", "R": "right"}
 UNSIGNALLED_TYPES = ("priority", "priority_stop", "right_before_left", "left_before_right",
                      "allway_stop", "zipper", "unregulated")
+"""SUMO node types without traffic lights, accepted as the junction of a net."""
+AUTHOR_TYPES = ("priority", "right_before_left", "left_before_right", "allway_stop", "priority_stop")
+"""The unsignalled types ``networks/author.py`` makes (zipper and unregulated have no
+right-of-way rules worth testing against)."""
 ROLES = ("behind", "right", "opposite", "left")
 """Arms relative to the ego: its own arm, then counter-clockwise right, opposite, left
 (right-hand traffic, seen from the ego driving towards the junction)."""
@@ -90,7 +94,7 @@ class Junction:
 
     def ego_approach(self, bearing_deg: float = 270.0) -> Approach:
         """The approach whose arm points closest to ``bearing_deg`` (default: south)."""
-        return min(self.approaches, key=lambda a: _angle_gap(a.bearing_deg, bearing_deg))
+        return min(self.approaches, key=lambda a: angle_gap(a.bearing_deg, bearing_deg))
 
     def roles(self, ego: Approach) -> dict[str, Approach]:
         """Map each role of :data:`ROLES` that this junction has to an approach.
@@ -106,7 +110,7 @@ class Junction:
                 continue
             rel = (a.bearing_deg - ego.bearing_deg) % 360.0
             for role, nominal in _ROLE_ANGLE.items():
-                gap = _angle_gap(rel, nominal)
+                gap = angle_gap(rel, nominal)
                 if gap <= 60.0:
                     pairs.append((gap, role, a.edge_id))
         used: set[str] = set()
@@ -117,7 +121,8 @@ class Junction:
         return out
 
 
-def _angle_gap(a: float, b: float) -> float:
+def angle_gap(a: float, b: float) -> float:
+    """Angle between two bearings (deg, 0-180)."""
     d = (a - b) % 360.0
     return min(d, 360.0 - d)
 

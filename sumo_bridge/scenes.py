@@ -20,7 +20,8 @@ import numpy as np
 
 from .config import TrialConfig
 from .errors import SceneError
-from .junction import COMMANDS, ROLES, Junction, Movement
+from .junction import ROLES, Junction, Movement
+from .vocabulary import COMMANDS, TEST_DENSITIES
 
 VEHICLE_TYPES = {
     # id: (vClass, length_m, width_m), as in data/vtypes.add.xml
@@ -31,7 +32,6 @@ VEHICLE_TYPES = {
     "bicycle": ("bicycle", 1.7, 0.65),
 }
 EGO_TYPE = ("ego", 4.5, 1.8)
-DENSITIES = ("train", "easy", "middle", "hard")
 
 
 @dataclass(frozen=True)
@@ -181,7 +181,7 @@ for (_cmd, _dens), _agents in _TEST.items():
     _register(ScenePreset(f"{_dens}-{_cmd}", _cmd, _dens, _agents, net="test"))
 
 TRAIN_SCENES = ("train-forward", "train-left", "train-right")
-TEST_SCENES = tuple(f"{d}-{c}" for d in ("easy", "middle", "hard") for c in COMMANDS)
+TEST_SCENES = tuple(f"{d}-{c}" for d in TEST_DENSITIES for c in COMMANDS)
 
 
 def get_scene(name: str) -> ScenePreset:
@@ -241,7 +241,6 @@ class TrialSpec:
 @lru_cache(maxsize=4096)
 def _paths_conflict(ego: Movement, agent: Movement, ego_w: float, agent_w: float) -> bool:
     """Do the two movements' paths come within touching distance (junction and exits)?"""
-    from .geometry import Polyline
     ego_part = _clip(ego.path, ego.entry_s_m - 10.0, ego.path.length)
     agent_part = _clip(agent.path, agent.entry_s_m - 10.0, agent.path.length)
     return ego_part.min_distance_to(agent_part) < 0.5 * (ego_w + agent_w) + 0.2 \

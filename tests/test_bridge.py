@@ -5,14 +5,13 @@ import numpy as np
 import pytest
 
 from sumo_bridge import TEST_NET, TRAIN_NET
-from sumo_bridge import features as F
 from sumo_bridge.episode import EGO_ID, Observation, read_agents, run_trial, spawn
 from sumo_bridge.errors import SimulationError
 from sumo_bridge.geometry import yaw_to_sumo_angle
 from sumo_bridge.junction import Junction
 from sumo_bridge.kinematics import EgoState
 from sumo_bridge.policies import BlindPolicy
-from sumo_bridge.scenes import SCENES, TEST_SCENES, AgentSpec, ScenePreset, get_scene, make_trial
+from sumo_bridge.scenes import TEST_SCENES, AgentSpec, ScenePreset, get_scene, make_trial
 from sumo_bridge.sim import Simulation
 from tests.test_scenes import COUNTS
 

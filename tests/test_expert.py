@@ -1,5 +1,4 @@
 """Real-SUMO tests of the expert and the demonstration collector."""
-import math
 import subprocess
 import sys
 from pathlib import Path

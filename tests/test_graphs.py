@@ -124,5 +124,10 @@ def test_compiled_adjacency_equals_batched(strategy):
         pos = rng.uniform(-40, 40, (n, 2))
         np.testing.assert_allclose(compiled(pos, STRATEGY_CODES[strategy], 10.0, 3),
                                    adjacency(pos, strategy=strategy), rtol=1e-12)
-    pos = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])  # ties: lower index wins
-    np.testing.assert_array_equal(compiled(pos, STRATEGY_CODES[strategy], 10.0, 3), adjacency(pos, strategy=strategy))
+    # ties: lower index wins. Which edges exist is structural and must match exactly; the
+    # weights come from numpy's and numba's exp, whose last bit depends on the CPU's SIMD
+    # kernels (seen: 1 ulp apart on an AVX-512 machine), so they match to a tolerance.
+    pos = np.array([[0.0, 0.0], [1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+    fast, ref = compiled(pos, STRATEGY_CODES[strategy], 10.0, 3), adjacency(pos, strategy=strategy)
+    np.testing.assert_array_equal(fast != 0, ref != 0)
+    np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=0)

@@ -8,7 +8,7 @@ import pytest
 
 from gcil import checkpoint as C
 from gcil import dataset as D
-from gcil.train import TrainConfig, main, split_episodes
+from gcil.train import main, split_episodes
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,6 @@
 """Run policies over scenes and seeds and tabulate outcomes per scene.
 
-    python -m sumo_bridge.survey --policy blind --scenes hard-forward hard-left --seeds 70 [--csv OUT]
+    python -m evaluation.survey --policy blind --scenes hard-forward hard-left --seeds 70 [--csv OUT]
 
 A quick look at a rule-based policy (the full protocol with intervals, parallel workers
 and resumable reports is ``evaluation/benchmark.py``). Trial seeds are ``seed + i``;
@@ -13,10 +13,12 @@ import csv
 import sys
 from collections import Counter
 
-from . import shipped_net
-from .errors import GcilError
-from .policies import POLICIES, make_policy
-from .scenes import SCENES, TEST_SCENES, TRAIN_SCENES, get_scene
+from sumo_bridge import shipped_net
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import GcilError
+from sumo_bridge.scenes import SCENES, TEST_SCENES, TRAIN_SCENES, get_scene
+
+from .methods import METHODS, check_methods, make_policy
 
 FIELDS = ("policy", "scene", "seed", "outcome", "steps", "nav_time_s", "collision_with",
           "collision_vclass", "collision_kind", "sumo_collision_step")
@@ -26,10 +28,10 @@ def survey(policies, scenes, seeds: int, first_seed: int = 0, progress: bool = T
     """Yield one row dict per trial."""
     from tqdm import tqdm
 
-    from .episode import run_trial
-    from .junction import Junction
-    from .scenes import make_trial
-    from .sim import Simulation
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import make_trial
+    from sumo_bridge.sim import Simulation
 
     built = {name: make_policy(name) for name in policies}
     presets = [get_scene(s) for s in scenes]
@@ -77,9 +79,23 @@ def format_summary(summary: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _write_csv(path: str, header: str, fieldnames, rows) -> None:
+    try:
+        with open(path, "w", newline="") as fh:
+            fh.write(header)
+            w = csv.DictWriter(fh, fieldnames=list(fieldnames))
+            w.writeheader()
+            for row in rows:
+                w.writerow(row)
+                fh.flush()  # a row per finished trial: an interrupted survey keeps its rows
+    except OSError as exc:
+        raise GcilError(f"cannot write {path}: {exc.strerror or exc}") from None
+
+
+@guarded
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sumo_bridge.survey", description=__doc__.splitlines()[0])
-    ap.add_argument("--policy", nargs="+", default=["blind"], help=f"known: {', '.join(sorted(POLICIES))}")
+    ap = argparse.ArgumentParser(prog="python -m evaluation.survey", description=__doc__.splitlines()[0])
+    ap.add_argument("--policy", nargs="+", default=["blind"], help=f"known: {', '.join(METHODS)}")
     ap.add_argument("--scenes", nargs="+", default=list(TEST_SCENES + TRAIN_SCENES),
                     help=f"scene presets (default: all 12; known: {', '.join(SCENES)})")
     ap.add_argument("--seeds", type=int, default=70, help="trials per scene (default: 70)")
@@ -87,41 +103,27 @@ def main(argv=None) -> int:
     ap.add_argument("--csv", help="write one row per trial to this CSV file")
     ap.add_argument("--summary-csv", help="write the per-scene summary to this CSV file")
     args = ap.parse_args(argv)
-    try:
-        if args.seeds < 1:
-            raise GcilError("--seeds must be at least 1")
-        for name in args.policy:
-            if name not in POLICIES:
-                raise GcilError(f"unknown policy {name!r}; known: {', '.join(sorted(POLICIES))}")
-        for s in args.scenes:
-            get_scene(s)
-        rows = []
-        writer = None
-        fh = open(args.csv, "w", newline="") if args.csv else None
-        try:
-            for row in survey(args.policy, args.scenes, args.seeds, args.seed):
-                rows.append(row)
-                if fh:
-                    if writer is None:
-                        writer = csv.DictWriter(fh, fieldnames=FIELDS)
-                        fh.write(f"# made by: python -m sumo_bridge.survey {' '.join(argv or sys.argv[1:])}\n")
-                        writer.writeheader()
-                    writer.writerow(row)
-                    fh.flush()
-        finally:
-            if fh:
-                fh.close()
-    except (GcilError, OSError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+    if args.seeds < 1:
+        raise GcilError("--seeds must be at least 1")
+    check_methods(args.policy)
+    for s in args.scenes:
+        get_scene(s)
+    header = f"# made by: python -m evaluation.survey {' '.join(argv or sys.argv[1:])}\n"
+    rows: list[dict] = []
+
+    def trials():
+        for row in survey(args.policy, args.scenes, args.seeds, args.seed):
+            rows.append(row)
+            yield row
+    if args.csv:
+        _write_csv(args.csv, header, FIELDS, trials())
+    else:
+        for _ in trials():
+            pass
     summary = summarise(rows)
     print(format_summary(summary))
     if args.summary_csv:
-        with open(args.summary_csv, "w", newline="") as fh:
-            fh.write(f"# made by: python -m sumo_bridge.survey {' '.join(argv or sys.argv[1:])}\n")
-            w = csv.DictWriter(fh, fieldnames=list(summary[0]))
-            w.writeheader()
-            w.writerows(summary)
+        _write_csv(args.summary_csv, header, summary[0], summary)
     return 0
 
 

@@ -6,7 +6,7 @@ from gcil.shipped import shipped_checkpoint
 
 
 def test_bench_json_reports_bare_and_loop_rates_from_one_run():
-    res = subprocess.run([sys.executable, "-m", "sumo_bridge.bench", "--trials", "2", "--json"],
+    res = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--trials", "2", "--json"],
                          capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
     r = json.loads(res.stdout)
@@ -17,7 +17,7 @@ def test_bench_json_reports_bare_and_loop_rates_from_one_run():
 
 
 def test_bench_bad_input_exit_2():
-    res = subprocess.run([sys.executable, "-m", "sumo_bridge.bench", "--scene", "nowhere"],
+    res = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--scene", "nowhere"],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and "unknown scene" in res.stderr and "Traceback" not in res.stderr
 

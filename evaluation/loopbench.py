@@ -1,6 +1,6 @@
 """Simulation throughput: bare SUMO stepping against the closed loop, in one run.
 
-    python -m sumo_bridge.bench [--scene hard-forward] [--trials 20] [--policy blind gcil] [--json]
+    python -m evaluation.loopbench [--scene hard-forward] [--trials 20] [--policy blind gcil] [--json]
 
 For each trial seed the scene is spawned twice in the same SUMO process: once driven
 by each policy through :func:`~sumo_bridge.episode.run_trial` (observe, act, bicycle
@@ -17,17 +17,19 @@ import statistics
 import sys
 import time
 
-from . import shipped_net
-from .errors import GcilError
-from .policies import POLICIES, make_policy
+from sumo_bridge import shipped_net
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+
+from .methods import METHODS, make_policy
 
 
 def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
             policies: tuple[str, ...] = ("blind",), backend: str = "libsumo", net: str | None = None) -> dict:
-    from .episode import run_trial, spawn
-    from .junction import Junction
-    from .scenes import get_scene, make_trial
-    from .sim import Simulation
+    from sumo_bridge.episode import run_trial, spawn
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    from sumo_bridge.sim import Simulation
 
     preset = get_scene(scene)
     net_file = net or shipped_net(preset.net)
@@ -77,24 +79,20 @@ def format_table(r: dict) -> str:
     return "\n".join(lines)
 
 
+@guarded
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m sumo_bridge.bench", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m evaluation.loopbench", description=__doc__.splitlines()[0])
     ap.add_argument("--scene", default="hard-forward", help="scene preset (default: hard-forward)")
     ap.add_argument("--trials", type=int, default=20, help="trial seeds to measure (default: 20)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed (default: 0)")
     ap.add_argument("--policy", nargs="+", default=["blind", "gcil"],
-                    help=f"policies in the loop (default: blind gcil; known: {', '.join(sorted(POLICIES))})")
+                    help=f"policies in the loop (default: blind gcil; known: {', '.join(METHODS)})")
     ap.add_argument("--backend", default="libsumo", choices=["libsumo", "traci"])
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = ap.parse_args(argv)
     if args.trials < 1:
-        print("error: --trials must be at least 1", file=sys.stderr)
-        return 2
-    try:
-        r = measure(args.scene, args.trials, args.seed, tuple(args.policy), args.backend)
-    except GcilError as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
+        raise ConfigError("--trials must be at least 1")
+    r = measure(args.scene, args.trials, args.seed, tuple(args.policy), args.backend)
     print(json.dumps(r) if args.json else format_table(r))
     return 0
 
