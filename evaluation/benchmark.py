@@ -87,6 +87,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     ap.add_argument("--ablation", action="store_true",
                     help="graph ablation: hard / forward, 35 trials, G-CIL with each of the four strategies")
+    ap.add_argument("--agent-mode", default="follow", help="how agents treat the ego: follow (default; they "
+                    "ignore it at the junction but follow it on a lane) or paper (they ignore it everywhere)")
+    ap.add_argument("--no-traces", action="store_true",
+                    help="write no traces.csv.gz (tables only; plots.py needs the traces)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap.parse_args(argv)
 
@@ -110,6 +114,15 @@ class RunPlan:
     junction: str
     out: Path
     ablation: bool
+    agent_mode: str = "follow"
+    """How agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
+    traces: bool = True
+    """Record traces (every Left trial and trial 0 of each cell) into traces.csv.gz."""
+
+    @property
+    def trial_config(self):
+        from sumo_bridge.config import TrialConfig
+        return TrialConfig(agent_mode=self.agent_mode)
 
 
 def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, ...] | None]:
@@ -150,11 +163,27 @@ def _playable_commands(junction, net: Path, commands: list[str]) -> list[str]:
     return commands
 
 
+def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list[str]) -> None:
+    """One line naming every requested scene the junction cannot hold (the start-range rule
+    of :func:`sumo_bridge.scenes.scene_fit`), before any trial runs."""
+    from sumo_bridge.scenes import get_scene, scene_fit, scene_name
+    bad = [(scene_name(d, c), scene_fit(get_scene(scene_name(d, c)), junction).reason)
+           for d in densities for c in commands]
+    bad = [(s, r) for s, r in bad if r]
+    if bad:
+        detail = bad[0][1].split(": ", 1)[1]
+        raise ConfigError(f"{_label(net)} cannot play {', '.join(s for s, _ in bad)} ({detail}); "
+                          "leave them out with --density / --command or give a junction with longer arms")
+
+
 def plan(args) -> RunPlan:
     """Validate the options into a run plan (raises GcilError on bad input)."""
     from sumo_bridge import TEST_NET, TRAIN_NET
+    from sumo_bridge.config import AGENT_MODES
     from sumo_bridge.junction import Junction
 
+    if args.agent_mode not in AGENT_MODES:
+        raise ConfigError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
     densities, commands, names, trials, graphs = _scenes_of(args)
     if trials < 1:
         raise ConfigError("--trials must be at least 1")
@@ -166,6 +195,7 @@ def plan(args) -> RunPlan:
     net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
     commands = _playable_commands(junction, net, commands)
+    _refuse_unplayable(junction, net, densities, commands)
     specs = M.resolve(names, args.checkpoint, graphs)
     if args.out:
         out = Path(args.out)
@@ -173,13 +203,13 @@ def plan(args) -> RunPlan:
         tag = "ablation" if args.ablation else "-".join(densities)
         out = REPO / "results" / f"benchmark-{tag}-seed{args.seed}"
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
-                   junction.junction_id, out, bool(args.ablation))
+                   junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces)
 
 
 def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, p.junction,
-                traces=(c == "left" or i == 0))
+                traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode)
             for spec in p.specs for d in p.densities for c in p.commands for i in range(p.trials)]
 
 
@@ -187,17 +217,17 @@ def run_config(p: RunPlan) -> dict:
     """What decides the run's results (compared on --resume)."""
     import hashlib
 
-    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.config import EgoConfig
     from sumo_bridge.expert import ExpertConfig
     spec_json = [{"method": s.name, "graph": s.graph, "checkpoint": _label(Path(s.checkpoint)) if s.checkpoint else "",
                   "checkpoint_sha256": hashlib.sha256(Path(s.checkpoint).read_bytes()).hexdigest()
                   if s.checkpoint else ""} for s in p.specs]
     return {"densities": p.densities, "commands": p.commands, "methods": spec_json,
             "trials_per_scene": p.trials, "seed": p.seed, "net": p.net_label,
-            "junction": p.junction, "ablation": p.ablation,
+            "junction": p.junction, "ablation": p.ablation, "agent_mode": p.agent_mode, "traces": p.traces,
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
-            "ego_config": asdict(EgoConfig()), "trial_config": asdict(TrialConfig()),
+            "ego_config": asdict(EgoConfig()), "trial_config": asdict(p.trial_config),
             "expert_config": asdict(ExpertConfig())}
 
 
@@ -303,7 +333,10 @@ def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> N
     order = [(s.name, s.graph) for s in p.specs]
     rows = sorted((r for k, r in done.items() if k in wanted), key=lambda r: R.sort_key(r, order))
     R.write_csv(trials_path, R.TRIAL_FIELDS, rows)
-    R.fold_traces(out, wanted, order)
+    if p.traces:
+        R.fold_traces(out, wanted, order)
+    else:
+        (out / "traces.part.csv").unlink(missing_ok=True)
     summary = summarise(R.read_trials(trials_path))
     R.write_summary(out / "summary.csv", summary)
     meta["finished"] = datetime.now(timezone.utc).isoformat(timespec="seconds")

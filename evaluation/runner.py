@@ -30,6 +30,8 @@ class Job:
     junction: str | None
     traces: bool
     """Record the ego trace (and, for trial 0, every actor's path)."""
+    agent_mode: str = "follow"
+    """How the agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
 
     @property
     def key(self) -> tuple:
@@ -53,11 +55,11 @@ def _init_worker() -> None:
         pass
 
 
-def _sim(net: str):
+def _sim(net: str, cfg):
     from sumo_bridge.sim import Simulation
     sim = _STATE.get("sim")
     if sim is None:
-        sim = _STATE["sim"] = Simulation(net)
+        sim = _STATE["sim"] = Simulation(net, cfg)
     return sim
 
 
@@ -70,6 +72,7 @@ def _policy(spec: MethodSpec):
 
 def run_job(job: Job) -> tuple[dict, list[tuple]]:
     """One trial: (trial row, trace rows)."""
+    from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.errors import GcilError
     from sumo_bridge.junction import Junction
@@ -82,10 +85,11 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
     traces: list[tuple] = []
     try:
         junction = Junction.from_net(job.net, job.junction)
-        spec = make_trial(get_scene(scene), junction, job.seed)
+        cfg = TrialConfig(agent_mode=job.agent_mode)
+        spec = make_trial(get_scene(scene), junction, job.seed, cfg)
         policy = _policy(job.method)
         full = job.traces and job.trial == 0
-        res = run_trial(_sim(job.net), spec, policy, record=job.traces, record_agents=full)
+        res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full)
         row.update(outcome=res.outcome, nav_time_s=res.nav_time_s, steps=res.steps,
                    collision_with=res.collision_with, collision_vclass=res.collision_vclass,
                    collision_kind=res.collision_kind, sumo_collision_step=res.sumo_collision_step, error="")

@@ -24,10 +24,11 @@ FIELDS = ("policy", "scene", "seed", "outcome", "steps", "nav_time_s", "collisio
           "collision_vclass", "collision_kind", "sumo_collision_step")
 
 
-def survey(policies, scenes, seeds: int, first_seed: int = 0, progress: bool = True):
+def survey(policies, scenes, seeds: int, first_seed: int = 0, progress: bool = True, agent_mode: str = "follow"):
     """Yield one row dict per trial."""
     from tqdm import tqdm
 
+    from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import make_trial
@@ -36,14 +37,15 @@ def survey(policies, scenes, seeds: int, first_seed: int = 0, progress: bool = T
     built = {name: make_policy(name) for name in policies}
     presets = [get_scene(s) for s in scenes]
     bar = tqdm(total=len(built) * len(presets) * seeds, disable=not progress, unit="trial")
-    sim = Simulation(shipped_net(presets[0].net))
+    cfg = TrialConfig(agent_mode=agent_mode)
+    sim = Simulation(shipped_net(presets[0].net), cfg)
     try:
         for preset in presets:
             junction = Junction.from_net(shipped_net(preset.net))
             for i in range(seeds):
-                spec = make_trial(preset, junction, first_seed + i)
+                spec = make_trial(preset, junction, first_seed + i, cfg)
                 for name, pol in built.items():
-                    r = run_trial(sim, spec, pol, record=False)
+                    r = run_trial(sim, spec, pol, trial_cfg=cfg, record=False)
                     bar.update()
                     yield {"policy": name, "scene": preset.name, "seed": spec.seed, "outcome": r.outcome,
                            "steps": r.steps, "nav_time_s": r.nav_time_s, "collision_with": r.collision_with,
@@ -102,7 +104,11 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="first trial seed (default: 0)")
     ap.add_argument("--csv", help="write one row per trial to this CSV file")
     ap.add_argument("--summary-csv", help="write the per-scene summary to this CSV file")
+    ap.add_argument("--agent-mode", default="follow", help="follow (default) or paper: how agents treat the ego")
     args = ap.parse_args(argv)
+    from sumo_bridge.config import AGENT_MODES
+    if args.agent_mode not in AGENT_MODES:
+        raise GcilError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
     if args.seeds < 1:
         raise GcilError("--seeds must be at least 1")
     check_methods(args.policy)
@@ -112,7 +118,7 @@ def main(argv=None) -> int:
     rows: list[dict] = []
 
     def trials():
-        for row in survey(args.policy, args.scenes, args.seeds, args.seed):
+        for row in survey(args.policy, args.scenes, args.seeds, args.seed, agent_mode=args.agent_mode):
             rows.append(row)
             yield row
     if args.csv:

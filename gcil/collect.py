@@ -121,7 +121,8 @@ class _Columns:
 
 
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | None,
-            noise_prob: float, noise_max: float, argv: list[str], progress: bool = True) -> dict:
+            noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
+            agent_mode: str = "follow") -> dict:
     from dataclasses import asdict
 
     from tqdm import tqdm
@@ -136,7 +137,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | N
     from sumo_bridge.sim import Simulation
 
     presets = [get_scene(s) for s in scenes]
-    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(), ExpertConfig()
+    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig()
     expert = ExpertPolicy(ego_cfg, expert_cfg)
     data = _Columns()
     t0 = time.perf_counter()
@@ -187,9 +188,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-prob", type=float, default=0.0,
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
+    ap.add_argument("--agent-mode", default="follow",
+                    help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
+    from sumo_bridge.config import AGENT_MODES
     from sumo_bridge.scenes import get_scene
+    if args.agent_mode not in AGENT_MODES:
+        raise GcilError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
     if args.episodes < 1:
         raise GcilError("--episodes must be at least 1")
     if args.seed < 0:
@@ -208,7 +214,7 @@ def main(argv: list[str] | None = None) -> int:
         Junction.from_net(args.net)
     try:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
-                          args.noise_max, argv, progress=not args.quiet)
+                          args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

@@ -23,7 +23,7 @@ from . import collect, train
 from . import dataset as D
 from .shipped import CHECKPOINT_DIR, SHIPPED
 
-COLLECT_ARGS = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3"]
+COLLECT_ARGS = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3", "--agent-mode", "paper"]
 TRAIN_ARGS = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
 
 

@@ -130,25 +130,40 @@ def new(args) -> int:
 
 
 def density_fit(junction) -> dict:
-    """scene name -> (reason it does not fit or '', agents placed in seed 0's trial), from
-    real scene sampling over CHECK_SEEDS seeds."""
-    from sumo_bridge.errors import SceneError
-    from sumo_bridge.scenes import SCENES, make_trial
+    """scene name -> (why it cannot be played or '', its :class:`~sumo_bridge.scenes.SceneFit`,
+    fewest and most agents placed over CHECK_SEEDS trial seeds)."""
+    from sumo_bridge.scenes import SCENES, make_trial, scene_fit
     out = {}
     for name, preset in SCENES.items():
         if preset.net != "test":
             continue
-        reason, placed = "", 0
-        for seed in range(CHECK_SEEDS):
-            try:
-                spec = make_trial(preset, junction, seed)
-            except SceneError as exc:
-                reason = str(exc)
-                break
-            if seed == 0:
-                placed = len(spec.agents)
-        out[name] = (reason, placed)
+        fit = scene_fit(preset, junction)
+        counts = [] if fit.reason else [len(make_trial(preset, junction, seed).agents) for seed in range(CHECK_SEEDS)]
+        out[name] = (fit.reason, fit, min(counts, default=0), max(counts, default=0))
     return out
+
+
+def _fit_status(preset, ego, fit, fewest: int, most: int) -> str:
+    """One line: whether and how a scene plays on the junction."""
+    total = len(preset.agents)
+    if preset.command not in ego.commands:
+        return f"skipped: no {preset.command} movement from the ego's approach"
+    if fit.reason:
+        return f"cannot be played: {fit.reason.split(': ', 1)[1]}"
+    missing = total - sum(fit.placed)
+    placed = f"{most}" if fewest == most else f"{fewest}-{most}"
+    status = f"fits ({placed} of {total} agents" if fewest < total else f"fits ({total} agents"
+    notes = []
+    if missing:
+        notes.append(f"{missing} without their arm or movement")
+    if fewest < total - missing:
+        notes.append(f"up to {total - missing - fewest} left out for room in {CHECK_SEEDS} seeds")
+    scaled = [f"agent {k} x{s:.2f}" for k, s in enumerate(fit.scales) if s is not None and s < 1.0]
+    if fit.ego_scale < 1.0:
+        scaled.insert(0, f"ego x{fit.ego_scale:.2f}")
+    if scaled:
+        notes.append("start ranges scaled: " + ", ".join(scaled))
+    return status + ("; " + "; ".join(notes) if notes else "") + ")"
 
 
 def check_report(net: Path, junction_id: str | None) -> int:
@@ -165,20 +180,9 @@ def check_report(net: Path, junction_id: str | None) -> int:
               f"{', '.join(a.commands) or '-'}{mark}")
     roles = j.roles(ego)
     print("roles seen from the ego: " + ", ".join(f"{r} = {a.edge_id}" for r, a in roles.items()))
-    fit = density_fit(j)
     print(f"{'scene':15s} status")
-    for name, (reason, placed) in fit.items():
-        preset = SCENES[name]
-        total = len(preset.agents)
-        if preset.command not in ego.commands:
-            status = f"skipped: no {preset.command} movement from the ego's approach"
-        elif reason:
-            status = f"does not fit: {reason}"
-        elif placed < total:
-            status = f"fits ({placed} of {total} agents; {total - placed} skipped for missing arms or movements)"
-        else:
-            status = f"fits ({placed} agents)"
-        print(f"{name:15s} {status}")
+    for name, (_, fit, fewest, most) in density_fit(j).items():
+        print(f"{name:15s} {_fit_status(SCENES[name], ego, fit, fewest, most)}")
     missing = [c for c in COMMANDS if c not in ego.commands]
     if missing:
         print(f"commands without a movement from the ego's approach (skipped by the benchmark): {', '.join(missing)}")

@@ -9,6 +9,9 @@ from dataclasses import asdict, dataclass, fields
 
 from .errors import ConfigError
 
+AGENT_MODES = ("follow", "paper")
+"""``follow``: agents ignore the ego at the junction only; ``paper``: everywhere."""
+
 
 def _check_positive(obj, *names: str) -> None:
     for name in names:
@@ -70,9 +73,17 @@ class TrialConfig:
     lateral_resolution_m: float | None = None
     """SUMO sublane resolution (m). None (default) disables the sublane model: cars then
     queue behind bicycles, and SUMO steps about twice as fast (measured, 8 vehicles)."""
+    agent_mode: str = "follow"
+    """How the agents treat the ego (:data:`AGENT_MODES`). ``follow`` (default): every
+    agent ignores the ego at the junction (it never yields to it), but an agent that
+    comes up behind the ego on a lane follows it as SUMO's car-following model follows
+    any leader. ``paper``: agents ignore the ego everywhere, as in the paper, so a
+    follower drives into an ego that waits in its way."""
 
     def __post_init__(self) -> None:
-        _check_positive(self, *(f.name for f in fields(self) if f.name != "lateral_resolution_m"))
+        _check_positive(self, *(f.name for f in fields(self) if f.name not in ("lateral_resolution_m", "agent_mode")))
+        if self.agent_mode not in AGENT_MODES:
+            raise ConfigError(f"TrialConfig.agent_mode must be one of {', '.join(AGENT_MODES)}, got {self.agent_mode!r}")
         if self.lateral_resolution_m is not None:
             _check_positive(self, "lateral_resolution_m")
         if self.step_length_s > 1.0:

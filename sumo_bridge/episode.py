@@ -128,10 +128,12 @@ def collision_kind(ego: EgoState, agent: AgentState) -> str:
     return "side"
 
 
-def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True) -> None:
+def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialConfig | None = None,
+          ego_cfg: EgoConfig = EgoConfig()) -> None:
     """Add routes and agents, step; then add the ego (optionally) and step again.
 
-    Agents are inserted one step before the ego and told to ignore it before it exists.
+    Agents are inserted one step before the ego and told to ignore it (at the junction
+    only, or everywhere in ``cfg.agent_mode == "paper"``) before it exists.
 
     Raises :class:`SimulationError` if SUMO leaves any of them pending.
     """
@@ -155,15 +157,22 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True) -> None:
             api.vehicle.setMaxSpeed(a.vehicle_id, a.max_speed_mps)
     sim.step()
     _check_inserted(api, spec)
+    paper = (cfg or sim.cfg).agent_mode == "paper"
     for a in spec.agents:
-        # agents neither yield to the ego at the junction nor follow it (docs/method.md, section 8);
-        # set before the ego exists, so not even their insertion sees it
+        # agents never yield to the ego at the junction; in the paper's mode they do not
+        # follow it either (docs/method.md, section 8). Set before the ego exists, so not
+        # even their insertion sees it
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
-        api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
+        if paper:
+            api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
     if with_ego:
         api.vehicle.add(EGO_ID, route_for(spec.movement), typeID=EGO_TYPE[0],
                         departLane=spec.movement.approach_lane.rsplit("_", 1)[1],
                         departPos=repr(spec.ego_depart_pos_m), departSpeed=repr(spec.ego_speed_mps))
+        if not paper:
+            # followers plan with their leader's deceleration: tell them how hard the ego brakes
+            api.vehicle.setDecel(EGO_ID, ego_cfg.max_brake_mps2)
+            api.vehicle.setEmergencyDecel(EGO_ID, ego_cfg.max_brake_mps2)
     sim.step()
     _check_inserted(api, spec)
 
@@ -213,7 +222,7 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
     sim.reset(spec.seed, spec.net_file)
     api = sim.api
     try:
-        spawn(sim, spec)
+        spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
         return _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents)
     except BaseException as exc:
         # a pending moveToXY followed by load/close can crash libsumo: settle it first
@@ -224,6 +233,35 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
         if isinstance(exc, Exception) and type(exc).__module__.startswith(("libsumo", "traci")):
             raise SimulationError(f"SUMO error in scene {spec.scene} seed {spec.seed}: {exc}") from None
         raise
+
+
+class _JunctionBlindness:
+    """Agents ignore the ego at the junction, car-following included (``follow`` mode).
+
+    While any part of the ego is inside the junction (between its path's entry and exit
+    arc lengths), SUMO may map the moved ego onto a crossing agent's internal lane; an
+    agent that followed it there would wait behind an ego that waits for it. So agents
+    from the other arms ignore the ego in car-following while it is in the junction, and
+    follow it again once it has left it (then they can only be behind it on its exit
+    lane). Agents on the ego's own arm always follow it.
+    """
+
+    def __init__(self, api, spec: TrialSpec, half_len_m: float) -> None:
+        self.set_param = api.vehicle.setParameter
+        self.lo = spec.movement.entry_s_m - half_len_m
+        self.hi = spec.movement.exit_s_m + half_len_m
+        self.others = [a.vehicle_id for a in spec.agents if a.movement.from_edge != spec.movement.from_edge]
+        self.inside = False
+
+    def update(self, s_m: float, agents) -> None:
+        inside = self.lo < s_m < self.hi
+        if inside != self.inside:
+            self.inside = inside
+            value = EGO_ID if inside else ""
+            present = {a.id for a in agents}  # agents that have left the net are gone
+            for vid in self.others:
+                if vid in present:
+                    self.set_param(vid, "carFollowModel.ignoreIDs", value)
 
 
 class _Contact:
@@ -293,6 +331,7 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
     result = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
     min_goal = math.hypot(gx - ego.x, gy - ego.y)
     contact = _Contact(ego_cfg, sizes)
+    blind = None if cfg.agent_mode == "paper" else _JunctionBlindness(api, spec, half_len)
     wall0 = time.perf_counter()
     for k in range(1, cfg.max_steps + 1):
         obs = Observation((k - 1) * dt, k - 1, spec.command, ego, agents, spec.goal_xy, path,
@@ -315,6 +354,8 @@ def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialR
             _note_sumo_collision(result, get_collisions(), k)
         hit = contact.first_hit(ego, agents)
         proj = path.project(ego.x, ego.y, proj.index)
+        if blind is not None:
+            blind.update(proj.s_m, agents)
         d_goal = math.hypot(gx - ego.x, gy - ego.y)
         min_goal = min(min_goal, d_goal)
         outcome = _judge(result, ego, hit, d_goal, proj, t, spec, cfg)

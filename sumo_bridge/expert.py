@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 
@@ -52,7 +53,9 @@ class ExpertConfig:
     comfort_brake_mps2: float = 3.5
     """Deceleration used to plan stops (m/s^2); harder braking is used if needed."""
     agent_accel_mps2: float = 2.0
-    """Acceleration assumed for an agent when predicting its earliest arrival (m/s^2)."""
+    """Acceleration assumed for an agent when predicting its earliest arrival (m/s^2).
+    (Each type's own maximum, 1.2-3.5, was tried: more waiting, and in the paper's agent
+    mode, where waiting is punished, hard-forward on the test junction fell to 47 %.)"""
     agent_top_speed_mps: float = 14.0
     """Top speed assumed for motor vehicles' earliest arrival (m/s); bicycles: 6."""
     min_gap_m: float = 3.0
@@ -65,10 +68,30 @@ class ExpertConfig:
     """Where two paths merge, the agent has cleared the zone this far past the merge point (m)."""
     startup_delay_s: float = 1.0
     """A stopped agent before a zone is assumed to wait this long before it moves off (s)."""
+    stopped_mps: float = 0.5
+    """Below this speed an agent counts as stopped (startup delay applies)."""
+    committed_mps: float = 1.0
+    """An ego whose front is inside a zone's clearance band (by less than
+    ``zone_margin_m``) is committed to it only when faster than this; slower, it holds
+    there rather than drive into an agent's path (m/s)."""
     pressed_margin_s: float = 0.4
     """Time gap accepted when a follower is about to reach the ego (s)."""
     speed_gain_per_mps: float = 0.8
     """Throttle per m/s of speed error."""
+    lane_match_m: float = 2.0
+    """On a multi-lane road, an agent within this distance of a lane's path may be on
+    that lane (changing into it or out of it) (m)."""
+
+
+class _Crossing(NamedTuple):
+    """A crossing agent as the expert sees it this step."""
+
+    agent: object
+    s_m: float
+    """The agent's progress along its own path (m)."""
+    top_mps: float
+    accel_mps2: float
+    zones: tuple
 
 
 @dataclass(frozen=True)
@@ -172,12 +195,27 @@ class ExpertPolicy:
         return target, followers_close, crossing
 
     def _crossing_zones(self, obs, crossing) -> list:
-        """Per crossing agent, once: (agent, its progress on its path, top speed, zones)."""
+        """Per crossing agent and movement it may be on, once: (agent, its progress on that
+        path, top speed, acceleration, zones). On a multi-lane road the agent may be on
+        another lane than planned: SUMO changes lanes from one step to the next, so before
+        its junction entry every lane-level movement between its edges counts; inside the
+        junction the nearest one and any within ``lane_match_m``."""
         cfg, ego_move = self.cfg, obs.movement
-        return [(a, plan.movement.path.project(a.x, a.y).s_m,
-                 _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
-                 conflict_zones(ego_move, plan.movement, self.ego_cfg.width_m, a.width, cfg.zone_margin_m))
-                for a, plan in crossing]
+        out = []
+        for a, plan in crossing:
+            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+            accel = cfg.agent_accel_mps2
+            if plan.alternatives:
+                moves = [(m, m.path.project(a.x, a.y)) for m in (plan.movement,) + plan.alternatives]
+                m0, p0 = min(moves, key=lambda mp: abs(mp[1].lateral_m))
+                if p0.s_m > m0.entry_s_m:
+                    moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]
+            else:
+                moves = [(plan.movement, plan.movement.path.project(a.x, a.y))]
+            out += [_Crossing(a, p.s_m, top, accel,
+                              conflict_zones(ego_move, m, self.ego_cfg.width_m, a.width, cfg.zone_margin_m))
+                    for m, p in moves]
+        return out
 
     def _go_speed(self, obs, target: float, crossing) -> float:
         """Going on means at most what the leaders allow: the zones are timed with that
@@ -185,13 +223,13 @@ class ExpertPolicy:
         cfg, e = self.cfg, obs.ego
         s_e, half_e, goal_s = obs.path_s_m, 0.5 * self.ego_cfg.length_m, obs.goal_s_m
         v_go = max(min(obs.preferred_speed_mps, target), 1.0)
-        for a, s_a, top, zones in crossing:
+        for a, s_a, top, accel, zones in crossing:
             for z in zones:
                 if self._is_merge(z) and z.e0 < goal_s \
                         and z.a0 + 0.5 * a.length >= s_a and z.e0 + half_e > s_e:
-                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, max(top, a.speed),
+                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, max(top, a.speed), accel,
                                              s_a - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
-                                             cfg.startup_delay_s if a.speed < 0.5 else 0.0):
+                                             cfg.startup_delay_s if a.speed < cfg.stopped_mps else 0.0):
                         v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
         return v_go
 
@@ -200,19 +238,20 @@ class ExpertPolicy:
         ego must stop to yield, or inf when it can go."""
         must_stop_at = math.inf
         margin = self.cfg.pressed_margin_s if followers_close else self.cfg.margin_s
-        for a, s_a, top, zones in crossing:
-            for z in zones:
-                if self._must_yield(obs, a, s_a, top, z, v_go, margin):
+        for c in crossing:
+            for z in c.zones:
+                if self._must_yield(obs, c, z, v_go, margin):
                     d_in = z.e0 - 0.5 * self.ego_cfg.length_m - obs.path_s_m
                     must_stop_at = min(must_stop_at, d_in - self.cfg.stop_buffer_m)
         return must_stop_at
 
-    def _must_yield(self, obs, a, s_a: float, top: float, z: Zone, v_go: float, margin: float) -> bool:
-        """Whether the ego, going now at up to ``v_go``, would meet agent ``a`` in zone ``z``."""
+    def _must_yield(self, obs, c: "_Crossing", z: Zone, v_go: float, margin: float) -> bool:
+        """Whether the ego, going now at up to ``v_go``, would meet agent ``c`` in zone ``z``."""
         cfg, ego_cfg, e = self.cfg, self.ego_cfg, obs.ego
+        a, s_a, top = c.agent, c.s_m, c.top_mps
         s_e, half_e, goal_s = obs.path_s_m, 0.5 * ego_cfg.length_m, obs.goal_s_m
         half_a = 0.5 * a.length
-        stopped = a.speed < 0.5
+        stopped = a.speed < cfg.stopped_mps
         e0 = z.e0
         e1 = min(z.e1, goal_s)
         if e0 > goal_s:
@@ -227,18 +266,20 @@ class ExpertPolicy:
         a_out = min(z.a1, z.a0 + cfg.merge_clear_m) + half_a - s_a
         if a_out <= 0.0:
             return False  # the agent is past this zone
-        t_a_in = _time_to_cover(a_in, a.speed, cfg.agent_accel_mps2, max(top, a.speed))
+        t_a_in = _time_to_cover(a_in, a.speed, c.accel_mps2, max(top, a.speed))
         if stopped and a_in > 0.0:
             t_a_in += cfg.startup_delay_s
         t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
         if d_in <= 0.0:
-            return False  # committed: the ego's front is inside the zone
+            if e.speed > cfg.committed_mps or d_in < -cfg.zone_margin_m:
+                return False  # committed: the ego's front is inside the zone
+            d_in = 0.0  # barely inside and slow: hold here unless the gap allows going
         t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
         t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
         if self._is_merge(z):
             # a shared lane from here on: going first is fine if the agent, which
             # ignores the ego, never closes in on it before the ego's goal
-            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed),
+            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed), c.accel_mps2,
                                  s_a - z.a0, half_e + half_a, goal_s - e0,
                                  cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
                 return False
@@ -251,7 +292,7 @@ class ExpertPolicy:
     def _back_off(self, obs, crossing, must_stop_at: float) -> float:
         """Never stop with the front inside another conflict zone: back off before it."""
         half_e, s_e, buf = 0.5 * self.ego_cfg.length_m, obs.path_s_m, self.cfg.stop_buffer_m
-        spans = sorted({(z.e0, z.e1) for _, _, _, zones in crossing for z in zones})
+        spans = sorted({(z.e0, z.e1) for c in crossing for z in c.zones})
         moved = True
         while moved:
             moved = False
@@ -267,7 +308,7 @@ class ExpertPolicy:
         """A long zone: the two paths share a lane from the merge point on."""
         return z.e1 - z.e0 > 2.0 * self.cfg.merge_clear_m
 
-    def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, u_a, half_sum, u_goal, delay) -> bool:
+    def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay) -> bool:
         """Simulate ego (going now) and agent along a shared lane, positions relative to
         the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal."""
         cfg = self.cfg
@@ -280,7 +321,7 @@ class ExpertPolicy:
             v_e = min(v_pref, v_e + self.ego_cfg.max_accel_mps2 * dt)
             u_e += v_e * dt
             if t > delay:
-                v_a = min(v_top, v_a + cfg.agent_accel_mps2 * dt)
+                v_a = min(v_top, v_a + accel_a * dt)
                 u_a += v_a * dt
         return True
 

@@ -81,6 +81,14 @@ class Junction:
     approaches: list[Approach]
     lane_shapes: dict[str, list[tuple[float, float]]]
     lane_widths: dict[str, float]
+    lane_movements: dict = field(default_factory=dict, repr=False)
+    """(from edge, to edge) -> every :class:`Movement` between them, one per connection
+    (lane pair): on a multi-lane road an agent may take any of them."""
+
+    def alternatives(self, movement: Movement) -> tuple[Movement, ...]:
+        """The other lane-level movements between ``movement``'s edges."""
+        return tuple(m for m in self.lane_movements.get((movement.from_edge, movement.to_edge), ())
+                     if m.lanes != movement.lanes)
 
     @classmethod
     def from_net(cls, net_file: str | Path, junction_id: str | None = None) -> "Junction":
@@ -196,34 +204,9 @@ def _load(path: str, junction_id: str | None) -> Junction:
     cx, cy = node.getCoord()[:2]
     lane_shapes: dict[str, list[tuple[float, float]]] = {}
     lane_widths: dict[str, float] = {}
-    approaches = []
-    for edge in node.getIncoming():
-        if edge.getFunction() == "internal":
-            continue
-        movements = {}
-        lanes = edge.getLanes()
-        for lane in lanes:
-            lane_shapes[lane.getID()] = [tuple(p[:2]) for p in lane.getShape()]
-            lane_widths[lane.getID()] = lane.getWidth()
-        for command in COMMANDS:
-            best = None
-            for lane in lanes:
-                for conn in lane.getOutgoing():
-                    if DIRECTION_TO_COMMAND.get(conn.getDirection()) != command:
-                        continue
-                    # right turns from the rightmost lane, the rest from the leftmost
-                    # lane that allows them (lane index 0 is the rightmost)
-                    key = lane.getIndex() if command == "right" else -lane.getIndex()
-                    if best is None or key < best[0]:
-                        best = (key, lane, conn)
-            if best is not None:
-                movements[command] = _movement(net, command, best[1], best[2], lane_shapes, lane_widths)
-        shape = lanes[0].getShape()
-        # bearing of the arm: from the centre towards a point ~20 m up the approach
-        far = Polyline.concat([shape])
-        px, py, _ = far.point_at(max(0.0, far.length - 20.0))
-        bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
-        approaches.append(Approach(edge.getID(), bearing, lanes[0].getLength(), len(lanes), movements))
+    lane_movements: dict[tuple[str, str], list[Movement]] = {}
+    approaches = [_approach(net, edge, (cx, cy), lane_shapes, lane_widths, lane_movements)
+                  for edge in node.getIncoming() if edge.getFunction() != "internal"]
     approaches.sort(key=lambda a: a.bearing_deg)
     for edge in node.getOutgoing():
         for lane in edge.getLanes():
@@ -231,7 +214,42 @@ def _load(path: str, junction_id: str | None) -> Junction:
             lane_widths.setdefault(lane.getID(), lane.getWidth())
     shape = [tuple(p[:2]) for p in node.getShape()]
     return Junction(Path(path), node.getID(), node.getType(), (cx, cy), shape, approaches,
-                    lane_shapes, lane_widths)
+                    lane_shapes, lane_widths, {k: tuple(v) for k, v in lane_movements.items()})
+
+
+def _approach(net, edge, center, lane_shapes, lane_widths, lane_movements) -> Approach:
+    """An incoming edge: its movements per command (right turns from the rightmost lane,
+    the rest from the leftmost lane that allows them) and, on multi-lane edges, every
+    lane-level movement into ``lane_movements``."""
+    cx, cy = center
+    movements = {}
+    lanes = edge.getLanes()
+    for lane in lanes:
+        lane_shapes[lane.getID()] = [tuple(p[:2]) for p in lane.getShape()]
+        lane_widths[lane.getID()] = lane.getWidth()
+    for lane in lanes:
+        for conn in lane.getOutgoing():
+            command = DIRECTION_TO_COMMAND.get(conn.getDirection())
+            if command is not None and len(lanes) > 1:
+                m = _movement(net, command, lane, conn, lane_shapes, lane_widths)
+                lane_movements.setdefault((m.from_edge, m.to_edge), []).append(m)
+    for command in COMMANDS:
+        best = None
+        for lane in lanes:
+            for conn in lane.getOutgoing():
+                if DIRECTION_TO_COMMAND.get(conn.getDirection()) != command:
+                    continue
+                # lane index 0 is the rightmost
+                key = lane.getIndex() if command == "right" else -lane.getIndex()
+                if best is None or key < best[0]:
+                    best = (key, lane, conn)
+        if best is not None:
+            movements[command] = _movement(net, command, best[1], best[2], lane_shapes, lane_widths)
+    # bearing of the arm: from the centre towards a point ~20 m up the approach
+    far = Polyline.concat([lanes[0].getShape()])
+    px, py, _ = far.point_at(max(0.0, far.length - 20.0))
+    bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
+    return Approach(edge.getID(), bearing, lanes[0].getLength(), len(lanes), movements)
 
 
 def _movement(net, command, lane, conn, lane_shapes, lane_widths) -> Movement:

@@ -207,6 +207,9 @@ class AgentPlan:
     max_speed_mps: float | None
     conflicts: bool
     """Whether this agent's path comes within touching distance of the ego's path."""
+    alternatives: tuple = ()
+    """The other lane-level movements between the same edges (multi-lane roads): SUMO's
+    lane changing may take the agent through any of them."""
 
     @property
     def length_m(self) -> float:
@@ -253,28 +256,116 @@ def _clip(path, s0: float, s1: float):
     return Polyline(np.array([path.point_at(float(s))[:2] for s in np.linspace(s0, s1, n)]))
 
 
+MIN_START_GAP_M = 2.5
+"""Bumper-to-bumper gap kept between vehicles that start on the same lane (m)."""
+MIN_RANGE_SCALE = 0.3
+"""A start range may shrink to this fraction of the preset's, no further: below it the
+scene is not the same scene any more and cannot be played on that junction."""
+FOLLOWER_ROOM_M = 12.0
+"""Room kept behind the ego's start for a follower of the preset, beyond its length (m)."""
+
+
+@dataclass(frozen=True)
+class SceneFit:
+    """How a preset's start ranges adapt to one junction (see :func:`scene_fit`)."""
+
+    scene: str
+    reason: str
+    """Why the scene cannot be played on the junction; empty when it can."""
+    ego_scale: float
+    """Factor on the ego's start range."""
+    scales: tuple[float | None, ...]
+    """Per agent of the preset: the factor on its start range; None for a follower
+    (role behind, scaled per trial from the ego's start) or an agent the junction lacks."""
+    placed: tuple[bool, ...]
+    """Per agent: whether the junction has its arm and movement."""
+
+    @property
+    def adapted(self) -> bool:
+        return self.ego_scale < 1.0 or any(s is not None and s < 1.0 for s in self.scales)
+
+
+def _fit_factor(space_m: float, hi_m: float) -> float:
+    return 1.0 if hi_m <= 0.0 or space_m >= hi_m else max(space_m, 0.0) / hi_m
+
+
+def _scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float) -> SceneFit:
+    ego_app = junction.ego_approach(ego_bearing_deg)
+    if preset.command not in ego_app.movements:
+        return SceneFit(preset.name, f"junction {junction.junction_id!r} has no {preset.command} movement "
+                        f"from the ego's approach {ego_app.edge_id!r} (it has: {', '.join(ego_app.commands)})",
+                        1.0, (), ())
+    roles = junction.roles(ego_app)
+    lane_len = ego_app.movements[preset.command].entry_s_m
+    behind = [VEHICLE_TYPES[s.vtype][1] for s in preset.agents if s.role == "behind"
+              and roles.get("behind") is not None and s.command in roles["behind"].movements]
+    room = max(behind, default=-FOLLOWER_ROOM_M) + FOLLOWER_ROOM_M
+    ego_scale = _fit_factor(lane_len - EGO_TYPE[1] - room, preset.ego_start_m[1])
+    reasons = []
+    if ego_scale < MIN_RANGE_SCALE:
+        reasons.append(f"the ego's approach {ego_app.edge_id!r} ({lane_len:.1f} m) is too short for its start "
+                       f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
+    scales, placed = [], []
+    for k, spec in enumerate(preset.agents):
+        app = roles.get(spec.role)
+        ok = app is not None and spec.command in app.movements
+        placed.append(ok)
+        if not ok or spec.role == "behind":
+            scales.append(None)
+            continue
+        am = app.movements[spec.command]
+        s = _fit_factor(am.entry_s_m - VEHICLE_TYPES[spec.vtype][1], spec.start_m[1])
+        scales.append(s)
+        if s < MIN_RANGE_SCALE:
+            reasons.append(f"agent {k} ({spec.vtype}, {spec.role}) needs {spec.start_m[1]:.0f} m of "
+                           f"approach {app.edge_id!r} ({am.entry_s_m:.1f} m)")
+    reason = f"scene {preset.name} cannot be played: " + "; ".join(reasons) if reasons else ""
+    return SceneFit(preset.name, reason, ego_scale, tuple(scales), tuple(placed))
+
+
+def scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float = 270.0) -> SceneFit:
+    """The start-range rule: how ``preset`` adapts to ``junction``'s approach lengths.
+
+    The presets' ranges are written for arms of about 100 m. On a shorter approach lane a
+    range ``[lo, hi]`` (metres before the stop line) is scaled by one factor
+    ``k = (lane length - vehicle length) / hi`` (``k = 1`` where it fits), so the agent's
+    rear never starts before the lane does and the agents' order of arrival is kept; the
+    draw is the same, only scaled, so a junction where everything fits plays exactly the
+    preset. The ego's range keeps ``FOLLOWER_ROOM_M`` plus a follower's length free
+    behind it; a follower (role ``behind``) scales its gap to the ego per trial so it
+    starts on the lane. Agents that the separation rule (``MIN_START_GAP_M``) would push
+    off the lane start are left out of that trial. A scene whose ranges would have to
+    shrink below ``MIN_RANGE_SCALE`` cannot be played (``reason`` says why).
+    """
+    key = (preset, junction.net_file, junction.junction_id, float(ego_bearing_deg))
+    fit = _FITS.get(key)
+    if fit is None:
+        fit = _FITS[key] = _scene_fit(preset, junction, float(ego_bearing_deg))
+    return fit
+
+
+_FITS: dict[tuple, SceneFit] = {}
+
+
 def make_trial(preset: ScenePreset, junction: Junction, seed: int,
                trial_cfg: TrialConfig = TrialConfig(), ego_bearing_deg: float = 270.0) -> TrialSpec:
     """Sample the concrete trial of ``preset`` on ``junction`` for ``seed``.
 
-    Raises :class:`SceneError` if the junction lacks the ego's command; agents whose
-    role or command the junction lacks are left out (``skipped_agents`` tells which).
+    Start ranges follow :func:`scene_fit`. Raises :class:`SceneError` if the scene cannot
+    be played on the junction (no such ego command, or approaches far too short); agents
+    whose role or command the junction lacks are left out.
     """
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise SceneError(f"a trial seed must be a non-negative integer, got {seed!r}")
+    fit = scene_fit(preset, junction, ego_bearing_deg)
+    if fit.reason:
+        raise SceneError(fit.reason)
     rng = np.random.default_rng(int(seed))
     ego_app = junction.ego_approach(ego_bearing_deg)
-    if preset.command not in ego_app.movements:
-        raise SceneError(f"junction {junction.junction_id!r} has no {preset.command} movement "
-                         f"from the ego's approach {ego_app.edge_id!r} (it has: {', '.join(ego_app.commands)})")
     move = ego_app.movements[preset.command]
-    lane_len = move.entry_s_m
-    ego_d = float(rng.uniform(*preset.ego_start_m))
+    ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    if ego_d > lane_len - EGO_TYPE[1]:
-        raise SceneError(f"approach {ego_app.edge_id!r} is too short ({lane_len:.1f} m) for the ego's "
-                         f"start {ego_d:.1f} m before the junction")
-    ego_pos = lane_len - ego_d
+    ego_pos = move.entry_s_m - ego_d
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
     gx, gy, _ = move.path.point_at(goal_s)
 
@@ -282,31 +373,25 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     agents = []
     for k, spec in enumerate(preset.agents):
         draw = float(rng.uniform(*spec.start_m))  # drawn even when skipped: seeds stay aligned
-        app = roles.get(spec.role)
-        if app is None or spec.command not in app.movements:
+        if not fit.placed[k]:
             continue
-        am = app.movements[spec.command]
-        if spec.role == "behind":
-            pos = ego_pos - draw
-        else:
-            pos = am.entry_s_m - draw
+        am = roles[spec.role].movements[spec.command]
         length = VEHICLE_TYPES[spec.vtype][1]
-        if pos < length:
-            raise SceneError(f"scene {preset.name}: agent {k} ({spec.vtype}, {spec.role}) does not fit on "
-                             f"approach {app.edge_id!r} ({am.entry_s_m:.1f} m long)")
+        if spec.role == "behind":
+            pos = ego_pos - draw * _fit_factor(ego_pos - length, spec.start_m[1])
+        else:
+            pos = am.entry_s_m - draw * fit.scales[k]
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
-        agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts))
-    agents = _separate(agents, move.approach_lane, ego_pos, preset.name)
+        agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
+                                junction.alternatives(am)))
+    agents = _separate(agents, move.approach_lane, ego_pos)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
 
 
-MIN_START_GAP_M = 2.5
-"""Bumper-to-bumper gap kept between vehicles that start on the same lane (m)."""
-
-
-def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float, scene: str) -> tuple[AgentPlan, ...]:
-    """Push agents back along their lane until no two start closer than MIN_START_GAP_M.
+def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[AgentPlan, ...]:
+    """Push agents back along their lane until no two start closer than MIN_START_GAP_M;
+    an agent pushed past the start of its lane is left out of the trial.
 
     Ranges of agents on one arm may overlap for long vehicles; moving the farther one
     back is deterministic, so the seed still fixes the trial.
@@ -315,10 +400,10 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float, scene: str
     by_lane: dict[str, list[int]] = {}
     for i, a in enumerate(agents):
         by_lane.setdefault(a.movement.approach_lane, []).append(i)
-    out = list(agents)
+    out: list[AgentPlan | None] = list(agents)
     for lane, idx in by_lane.items():
         # (front position, length, index) of everything on this lane, nearest the junction first
-        occupants = [(out[i].depart_pos_m, out[i].length_m, i) for i in idx]
+        occupants = [(agents[i].depart_pos_m, agents[i].length_m, i) for i in idx]
         if lane == ego_lane:
             occupants.append((ego_pos, EGO_TYPE[1], -1))
         occupants.sort(key=lambda o: -o[0])
@@ -326,10 +411,11 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float, scene: str
         for pos, length, i in occupants:
             if limit is not None and pos > limit:
                 if i == -1:
-                    raise SceneError(f"scene {scene}: an agent starts in front of the ego on its lane")
+                    raise SceneError("an agent starts in front of the ego on its lane")
                 pos = limit
                 if pos < length:
-                    raise SceneError(f"scene {scene}: the agents do not fit on lane {lane}")
-                out[i] = replace(out[i], depart_pos_m=pos)
+                    out[i] = None  # no room left on this lane
+                    continue
+                out[i] = replace(agents[i], depart_pos_m=pos)
             limit = pos - length - MIN_START_GAP_M
-    return tuple(out)
+    return tuple(a for a in out if a is not None)

@@ -56,13 +56,14 @@ def test_check_reports_approaches_commands_and_densities(nets):
     assert "does not fit" not in out
 
 
-def test_check_says_which_densities_do_not_fit_a_short_arm(tmp_path):
+def test_check_shows_how_start_ranges_adapt_to_a_short_arm(tmp_path):
     res = run(AUTHOR + ["new", "--name", "short", "--out", str(tmp_path), "--arms", "0", "90", "180", "270",
                         "--lengths", "100", "100", "100", "60"])
     assert res.returncode == 0, res.stderr
     lines = {ln.split()[0]: ln for ln in res.stdout.splitlines() if ln.split() and "-" in ln.split()[0]}
-    assert "does not fit" in lines["hard-forward"] and "behind" in lines["hard-forward"]
-    assert "fits (3 agents)" in lines["easy-forward"]  # no follower in easy scenes
+    # the ego's arm is short: its start range shrinks to leave room for its follower
+    assert lines["hard-forward"].split(None, 1)[1].startswith("fits (7 agents; start ranges scaled: ego x0.")
+    assert "fits (3 agents)" in lines["easy-forward"]  # no follower in easy scenes: nothing to shrink
 
 
 def test_two_lanes_per_direction_are_reported(nets):

@@ -99,6 +99,9 @@ def _wait_for_rows(trials, n, deadline_s=120):
 
 
 def _assert_equal_runs(a, b):
+    errors = [(r["method"], r["command"], r["trial"], r["error"]) for _, r in
+              pd.read_csv(b / "trials.csv", dtype=str, keep_default_na=False).iterrows() if r["outcome"] == "error"]
+    assert not errors, f"error rows after resume: {errors[:3]}"
     pd.testing.assert_frame_equal(without_wall_clock(a / "trials.csv"), without_wall_clock(b / "trials.csv"))
     assert (a / "summary.csv").read_bytes() == (b / "summary.csv").read_bytes()
     assert (a / "traces.csv.gz").read_bytes() == (b / "traces.csv.gz").read_bytes()

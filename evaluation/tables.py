@@ -1,0 +1,95 @@
+"""Per-scene success rates of several benchmark folders side by side, as Markdown.
+
+    python evaluation/tables.py results/expert_junctions/*/ [--method expert blind] [--out FILE]
+
+One row per (folder, method): the junction and agent mode from the folder's run.json,
+the success rate (%) of every scene the folder played, the lowest of them, the number
+of ``error`` trials and of collisions where an agent drove into the ego from behind.
+Reads result files only.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from evaluation import report as R  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
+from sumo_bridge.vocabulary import COMMANDS, DENSITIES  # noqa: E402
+
+SCENES = [(d, c) for d in DENSITIES for c in COMMANDS]
+
+
+def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
+    """One dict per method of a finished benchmark folder."""
+    run_path, trials_path = folder / "run.json", folder / "trials.csv"
+    if not run_path.exists() or not trials_path.exists():
+        raise ConfigError(f"{folder} is not a finished benchmark folder (needs run.json and trials.csv)")
+    try:
+        config = json.loads(run_path.read_text())["config"]
+    except (ValueError, KeyError):
+        raise ConfigError(f"{run_path} is not a benchmark run.json") from None
+    trials = R.read_trials(trials_path)
+    out = []
+    for m in dict.fromkeys(r["method"] for r in trials):
+        if methods and m not in methods:
+            continue
+        rows = [r for r in trials if r["method"] == m]
+        cells = {}
+        for d, c in SCENES:
+            played = [r for r in rows if r["density"] == d and r["command"] == c and r["outcome"] != "error"]
+            if played:
+                cells[(d, c)] = 100.0 * sum(r["outcome"] == "success" for r in played) / len(played)
+        out.append({"folder": folder.name, "net": config.get("net", "?"),
+                    "mode": config.get("agent_mode", config.get("trial_config", {}).get("agent_mode", "paper")),
+                    "method": m, "cells": cells, "n": len(rows) // max(len(cells), 1),
+                    "errors": sum(r["outcome"] == "error" for r in rows),
+                    "rear_end_by_agent": sum(r["collision_kind"] == "rear_end_by_agent" for r in rows)})
+    return out
+
+
+def markdown(rows: list[dict]) -> str:
+    scenes = [s for s in SCENES if any(s in r["cells"] for r in rows)]
+    head = ["net", "agents", "method", "n"] + [f"{d[0]}-{c[0]}".upper() for d, c in scenes] + \
+        ["min", "errors", "rear-ended"]
+    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * 3 + ["---:"] * (len(head) - 3)) + " |"]
+    for r in rows:
+        vals = [f"{r['cells'][s]:.0f}" if s in r["cells"] else "-" for s in scenes]
+        low = min(r["cells"].values(), default=float("nan"))
+        lines.append("| " + " | ".join([r["net"], r["mode"], r["method"], str(r["n"])] + vals +
+                                       [f"{low:.1f}", str(r["errors"]), str(r["rear_end_by_agent"])]) + " |")
+    legend = ("Success rate (%) per scene: density (E easy, M middle, H hard, T training scenes) and "
+              "command (F forward, L left, R right); '-' where the junction has no such movement. "
+              "n: trials per scene; rear-ended: collisions of kind rear_end_by_agent.")
+    return "\n".join(lines) + "\n\n" + legend + "\n"
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python evaluation/tables.py", description=__doc__.splitlines()[0])
+    ap.add_argument("dirs", nargs="+", help="finished benchmark folders")
+    ap.add_argument("--method", nargs="+", help="only these methods (default: every method in the folders)")
+    ap.add_argument("--out", help="write the Markdown here instead of printing it")
+    args = ap.parse_args(argv)
+    rows = [row for d in args.dirs for row in folder_rows(Path(d), args.method)]
+    if not rows:
+        raise ConfigError("no trials of the requested methods in those folders")
+    text = f"<!-- made by: python evaluation/tables.py {' '.join(argv)} -->\n\n" + markdown(rows)
+    if args.out:
+        try:
+            Path(args.out).write_text(text)
+        except OSError as exc:
+            raise ConfigError(f"cannot write {args.out}: {exc.strerror or exc}") from None
+    else:
+        print(text, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

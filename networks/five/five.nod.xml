@@ -1,0 +1,10 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- authored by networks/author.py: arms [0.0, 70.0, 140.0, 200.0, 270.0] deg, lengths [100.0, 100.0, 100.0, 100.0, 100.0] m -->
+<nodes>
+    <node id="C" x="0.00" y="0.00" type="priority" radius="8"/>
+    <node id="A0" x="100.00" y="0.00" type="priority"/>
+    <node id="A1" x="34.20" y="93.97" type="priority"/>
+    <node id="A2" x="-76.60" y="64.28" type="priority"/>
+    <node id="A3" x="-93.97" y="-34.20" type="priority"/>
+    <node id="A4" x="-0.00" y="-100.00" type="priority"/>
+</nodes>
