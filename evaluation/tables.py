@@ -2,9 +2,11 @@
 
     python evaluation/tables.py results/expert_junctions/*/ [--method expert blind] [--out FILE]
 
-One row per (folder, method): the junction and agent mode from the folder's run.json,
+One row per (folder, method): the folder, the junction and agent mode from its run.json,
 the success rate (%) of every scene the folder played, the lowest of them, the number
 of ``error`` trials and of collisions where an agent drove into the ego from behind.
+Folders named ``<recipe>-s<seed>`` (one training seed each) are also summarised per
+recipe: per density, the mean over commands, as mean and [min-max] over the seeds.
 Reads result files only.
 """
 from __future__ import annotations
@@ -45,7 +47,7 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
             played = [r for r in rows if r["density"] == d and r["command"] == c and r["outcome"] != "error"]
             if played:
                 cells[(d, c)] = 100.0 * sum(r["outcome"] == "success" for r in played) / len(played)
-        out.append({"folder": folder.name, "net": config.get("net", "?"),
+        out.append({"folder": folder.resolve().name, "net": config.get("net", "?"),
                     "mode": config.get("agent_mode", config.get("trial_config", {}).get("agent_mode", "paper")),
                     "method": m, "cells": cells, "n": len(rows) // max(len(cells), 1),
                     "errors": sum(r["outcome"] == "error" for r in rows),
@@ -55,18 +57,45 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
 
 def markdown(rows: list[dict]) -> str:
     scenes = [s for s in SCENES if any(s in r["cells"] for r in rows)]
-    head = ["net", "agents", "method", "n"] + [f"{d[0]}-{c[0]}".upper() for d, c in scenes] + \
+    head = ["run", "net", "agents", "method", "n"] + [f"{d[0]}-{c[0]}".upper() for d, c in scenes] + \
         ["min", "errors", "rear-ended"]
-    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * 3 + ["---:"] * (len(head) - 3)) + " |"]
+    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join(["---"] * 4 + ["---:"] * (len(head) - 4)) + " |"]
     for r in rows:
         vals = [f"{r['cells'][s]:.0f}" if s in r["cells"] else "-" for s in scenes]
         low = min(r["cells"].values(), default=float("nan"))
-        lines.append("| " + " | ".join([r["net"], r["mode"], r["method"], str(r["n"])] + vals +
+        lines.append("| " + " | ".join([r["folder"], r["net"], r["mode"], r["method"], str(r["n"])] + vals +
                                        [f"{low:.1f}", str(r["errors"]), str(r["rear_end_by_agent"])]) + " |")
     legend = ("Success rate (%) per scene: density (E easy, M middle, H hard, T training scenes) and "
               "command (F forward, L left, R right); '-' where the junction has no such movement. "
               "n: trials per scene; rear-ended: collisions of kind rear_end_by_agent.")
-    return "\n".join(lines) + "\n\n" + legend + "\n"
+    return "\n".join(lines) + "\n\n" + legend + "\n" + seed_summary(rows)
+
+
+def seed_summary(rows: list[dict]) -> str:
+    """Per recipe (folder name without ``-s<seed>``) and method: per density, the mean
+    success rate over its commands, as mean [min-max] over the training seeds."""
+    import re
+    groups: dict[tuple, list[dict]] = {}
+    for r in rows:
+        m = re.fullmatch(r"(.+)-s(\d+)", r["folder"])
+        if m:
+            groups.setdefault((m.group(1), r["method"]), []).append(r)
+    if not groups:
+        return ""
+    dens = [d for d in DENSITIES if any(s[0] == d for r in rows for s in r["cells"])]
+    lines = ["", "Per recipe, over training seeds: mean success rate over the commands of each density, "
+             "mean [min-max] across seeds.", "",
+             "| recipe | method | seeds | " + " | ".join(dens) + " | lowest scene, worst seed |",
+             "| --- | --- | ---: | " + " | ".join(["---:"] * len(dens)) + " | ---: |"]
+    for (recipe, method), rs in groups.items():
+        cells = []
+        for d in dens:
+            avgs = [sum(v for s, v in r["cells"].items() if s[0] == d) / max(1, sum(s[0] == d for s in r["cells"]))
+                    for r in rs]
+            cells.append(f"{sum(avgs) / len(avgs):.1f} [{min(avgs):.0f}-{max(avgs):.0f}]")
+        low = min(min(r["cells"].values(), default=float("nan")) for r in rs)
+        lines.append(f"| {recipe} | {method} | {len(rs)} | " + " | ".join(cells) + f" | {low:.1f} |")
+    return "\n".join(lines) + "\n"
 
 
 @guarded

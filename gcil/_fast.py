@@ -187,7 +187,8 @@ class CompiledForward:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
 
     def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
-        xe = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
+        xe_all = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
+        xe = xe_all[:6]
         xa = np.ascontiguousarray(x_agents, dtype=np.float64).reshape(-1, 6) / self.as_
         if self.kind == "gcil":
             adj = adjacency(np.ascontiguousarray(positions, dtype=np.float64), self.code, self.alpha, self.k)
@@ -196,6 +197,8 @@ class CompiledForward:
             p = mlp3(nn_input(xe, xa, self.nearest), *self.mlp)
         else:
             p = set_sum(xe, xa, *self.phi)
+        if len(xe_all) > 6:
+            p = np.concatenate((p, xe_all[6:]))
         return control(p, *self.trunk, *self.branches[branch])
 
 

@@ -31,6 +31,7 @@ def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> No
     path = Path(path)
     blob = {"format": FORMAT, "version": VERSION, "kind": model.kind, "graph": graph,
             "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES),
+            **({"feature_set": "route", "route_features": list(F.ROUTE_FEATURES)} if model.route_dim else {}),
             "agent_features": list(F.AGENT_FEATURES), "commands": list(COMMANDS),
             "state_dict": {k: v.detach().clone() for k, v in model.state_dict().items()}, "meta": meta}
     tmp = path.with_name(path.name + ".part")
@@ -59,6 +60,10 @@ def read(path: str | Path) -> dict:
         raise CheckpointError(f"{path} holds an unknown model kind {blob.get('kind')!r}")
     if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
         raise CheckpointError(f"{path} was trained on other features than this version computes")
+    if blob.get("feature_set", "paper") not in F.FEATURE_SETS or \
+            (blob.get("feature_set") == "route" and blob.get("route_features") != list(F.ROUTE_FEATURES)):
+        raise CheckpointError(f"{path} was trained on a feature set this version does not compute "
+                              f"({blob.get('feature_set')!r})")
     return blob
 
 

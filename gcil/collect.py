@@ -24,21 +24,46 @@ import numpy as np
 
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
+from sumo_bridge.features import ROUTE_FEATURES
 from sumo_bridge.vocabulary import COMMANDS
 
 from . import dataset as D
 
 
-class NoisyExpert:
-    """Wraps the expert: records each state and label, executes a perturbed action."""
+class Recorder:
+    """A policy that records every state it acts on with the expert's action there (the
+    label); what it executes is decided by :meth:`drive` (here: the label itself)."""
 
-    def __init__(self, expert, rng: np.random.Generator, prob: float, peak: float, dt: float) -> None:
-        self.expert, self.rng, self.prob, self.peak, self.dt = expert, rng, prob, peak, dt
+    def __init__(self, expert) -> None:
+        self.expert = expert
         self.rows: list = []
-        self._noise = None  # (start step, length, peak steer, peak throttle)
 
     def reset(self, spec) -> None:
         self.rows = []
+
+    def drive(self, obs, command: str, label: tuple[float, float]) -> tuple[tuple[float, float], bool]:
+        """(the action to execute, whether it is not the expert's own)."""
+        return label, False
+
+    def act(self, obs, command):
+        label = self.expert.act(obs, command)
+        executed, other = self.drive(obs, command, label)
+        x_ego, x_agents = obs.features()
+        self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y), [(a.x, a.y) for a in obs.agents],
+                          label, executed, other, obs.route_features()))
+        return executed
+
+
+class NoisyExpert(Recorder):
+    """Wraps the expert: records each state and label, executes a perturbed action."""
+
+    def __init__(self, expert, rng: np.random.Generator, prob: float, peak: float, dt: float) -> None:
+        super().__init__(expert)
+        self.rng, self.prob, self.peak, self.dt = rng, prob, peak, dt
+        self._noise = None  # (start step, length, peak steer, peak throttle)
+
+    def reset(self, spec) -> None:
+        super().reset(spec)
         self._noise = None
 
     def _perturbation(self, step: int) -> tuple[float, float]:
@@ -56,19 +81,14 @@ class NoisyExpert:
         shape = 1.0 - abs(2.0 * u - 1.0)  # triangular pulse
         return ps * shape, pt * shape
 
-    def act(self, obs, command):
-        steer, throttle = self.expert.act(obs, command)
+    def drive(self, obs, command, label):
+        steer, throttle = label
         ds, dt = self._perturbation(obs.step)
-        ex_s = max(-1.0, min(1.0, steer + ds))
-        ex_t = max(-1.0, min(1.0, throttle + dt))
-        x_ego, x_agents = obs.features()
-        self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y),
-                          [(a.x, a.y) for a in obs.agents], (steer, throttle), (ex_s, ex_t), ds != 0.0 or dt != 0.0))
-        return ex_s, ex_t
+        return (max(-1.0, min(1.0, steer + ds)), max(-1.0, min(1.0, throttle + dt))), ds != 0.0 or dt != 0.0
 
 
 _STEP_COLUMNS = ("ego_features", "agent_features", "ego_positions", "agent_positions", "command", "action",
-                 "executed_action", "noisy", "episode", "t_s")
+                 "executed_action", "noisy", "episode", "t_s", "route_features")
 
 
 class _Columns:
@@ -77,11 +97,11 @@ class _Columns:
     def __init__(self) -> None:
         self.cols: dict[str, list] = {k: [] for k in _STEP_COLUMNS}
         self.offsets = [0]
-        self.episodes: dict[str, list] = {"scene": [], "outcome": [], "seed": [], "steps": []}
+        self.episodes: dict[str, list] = {"scene": [], "outcome": [], "seed": [], "steps": [], "net": []}
 
-    def add_episode(self, rows, cmd_index: int, scene: str, outcome: str, seed: int) -> None:
+    def add_episode(self, rows, cmd_index: int, scene: str, outcome: str, seed: int, net: str) -> None:
         cols, e = self.cols, len(self.episodes["seed"])
-        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy in rows:
+        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy, route in rows:
             cols["ego_features"].append(x_ego)
             cols["agent_features"].append(x_agents)
             cols["ego_positions"].append(ego_xy)
@@ -92,8 +112,9 @@ class _Columns:
             cols["noisy"].append(noisy)
             cols["episode"].append(e)
             cols["t_s"].append(t_s)
+            cols["route_features"].append(route)
             self.offsets.append(self.offsets[-1] + len(x_agents))
-        for k, v in (("scene", scene), ("outcome", outcome), ("seed", seed), ("steps", len(rows))):
+        for k, v in (("scene", scene), ("outcome", outcome), ("seed", seed), ("steps", len(rows)), ("net", net)):
             self.episodes[k].append(v)
 
     def arrays(self) -> dict[str, np.ndarray]:
@@ -117,62 +138,117 @@ class _Columns:
             "episode_outcome": np.asarray(ep["outcome"], dtype=str),
             "episode_seed": np.asarray(ep["seed"], dtype=np.int64),
             "episode_steps": np.asarray(ep["steps"], dtype=np.int64),
+            "route_features": np.asarray(cols["route_features"], dtype=f32).reshape(-1, len(ROUTE_FEATURES)),
+            "episode_net": np.asarray(ep["net"], dtype=str),
         }
 
 
-def collect(out: Path, scenes: list[str], episodes: int, seed: int, net: str | None,
-            noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
-            agent_mode: str = "follow") -> dict:
-    from dataclasses import asdict
+def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_scenes: int):
+    """(net index, net, preset, trial seed, episode index) of every episode, in order.
 
+    ``None`` as a net plays each preset on its shipped net. Random scenes are sampled
+    per (run seed, net index, episode) on each net, so adding a net never changes the
+    scenes of the others."""
+    from sumo_bridge import shipped_net
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import sample_scene, scene_fit
+
+    for n, net in enumerate(nets):
+        for preset in presets:
+            path = net or str(shipped_net(preset.net))
+            fit = scene_fit(preset, Junction.from_net(path))
+            if fit.reason:
+                continue  # the junction lacks the command or the room: nothing to demonstrate
+            for i in range(episodes):
+                yield n, path, preset, seed + i, i
+        if net is not None:
+            junction = Junction.from_net(net)
+            for i in range(random_scenes):
+                rng = np.random.default_rng([seed, n, i, 7])
+                yield n, net, sample_scene(rng, junction, f"random-{i}"), seed + i, i
+
+
+def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc: str = "collect"):
+    """Play every episode of ``plan`` (see :func:`_episodes`) with the :class:`Recorder`
+    that ``make_recorder(net index, preset, episode index)`` returns; (columns, steps).
+    An episode SUMO cannot play (a :class:`SimulationError`, e.g. a refused insertion)
+    is left out with a warning; the rest are kept."""
+    from sumo_bridge.errors import SimulationError
     from tqdm import tqdm
 
-    from sumo_bridge import features as F
-    from sumo_bridge import shipped_net
-    from sumo_bridge.config import EgoConfig, TrialConfig
     from sumo_bridge.episode import run_trial
-    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
     from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import get_scene, make_trial
+    from sumo_bridge.scenes import make_trial
     from sumo_bridge.sim import Simulation
+
+    data = _Columns()
+    total_steps = 0
+    bar = tqdm(total=len(plan), unit="episode", disable=not progress, desc=desc)
+    sim = Simulation(plan[0][1], trial_cfg)
+    try:
+        for n, net, preset, trial_seed, i in plan:
+            spec = make_trial(preset, Junction.from_net(net), trial_seed, trial_cfg)
+            recorder = make_recorder(n, preset, i)
+            try:
+                res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
+            except SimulationError as exc:
+                print(f"warning: left out {preset.name} seed {trial_seed} on {net}: {exc}", file=sys.stderr)
+                continue
+            data.add_episode(recorder.rows, COMMANDS.index(preset.command), preset.name, res.outcome, trial_seed,
+                             _relative_net(net))
+            total_steps += len(recorder.rows)
+            bar.update()
+            bar.set_postfix(steps=total_steps)
+    finally:
+        sim.close()
+        bar.close()
+    return data, total_steps
+
+
+def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[str] | None,
+            noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
+            agent_mode: str = "follow", random_scenes: int = 0) -> dict:
+    from dataclasses import asdict
+
+    from sumo_bridge import features as F
+    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+    from sumo_bridge.scenes import get_scene
 
     presets = [get_scene(s) for s in scenes]
     ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig()
     expert = ExpertPolicy(ego_cfg, expert_cfg)
-    data = _Columns()
+    plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0))
+    if not plan:
+        raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
+
+    def noisy(n, preset, i):
+        # noise stream per (run seed, scene, episode[, net]): independent of the order
+        key = [seed, COMMANDS.index(preset.command), i, sum(map(ord, preset.name))] + ([n] if n else [])
+        return NoisyExpert(expert, np.random.default_rng(key), noise_prob, noise_max, trial_cfg.step_length_s)
     t0 = time.perf_counter()
-    total_steps = 0
-    bar = tqdm(total=len(presets) * episodes, unit="episode", disable=not progress)
-    sim = Simulation(net or shipped_net(presets[0].net), trial_cfg)
-    try:
-        for preset in presets:
-            junction = Junction.from_net(net or shipped_net(preset.net))
-            cmd_index = COMMANDS.index(preset.command)
-            for i in range(episodes):
-                spec = make_trial(preset, junction, seed + i, trial_cfg)
-                # noise stream per (run seed, scene, episode): independent of the order
-                rng = np.random.default_rng([seed, cmd_index, i, sum(map(ord, preset.name))])
-                wrapper = NoisyExpert(expert, rng, noise_prob, noise_max, trial_cfg.step_length_s)
-                res = run_trial(sim, spec, wrapper, ego_cfg, trial_cfg, record=False)
-                data.add_episode(wrapper.rows, cmd_index, preset.name, res.outcome, seed + i)
-                total_steps += len(wrapper.rows)
-                bar.update()
-                bar.set_postfix(steps=total_steps)
-    finally:
-        sim.close()
-        bar.close()
+    data, total_steps = record(plan, noisy, ego_cfg, trial_cfg, progress)
     wall = time.perf_counter() - t0
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
-            "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "net": net,
-            "noise_prob_per_s": noise_prob, "noise_max": noise_max,
+            "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "nets": nets,
+            "random_scenes_per_net": random_scenes, "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
+            "route_features": list(F.ROUTE_FEATURES),
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
             "expert_config": asdict(expert_cfg)}
     digest = D.save(out, arrays, meta)
     outcomes = {o: int((arrays["episode_outcome"] == o).sum()) for o in sorted(set(data.episodes["outcome"]))}
     return {"out": str(out), "sha256": digest, "steps": total_steps, "episodes": len(data.episodes["seed"]),
             "outcomes": outcomes, "wall_s": wall, "steps_per_s": total_steps / wall if wall else 0.0}
+
+
+def _relative_net(net: str) -> str:
+    from sumo_bridge import NETWORKS_DIR
+    try:
+        return str(Path(net).resolve().relative_to(NETWORKS_DIR.parent))
+    except ValueError:
+        return str(Path(net).resolve())
 
 
 @guarded
@@ -184,7 +260,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="first trial seed; also seeds the noise (default: 0)")
     ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"],
                     help="scene presets (default: the three training scenes)")
-    ap.add_argument("--net", help="play the scenes on this .net.xml instead of their shipped nets")
+    ap.add_argument("--net", nargs="+", help="play the scenes on these .net.xml files instead of their shipped nets "
+                    "(several: every scene on every net)")
+    ap.add_argument("--random-scenes", type=int, default=0,
+                    help="with --net: also this many sampled scenes per net (sumo_bridge.scenes.sample_scene)")
     ap.add_argument("--noise-prob", type=float, default=0.0,
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
@@ -209,12 +288,16 @@ def main(argv: list[str] | None = None) -> int:
         raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
     if out.is_dir():
         raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
+    if args.random_scenes < 0 or (args.random_scenes and not args.net):
+        raise GcilError("--random-scenes takes a count >= 0 and needs --net")
     if args.net:
         from sumo_bridge.junction import Junction
-        Junction.from_net(args.net)
+        for net in args.net:
+            Junction.from_net(net)
     try:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
-                          args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode)
+                          args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
+                          random_scenes=args.random_scenes)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

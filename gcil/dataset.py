@@ -19,6 +19,13 @@ Schema (T steps, A agent rows over all steps, E episodes):
 | ``episode_seed``, ``episode_steps`` | (E,) int64 | trial seed and length per episode |
 | ``meta`` | () str | JSON: schema version, feature names, configs, command line, seeds |
 
+Optional (written by the current collector; older files lack them):
+
+| key | shape, dtype | what |
+| --- | --- | --- |
+| ``route_features`` | (T, 10) float32 | ``r`` (``sumo_bridge.features.ROUTE_FEATURES``), for the ``route`` feature set |
+| ``episode_net`` | (E,) str | the network each episode was played on |
+
 Files are written with fixed zip timestamps, so the same content gives the same bytes.
 """
 from __future__ import annotations
@@ -38,6 +45,9 @@ SCHEMA_VERSION = 1
 ARRAY_KEYS = ("ego_features", "agent_features", "agent_offsets", "ego_positions", "agent_positions",
               "command", "action", "executed_action", "noisy", "episode", "t_s", "episode_scene",
               "episode_outcome", "episode_seed", "episode_steps")
+
+
+OPTIONAL_KEYS = ("route_features", "episode_net")
 
 
 class DatasetError(GcilError):

@@ -29,6 +29,7 @@ import torch
 from torch import nn
 
 from sumo_bridge.errors import ConfigError
+from sumo_bridge.features import FEATURE_SETS, ROUTE_FEATURES
 from sumo_bridge.vocabulary import COMMANDS
 
 KINDS = ("gcil", "nn-cil", "set-cil")
@@ -78,9 +79,17 @@ class CILModel(nn.Module):
     def __init__(self, **hparams) -> None:
         super().__init__()
         self.hparams = {**DEFAULT_HPARAMS[self.kind], **hparams}
-        self.register_buffer("ego_scale", torch.ones(6))
+        self.route_dim = int(self.hparams.get("route_dim", 0))
+        """Width of the route features appended to ``x_ego`` (0: the paper's feature set)."""
+        if self.route_dim not in (0, len(ROUTE_FEATURES)):
+            raise ConfigError(f"{type(self).__name__}: route_dim must be 0 or {len(ROUTE_FEATURES)}, got {self.route_dim}")
+        self.register_buffer("ego_scale", torch.ones(6 + self.route_dim))
         self.register_buffer("agent_scale", torch.ones(6))
-        self.control = Control(self.perception_dim)
+        self.control = Control(self.perception_dim + self.route_dim)
+
+    @property
+    def feature_set(self) -> str:
+        return "route" if self.route_dim else "paper"
 
     def set_scales(self, ego_scale, agent_scale) -> None:
         self.ego_scale.copy_(torch.as_tensor(ego_scale, dtype=torch.float32).clamp_min(1e-3))
@@ -90,7 +99,13 @@ class CILModel(nn.Module):
         return x_ego / self.ego_scale, agents / self.agent_scale * mask.unsqueeze(-1)
 
     def forward(self, x_ego, agents, mask, adj=None) -> torch.Tensor:
-        return self.control(self.perceive(*self.scaled(x_ego, agents, mask), mask, adj))
+        """``x_ego`` (B, 6 + route_dim): the paper's ego features, then the route features,
+        which go straight into the control module beside the perception vector."""
+        xe, xa = self.scaled(x_ego, agents, mask)
+        p = self.perceive(xe[:, :6], xa, mask, adj)
+        if self.route_dim:
+            p = torch.cat([p, xe[:, 6:]], dim=1)
+        return self.control(p)
 
     def perceive(self, x_ego, agents, mask, adj) -> torch.Tensor:
         raise NotImplementedError
@@ -174,5 +189,11 @@ class SetCIL(CILModel):
 MODELS = {"gcil": GCIL, "nn-cil": NNCIL, "set-cil": SetCIL}
 
 
-def make_model(kind: str, **hparams) -> CILModel:
+def make_model(kind: str, feature_set: str = "paper", **hparams) -> CILModel:
+    """A fresh model; ``feature_set`` ``route`` appends the route features (10-d) to the
+    control module's input (``hparams["route_dim"]``)."""
+    if feature_set not in FEATURE_SETS:
+        raise ConfigError(f"unknown feature set {feature_set!r}; known: {', '.join(FEATURE_SETS)}")
+    if feature_set == "route":
+        hparams = {**hparams, "route_dim": len(ROUTE_FEATURES)}
     return MODELS[check_kind(kind)](**hparams)

@@ -61,7 +61,8 @@ class NumpyForward:
             self.phi = _dense(model.phi)
 
     def __call__(self, x_ego: np.ndarray, x_agents: np.ndarray, adj: np.ndarray | None, branch: int) -> np.ndarray:
-        xe = x_ego / self.ego_scale
+        xe_all = x_ego / self.ego_scale
+        xe, route = xe_all[:6], xe_all[6:]
         xa = x_agents / self.agent_scale
         n = len(xa)
         if self.kind == "gcil":
@@ -80,6 +81,8 @@ class NumpyForward:
             p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]
         else:
             p = _relu_stack(np.vstack([xe[None], xa]), self.phi).sum(0)
+        if len(route):
+            p = np.concatenate([p, route])
         z = _relu_stack(p[None], self.trunk)
         (w1, b1), (w2, b2) = self.branches[branch]
         z = z @ w1
@@ -99,6 +102,8 @@ class LearnedPolicy:
         self.model, self.graph, self.backend = model.eval(), graph, backend
         self.name = name or model.kind
         self._gcil = model.kind == "gcil"
+        self.route = bool(model.route_dim)
+        """Whether the model takes the route features (``obs.route_features()``) too."""
         if self._gcil:
             check_strategy(graph)
         self._np = NumpyForward(model) if backend in ("numpy", "numba") else None
@@ -132,4 +137,6 @@ class LearnedPolicy:
 
     def act(self, obs, command: str) -> tuple[float, float]:
         x_ego, x_agents = obs.features()
+        if self.route:
+            x_ego = np.concatenate([x_ego, obs.route_features()])
         return self.act_features(x_ego, x_agents, obs.positions(), command)

@@ -91,9 +91,19 @@ def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
     return train_ep[ep_of_step], val_ep[ep_of_step]
 
 
-def prepare(ds: D.Dataset, kind: str, graph: str | None) -> dict:
+def ego_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
+    """``x_ego`` as the model takes it: (T, 6), or (T, 16) with the route features."""
+    if feature_set == "paper":
+        return ds["ego_features"]
+    if "route_features" not in ds.arrays:
+        raise GcilError("the dataset has no route features (collected by an older gcil.collect); "
+                        "collect it again or train with --features paper")
+    return np.concatenate([ds["ego_features"], ds["route_features"]], axis=1)
+
+
+def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper") -> dict:
     """All steps padded (and their adjacency for gcil) as torch tensors."""
-    b = pad_steps(ds["ego_features"], ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
+    b = pad_steps(ego_inputs(ds, feature_set), ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
     if kind == "gcil":
         b = with_adjacency(b, graph)
@@ -182,21 +192,21 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
 
 
 def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
-          argv: list[str], progress: bool = True) -> dict:
+          argv: list[str], progress: bool = True, feature_set: str = "paper") -> dict:
     ds = D.load(data_path)
     digest = D.file_hash(data_path)
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
     gen = torch.Generator().manual_seed(cfg.seed)
     train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
-    data = prepare(ds, kind, graph)
+    data = prepare(ds, kind, graph, feature_set)
 
-    model = make_model(kind)
+    model = make_model(kind, feature_set)
     tr = torch.from_numpy(np.flatnonzero(train_mask))
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
     agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(ds["ego_features"][train_mask].std(0), ds["agent_features"][agent_train].std(0))
+    model.set_scales(ego_inputs(ds, feature_set)[train_mask].std(0), ds["agent_features"][agent_train].std(0))
 
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")
@@ -246,6 +256,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
     ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
     ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
+    ap.add_argument("--features", default="paper", choices=None,
+                    help="ego feature set: paper (default) or route (adds the route features, "
+                         "sumo_bridge.features.ROUTE_FEATURES)")
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
@@ -274,7 +287,10 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
     if out.is_dir():
         raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
-    res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet)
+    from sumo_bridge.features import FEATURE_SETS
+    if args.features not in FEATURE_SETS:
+        raise ConfigError(f"unknown --features {args.features!r}; known: {', '.join(FEATURE_SETS)}")
+    res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features)
     b = res["best"]
     print(f"{res['out']}: best val loss {b['val_loss']:.5f} at iteration {b['iteration']} "
           f"(forward {b['val_forward']:.5f}, left {b['val_left']:.5f}, right {b['val_right']:.5f}); "

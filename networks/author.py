@@ -117,16 +117,21 @@ def new(args) -> int:
     if not args.name.replace("-", "").replace("_", "").isalnum():
         raise ConfigError(f"--name {args.name!r} must be letters, digits, '-' or '_'")
     folder = Path(args.out) if args.out else HERE / args.name
-    folder.mkdir(parents=True, exist_ok=True)
-    nod, edg = plain_xml(p)
-    (folder / f"{args.name}.nod.xml").write_text(nod)
-    (folder / f"{args.name}.edg.xml").write_text(edg)
-    net = run_netconvert(folder, args.name)
-    params = {"made_by": "python networks/author.py " + " ".join(sys.argv[1:] if args.argv is None else args.argv),
-              "name": args.name, **p}
-    (folder / f"{args.name}.params.json").write_text(json.dumps(params, indent=2) + "\n")
+    made_by = "python networks/author.py " + " ".join(sys.argv[1:] if args.argv is None else args.argv)
+    net = make(args.name, p, folder, made_by)
     print(f"wrote {net}")
     return check_report(net, None)
+
+
+def make(name: str, p: dict, folder: Path, made_by: str) -> Path:
+    """Write the plain XML, build the net and record the parameters; ``p`` as :func:`validate` returns."""
+    folder.mkdir(parents=True, exist_ok=True)
+    nod, edg = plain_xml(p)
+    (folder / f"{name}.nod.xml").write_text(nod)
+    (folder / f"{name}.edg.xml").write_text(edg)
+    net = run_netconvert(folder, name)
+    (folder / f"{name}.params.json").write_text(json.dumps({"made_by": made_by, "name": name, **p}, indent=2) + "\n")
+    return net
 
 
 def density_fit(junction) -> dict:

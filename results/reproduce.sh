@@ -1,29 +1,51 @@
 #!/usr/bin/env bash
 # Regenerates every reference folder under results/ from the shipped checkpoints
 # (gcil/checkpoints/, themselves reproduced by `python -m gcil.ship`). Run from the
-# repository root with the project installed; about 5 minutes on 2 cores.
+# repository root with the project installed; about 10 minutes on 2 cores.
+# Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
+# junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
+# agents ignore the ego everywhere, as in the paper). Each run.json records its mode.
 set -euo pipefail
 PY=${PY:-python}
 B="$PY evaluation/benchmark.py --quiet"
 fresh() { rm -rf "results/$1"; }
+ALL="--method gcil nn-cil set-cil expert blind"
 
 # the protocol (docs/method.md, section 6): 9 test scenes x 70 trials x 5 methods, and the ablation
-fresh benchmark;  $B --density all --method gcil nn-cil set-cil expert blind --out results/benchmark
-fresh ablation;   $B --ablation --out results/ablation
+fresh benchmark;        $B --density all $ALL --out results/benchmark
+fresh benchmark_paper;  $B --density all $ALL --agent-mode paper --out results/benchmark_paper
+fresh ablation;         $B --ablation --out results/ablation
+fresh ablation_paper;   $B --ablation --agent-mode paper --out results/ablation_paper
 # closed loop on the training scenes (unseen seeds), every shipped checkpoint
 fresh train_scenes
-$B --density train --method gcil nn-cil set-cil expert blind --out results/train_scenes \
+$B --density train $ALL --out results/train_scenes \
    --checkpoint gcil/checkpoints/gcil.pt gcil/checkpoints/gcil-fully-connected.pt gcil/checkpoints/gcil-star.pt \
                 gcil/checkpoints/gcil-unweighted.pt gcil/checkpoints/nn-cil.pt gcil/checkpoints/set-cil.pt
-# an authored junction (networks/skew, made by networks/author.py; see its params.json)
-fresh skew_hard;  $B --density hard --net networks/skew/skew.net.xml --method gcil nn-cil set-cil expert blind --out results/skew_hard
+# an authored, held-out junction (networks/skew, made by networks/author.py; see its params.json)
+fresh skew;  $B --density all --net networks/skew/skew.net.xml $ALL --out results/skew
 # diagnosis: swap scenes and junctions
 fresh diagnosis_test_scenes_on_train_junction
 $B --density easy middle hard --net networks/train/train.net.xml --out results/diagnosis_test_scenes_on_train_junction
 fresh diagnosis_train_scenes_on_test_junction
 $B --density train --net networks/test/test.net.xml --out results/diagnosis_train_scenes_on_test_junction
+# the rule-based rows on every scene of the shipped junctions
+fresh rule_based; mkdir -p results/rule_based
+$PY -m evaluation.survey --policy expert blind --seeds 70 --csv results/rule_based/trials.csv \
+    --summary-csv results/rule_based/summary.csv > /dev/null
+# the expert (the upper bound and the labeller) and the blind driver on six junctions, both agent modes
+fresh expert_junctions
+for net in test skew rbl80 twolane tee five; do
+  for mode in follow paper; do
+    $B --density all --method expert blind --net "networks/$net/$net.net.xml" --agent-mode $mode --no-traces \
+       --out "results/expert_junctions/$net-$mode" > /dev/null
+  done
+done
+$PY evaluation/tables.py results/expert_junctions/*-follow results/expert_junctions/*-paper \
+    --out results/expert_junctions/README.md
 
-for d in benchmark ablation train_scenes skew_hard diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
+for d in benchmark benchmark_paper ablation ablation_paper train_scenes skew \
+         diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null
 done
 $PY evaluation/compare.py results/benchmark --ablation results/ablation --out results/paper_comparison.md
+$PY evaluation/compare.py results/benchmark_paper --ablation results/ablation_paper --out results/paper_comparison_paper.md

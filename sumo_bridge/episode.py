@@ -76,6 +76,14 @@ class Observation:
         x_ego = F.ego_features(e.x, e.y, e.yaw, e.speed, e.slip, self.goal_xy, self.preferred_speed_mps)
         return x_ego, F.agent_features(e.x, e.y, e.yaw, e.speed, e.slip, self.agent_array())
 
+    def route_features(self) -> np.ndarray:
+        """``r`` (10,): the ego's route in its own frame, :data:`sumo_bridge.features.ROUTE_FEATURES`."""
+        e, path, s = self.ego, self.path, self.path_s_m
+        ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
+        move = self.movement
+        return F.route_features(e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead,
+                                move.entry_s_m - s, move.exit_s_m - s)
+
     def node_features(self) -> np.ndarray:
         return F.node_features(*self.features())
 

@@ -57,3 +57,44 @@ def node_features(x_ego: np.ndarray, x_agents: np.ndarray) -> np.ndarray:
     nodes[:, :6] = x_ego
     nodes[1:, 6:] = x_agents
     return nodes
+
+
+# --- the route feature set ------------------------------------------------------------
+FEATURE_SETS = ("paper", "route")
+"""``paper``: ``x_ego`` and ``x_i`` as above. ``route``: the same, plus :data:`ROUTE_FEATURES`."""
+LOOKAHEAD_M = (5.0, 10.0, 20.0)
+"""Arc lengths ahead of the ego's projection at which the reference path is sampled (m)."""
+ROUTE_CLIP_M = 50.0
+"""Distances along the path to the junction are clipped to [-ROUTE_CLIP_M, ROUTE_CLIP_M] (m)."""
+ROUTE_FEATURES = ("lateral", "heading_err") + tuple(f"ahead{int(d)}_{ax}" for d in LOOKAHEAD_M for ax in "xy") \
+    + ("to_entry", "to_exit")
+"""Where the lane and the junction are, in the ego frame (``r``, 10-d):
+
+- ``lateral``: signed offset of the ego centre from the reference path (m, left of the
+  path positive): how far it has drifted, which the goal alone cannot tell.
+- ``heading_err``: ego yaw minus the path's heading at the projection (rad, wrapped):
+  the steering error a driver corrects first.
+- ``ahead{5,10,20}_{x,y}``: the reference path 5, 10 and 20 m ahead of the projection,
+  in the ego frame (m): the curve to come, on any junction geometry.
+- ``to_entry``, ``to_exit``: arc length from the ego centre to where the junction begins
+  and ends on its path (m; negative once past; clipped to +-ROUTE_CLIP_M): where to
+  wait and when it is through, which ``d_goal`` ties to one geometry.
+"""
+
+
+def route_features(x: float, y: float, yaw: float, lateral_m: float, path_heading: float,
+                   ahead_xy, to_entry_m: float, to_exit_m: float) -> np.ndarray:
+    """``r`` (10,) from the ego pose and its reference path (see :data:`ROUTE_FEATURES`).
+
+    ``ahead_xy``: the world points of the path at :data:`LOOKAHEAD_M` ahead, (3, 2)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    out = np.empty(len(ROUTE_FEATURES))
+    out[0] = lateral_m
+    out[1] = math.atan2(math.sin(yaw - path_heading), math.cos(yaw - path_heading))
+    for k, (px, py) in enumerate(ahead_xy):
+        dx, dy = px - x, py - y
+        out[2 + 2 * k] = c * dx + s * dy
+        out[3 + 2 * k] = -s * dx + c * dy
+    out[-2] = min(max(to_entry_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
+    out[-1] = min(max(to_exit_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
+    return out

@@ -78,9 +78,10 @@ def _a(role, command, vtype, lo, hi, vmax=None):
 
 
 # Followers on the ego's arm start 40-52 m behind it and are capped well below the
-# ego's preferred speed (8 m/s): an ego that drives on is never caught, one that waits
-# in their way for more than ~10 s is. (Followers 28-40 m behind at 7 m/s hit the
-# expert in most trials where it had to wait: the scenes were changed, not the bar.)
+# ego's preferred speed (8 m/s): an ego that drives on is never caught; in the paper's
+# agent mode one that waits in their way for more than ~10 s is. (Followers 28-40 m
+# behind at 7 m/s hit the expert in most trials where it had to wait in that mode: the
+# scenes were changed, not the bar.)
 _FOLLOW = 5.0
 _BEHIND = (40, 52)
 
@@ -263,6 +264,9 @@ MIN_RANGE_SCALE = 0.3
 scene is not the same scene any more and cannot be played on that junction."""
 FOLLOWER_ROOM_M = 12.0
 """Room kept behind the ego's start for a follower of the preset, beyond its length (m)."""
+MIN_FOLLOWER_GAP_M = 15.0
+"""A follower starts at least this far (bumper to bumper) behind the ego, or not at all:
+closer, SUMO refuses to insert the ego in front of it (m)."""
 
 
 @dataclass(frozen=True)
@@ -333,7 +337,8 @@ def scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float = 
     draw is the same, only scaled, so a junction where everything fits plays exactly the
     preset. The ego's range keeps ``FOLLOWER_ROOM_M`` plus a follower's length free
     behind it; a follower (role ``behind``) scales its gap to the ego per trial so it
-    starts on the lane. Agents that the separation rule (``MIN_START_GAP_M``) would push
+    starts on the lane, and is left out of a trial where that gap would be below
+    ``MIN_FOLLOWER_GAP_M``. Agents that the separation rule (``MIN_START_GAP_M``) would push
     off the lane start are left out of that trial. A scene whose ranges would have to
     shrink below ``MIN_RANGE_SCALE`` cannot be played (``reason`` says why).
     """
@@ -378,7 +383,10 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         am = roles[spec.role].movements[spec.command]
         length = VEHICLE_TYPES[spec.vtype][1]
         if spec.role == "behind":
-            pos = ego_pos - draw * _fit_factor(ego_pos - length, spec.start_m[1])
+            gap = draw * _fit_factor(ego_pos - length, spec.start_m[1])
+            if gap - EGO_TYPE[1] < MIN_FOLLOWER_GAP_M:
+                continue  # no room for this follower in this trial
+            pos = ego_pos - gap
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
@@ -419,3 +427,40 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
                 out[i] = replace(agents[i], depart_pos_m=pos)
             limit = pos - length - MIN_START_GAP_M
     return tuple(a for a in out if a is not None)
+
+
+# --- randomised traffic -----------------------------------------------------------------
+SAMPLER_TYPES = ("car", "van", "truck", "motorcycle", "bicycle")
+SAMPLER_TYPE_WEIGHTS = (0.45, 0.15, 0.1, 0.15, 0.15)
+SAMPLER_MAX_AGENTS = 8
+
+
+def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "random",
+                 ego_bearing_deg: float = 270.0) -> ScenePreset:
+    """A random scene preset for ``junction`` (training traffic beside the paper's scenes).
+
+    The ego's command is uniform over those its approach has; 0-8 agents
+    (``SAMPLER_MAX_AGENTS``), each with a role uniform over the junction's arms (its own
+    arm included: followers), a command uniform over that arm's movements, a type from
+    ``SAMPLER_TYPES`` (cars most often, bicycles included) and a 12 m wide start range
+    5-75 m before its stop line (followers: 22-54 m behind the ego, capped at 4-7 m/s).
+    Some agents cross the ego's path, some do not; :func:`scene_fit` fits the ranges to
+    the junction like any preset's. Deterministic for the generator's state.
+    """
+    ego_app = junction.ego_approach(ego_bearing_deg)
+    command = str(rng.choice(ego_app.commands))
+    roles = junction.roles(ego_app)
+    role_names = [r for r in ROLES if r in roles]
+    agents = []
+    for _ in range(int(rng.integers(0, SAMPLER_MAX_AGENTS + 1))):
+        role = str(rng.choice(role_names))
+        cmd = str(rng.choice(roles[role].commands))
+        vtype = str(rng.choice(SAMPLER_TYPES, p=SAMPLER_TYPE_WEIGHTS))
+        if role == "behind":
+            lo = float(rng.uniform(22.0, 42.0))
+            agents.append(AgentSpec(role, cmd, vtype, (lo, lo + 12.0), float(rng.uniform(4.0, 7.0))))
+        else:
+            lo = float(rng.uniform(5.0, 63.0))
+            agents.append(AgentSpec(role, cmd, vtype, (lo, lo + 12.0)))
+    return ScenePreset(name, command, "random", tuple(agents),
+                       ego_start_m=(20.0, 35.0), ego_speed_mps=(3.0, 8.0), net="test")

@@ -43,3 +43,22 @@ def test_node_features_layout_and_zero_agents():
     assert empty.shape == (0, 6)
     assert F.node_features(x_ego, empty).shape == (1, 12)
     assert len(F.NODE_FEATURES) == 12
+
+
+def test_route_features_by_hand_on_a_constructed_pose_and_path():
+    from sumo_bridge.features import ROUTE_CLIP_M, ROUTE_FEATURES, route_features
+    # the ego at (1, 2) facing north-east (yaw 45 deg), 0.5 m left of a path heading north
+    yaw = math.pi / 4
+    ahead = [(0.5, 7.0), (0.5, 12.0), (0.5, 22.0)]  # path points 5, 10, 20 m ahead (world)
+    r = route_features(1.0, 2.0, yaw, 0.5, math.pi / 2, ahead, 30.0, -80.0)
+    assert len(r) == len(ROUTE_FEATURES) == 10
+    assert r[0] == 0.5
+    assert math.isclose(r[1], -math.pi / 4)  # heading error: 45 deg right of the path
+    c = s = math.sqrt(0.5)
+    for k, (px, py) in enumerate(ahead):
+        dx, dy = px - 1.0, py - 2.0
+        assert math.isclose(r[2 + 2 * k], c * dx + s * dy) and math.isclose(r[3 + 2 * k], -s * dx + c * dy)
+    assert math.isclose(r[2], (-0.5 + 5.0) * c) and math.isclose(r[3], (0.5 + 5.0) * c)  # ahead-left
+    assert r[8] == 30.0 and r[9] == -ROUTE_CLIP_M  # past the exit by 80 m: clipped
+    wrapped = route_features(0.0, 0.0, math.radians(179), 0.0, math.radians(-179), ahead, 0.0, 0.0)
+    assert math.isclose(wrapped[1], math.radians(-2))  # heading error wraps across +-pi

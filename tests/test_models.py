@@ -106,14 +106,19 @@ def test_zero_agents_and_padded_batches_match_single_graphs(kind):
     assert torch.isfinite(batched).all()
 
 
+@pytest.mark.parametrize("features", ["paper", "route"])
 @pytest.mark.parametrize("kind,graph", [("gcil", g) for g in STRATEGIES] + [("nn-cil", None), ("set-cil", None)])
-def test_numba_and_numpy_inference_equal_torch(kind, graph):
+def test_numba_and_numpy_inference_equal_torch(kind, graph, features):
     torch.manual_seed(6)
-    m = make_model(kind)
-    m.set_scales([10, 5, 5, 3, 4, 1], [20, 15, 15, 4, 5, 5])
+    m = make_model(kind, features)
+    route = m.route_dim
+    m.set_scales([10, 5, 5, 3, 4, 1] + ([1.5, 0.3] + [8.0] * 6 + [30, 30] if route else []), [20, 15, 15, 4, 5, 5])
     compiled, plain, ref = (LearnedPolicy(m, graph, b) for b in ("numba", "numpy", "torch"))
+    rng = np.random.default_rng(3)
     for n in (0, 1, 2, 3, 7, 11):
         x_ego, x_agents, pos = scene(n, seed=20 + n)
+        if route:
+            x_ego = np.concatenate([x_ego, rng.normal(0.0, 5.0, route)])
         for cmd in ("forward", "left", "right"):
             want = ref.act_features(x_ego, x_agents, pos, cmd)
             np.testing.assert_allclose(plain.act_features(x_ego, x_agents, pos, cmd), want, rtol=1e-5, atol=1e-6)
@@ -174,3 +179,32 @@ def test_shipped_checkpoints_load_and_match_their_provenance():
         assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
         assert p["command"] == blob["meta"]["made_by"]
         assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
+
+
+def test_route_models_take_the_route_features_and_paper_models_do_not():
+    torch.manual_seed(1)
+    paper, route = make_model("gcil"), make_model("gcil", "route")
+    assert paper.route_dim == 0 and paper.feature_set == "paper" and "route_dim" not in paper.hparams
+    assert route.route_dim == 10 and route.ego_scale.shape == (16,)
+    assert route.control.trunk[0].in_features == paper.control.trunk[0].in_features + 10
+    x_ego, x_agents, pos = scene(3, seed=4)
+    base = np.concatenate([x_ego, np.zeros(10)])
+    moved = base.copy()
+    moved[6 + 2:6 + 8] += 3.0  # the path ahead bends: a route model must answer
+    pol = LearnedPolicy(route.eval(), "n-close", "numpy")
+    assert pol.act_features(base, x_agents, pos, "left") != pol.act_features(moved, x_agents, pos, "left")
+    with pytest.raises(ConfigError, match="feature set"):
+        make_model("gcil", "lanes")
+
+
+def test_a_route_checkpoint_round_trips_with_its_feature_set(tmp_path):
+    from gcil import checkpoint as C
+    torch.manual_seed(2)
+    m = make_model("set-cil", "route")
+    C.save(tmp_path / "r.pt", m, None, {})
+    blob = C.read(tmp_path / "r.pt")
+    assert blob["feature_set"] == "route" and len(blob["route_features"]) == 10
+    loaded, _ = C.load(tmp_path / "r.pt", "set-cil")
+    assert loaded.route_dim == 10
+    for k, v in m.state_dict().items():
+        assert torch.equal(v, loaded.state_dict()[k])

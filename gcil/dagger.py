@@ -1,0 +1,252 @@
+"""DAgger: roll out the learner, let the expert label every state it visits, aggregate, retrain.
+
+    python -m gcil.dagger --data data/family.npz --net NET... --val-net NET... --out runs/dagger
+                          [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
+                          [--episodes 10] [--random-scenes 30] [--train-iterations 6000]
+                          [--val-trials 10] [--seed 0] [--resume]
+
+Iteration 0 trains on ``--data`` (expert demonstrations). Iteration ``i >= 1`` drives
+every training episode with the mixture ``pi_i``: at each step the expert with
+probability ``beta ** i``, else the policy of iteration ``i - 1``; every visited state is
+labelled with the expert's action there (the expert acts on the current observation
+only, so it can label any state). The episodes play ``--scenes`` (default: the three
+training scenes) ``--episodes`` times and ``--random-scenes`` sampled scenes on every
+``--net``, with trial seeds that differ per iteration. The new states join the
+aggregate and the model is retrained on all of it from scratch (same seed).
+
+After every iteration the checkpoint is scored in closed loop on ``--val-net`` (the test
+scenes that fit each validation junction, ``--val-trials`` seeds each); those
+junctions must not be the test junction or ``networks/skew`` (held out, refused).
+Written in ``--out``: ``data-<i>.npz`` (the aggregate), ``iter-<i>.pt`` (with its
+training curve), ``dagger.csv`` (a row per iteration, appended as it finishes),
+``dagger.png`` and ``best.pt`` (the iteration with the best validation success).
+``--resume`` continues a killed run from its last finished iteration.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError, GcilError
+
+from . import dataset as D
+from .collect import Recorder
+from .policy import LearnedPolicy
+
+FIELDS = ("iteration", "beta", "steps", "new_steps", "val_success", "val_collision", "val_trials",
+          "train_val_loss", "wall_s")
+
+
+class MixtureRecorder(Recorder):
+    """Records every state with the expert's label; executes the expert's action with
+    probability ``beta`` per step, else the learner's."""
+
+    def __init__(self, expert, learner, beta: float, rng: np.random.Generator) -> None:
+        super().__init__(expert)
+        self.learner, self.beta, self.rng = learner, beta, rng
+
+    def drive(self, obs, command, label):
+        if self.beta >= 1.0 or self.rng.random() < self.beta:
+            return label, False
+        return self.learner.act(obs, command), True
+
+
+def concat(datasets: list[dict]) -> dict:
+    """One dataset's arrays from several (episode and agent indices renumbered)."""
+    out: dict[str, list] = {}
+    ep0, row0 = 0, 0
+    for arrays in datasets:
+        for k, v in arrays.items():
+            if k == "episode":
+                v = v + ep0
+            elif k == "agent_offsets":
+                v = (v + row0)[1:] if out.get(k) else v + row0
+            out.setdefault(k, []).append(v)
+        ep0 += len(arrays["episode_seed"])
+        row0 += len(arrays["agent_features"])
+    return {k: np.concatenate(v) for k, v in out.items()}
+
+
+def _check_held_out(nets: list[str]) -> None:
+    from sumo_bridge import NETWORKS_DIR
+    held = {(NETWORKS_DIR / "test" / "test.net.xml").resolve(), (NETWORKS_DIR / "skew" / "skew.net.xml").resolve()}
+    for net in nets:
+        if Path(net).resolve() in held:
+            raise ConfigError(f"{net} is held out for evaluation; train and validate on other junctions "
+                              "(e.g. networks/family.py)")
+
+
+def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
+    """Closed-loop success and collision rates (%) of ``checkpoint`` on the test scenes that
+    fit each validation net, ``trials`` seeds each."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
+    from sumo_bridge.sim import Simulation
+
+    policy = LearnedPolicy.from_checkpoint(checkpoint)
+    cfg = TrialConfig()
+    outcomes = []
+    with Simulation(nets[0], cfg) as sim:
+        for net in nets:
+            j = Junction.from_net(net)
+            for name in TEST_SCENES:
+                preset = get_scene(name)
+                if scene_fit(preset, j).reason:
+                    continue
+                for t in range(trials):
+                    spec = make_trial(preset, j, seed + 10_000 + t, cfg)
+                    outcomes.append(run_trial(sim, spec, policy, trial_cfg=cfg, record=False).outcome)
+    n = max(len(outcomes), 1)
+    return {"val_success": 100.0 * outcomes.count("success") / n,
+            "val_collision": 100.0 * outcomes.count("collision") / n, "val_trials": len(outcomes)}
+
+
+def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
+    """Arrays of iteration ``i``'s on-policy episodes, labelled by the expert."""
+    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.scenes import get_scene
+
+    from .collect import _episodes, record
+    learner = LearnedPolicy.from_checkpoint(prev_ckpt)
+    expert, ego_cfg, trial_cfg = ExpertPolicy(), EgoConfig(), TrialConfig()
+    presets = [get_scene(s) for s in args.scenes]
+    # trial seeds of iteration i: disjoint blocks, so every iteration meets new traffic
+    plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes))
+
+    def mixture(n, preset, k):
+        return MixtureRecorder(expert, learner, beta, np.random.default_rng([args.seed, i, n, k, 11]))
+    data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}")
+    return data.arrays()
+
+
+def _train(args, data_path: Path, ckpt: Path) -> float:
+    from . import train as T
+    cmd = ["--data", str(data_path), "--model", args.model, "--features", args.features, "--seed", str(args.seed),
+           "--iterations", str(args.train_iterations), "--eval-every", str(max(1, args.train_iterations // 12)),
+           "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.model == "gcil" else [])
+    if T.main(cmd) != 0:
+        raise GcilError(f"training iteration {ckpt.stem} failed")
+    from .checkpoint import read
+    return float(read(ckpt)["meta"]["metrics"]["best"]["val_loss"])
+
+
+def _done_rows(path: Path) -> list[dict]:
+    if not path.exists():
+        return []
+    with open(path, newline="") as fh:
+        return [r for r in csv.DictReader(fh) if r.get("wall_s")]
+
+
+def run(args, argv: list[str]) -> list[dict]:
+    out = Path(args.out)
+    log = out / "dagger.csv"
+    rows = _done_rows(log)
+    if rows and not args.resume:
+        raise ConfigError(f"{out} already holds a DAgger run; add --resume to continue it or choose another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "run.json").write_text(json.dumps({"made_by": "python -m gcil.dagger " + " ".join(argv),
+                                              "args": {k: v for k, v in vars(args).items() if k != "resume"}},
+                                             indent=2) + "\n")
+    new = not log.exists()
+    with open(log, "a", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=FIELDS)
+        if new:
+            w.writeheader()
+        for i in range(len(rows), args.iterations + 1):
+            t0 = time.perf_counter()
+            beta = args.beta ** i
+            base = D.load(args.data if i == 0 else out / f"data-{i - 1}.npz")
+            fresh = {} if i == 0 else _rollouts(args, out / f"iter-{i - 1}.pt", beta, i)
+            arrays = base.arrays if i == 0 else concat([base.arrays, fresh])
+            meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i}
+            D.save(out / f"data-{i}.npz", arrays, meta)
+            loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
+            val = validate(out / f"iter-{i}.pt", args.val_net, args.val_trials, args.seed)
+            row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
+                   "new_steps": len(fresh.get("command", [])), **{k: round(v, 2) for k, v in val.items()},
+                   "train_val_loss": round(loss, 5), "wall_s": round(time.perf_counter() - t0, 1)}
+            w.writerow(row)
+            fh.flush()
+            rows.append({k: str(v) for k, v in row.items()})
+            print(f"iteration {i}: {row['steps']} steps, validation success {row['val_success']:.1f} %", flush=True)
+    best = max(rows, key=lambda r: (float(r["val_success"]), -int(r["iteration"])))
+    shutil.copyfile(out / f"iter-{best['iteration']}.pt", out / "best.pt")
+    _plot(rows, out / "dagger.png")
+    return rows
+
+
+def _plot(rows: list[dict], path: Path) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    it = [int(r["iteration"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(5, 3.2))
+    ax.plot(it, [float(r["val_success"]) for r in rows], "o-", label="success")
+    ax.plot(it, [float(r["val_collision"]) for r in rows], "s--", label="collision")
+    ax.set_xlabel("DAgger iteration")
+    ax.set_ylabel("validation junctions (%)")
+    ax.set_ylim(0, 100)
+    ax.set_xticks(it)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.dagger", description=__doc__.splitlines()[0])
+    ap.add_argument("--data", required=True, help="initial expert demonstrations (gcil.collect)")
+    ap.add_argument("--net", nargs="+", required=True, help="training junctions for the rollouts")
+    ap.add_argument("--val-net", nargs="+", required=True, help="validation junctions (never the test junction or skew)")
+    ap.add_argument("--out", required=True, help="run folder")
+    ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
+    ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
+    ap.add_argument("--features", default="route", help="paper or route (default: route)")
+    ap.add_argument("--iterations", type=int, default=3, help="DAgger iterations after the first training (default: 3)")
+    ap.add_argument("--beta", type=float, default=0.5, help="expert share at iteration i is beta**i (default: 0.5)")
+    ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"])
+    ap.add_argument("--episodes", type=int, default=10, help="episodes per scene and net per iteration (default: 10)")
+    ap.add_argument("--random-scenes", type=int, default=30, help="sampled scenes per net per iteration (default: 30)")
+    ap.add_argument("--train-iterations", type=int, default=6000, help="optimiser steps per training (default: 6000)")
+    ap.add_argument("--val-trials", type=int, default=10, help="validation seeds per scene and net (default: 10)")
+    ap.add_argument("--seed", type=int, default=0, help="seeds training, mixture draws and trial seeds (default: 0)")
+    ap.add_argument("--resume", action="store_true", help="continue the run in --out")
+    ap.add_argument("--quiet", action="store_true", help="no progress bars")
+    args = ap.parse_args(argv)
+    from sumo_bridge.features import FEATURE_SETS
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene
+
+    from .models import check_kind
+    check_kind(args.model)
+    if args.features not in FEATURE_SETS:
+        raise ConfigError(f"unknown --features {args.features!r}; known: {', '.join(FEATURE_SETS)}")
+    if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
+            or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0:
+        raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta within [0, 1], "
+                          "--train-iterations and --val-trials >= 1")
+    _check_held_out(args.net + args.val_net)
+    for s in args.scenes:
+        get_scene(s)
+    for net in args.net + args.val_net:
+        Junction.from_net(net)
+    D.load(args.data)
+    run(args, argv)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

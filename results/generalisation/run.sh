@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Generalisation experiment: G-CIL with the paper's or the route feature set, trained on the
+# training junction only or on a family of authored junctions, three training seeds each;
+# evaluated on the held-out test junction (never trained on, never used to choose).
+# Run from the repository root with the project installed. Scratch files (family nets,
+# datasets, checkpoints) go to $WORK (default: data/generalisation, not in git); the
+# benchmark folders and the table to results/generalisation/.
+set -euo pipefail
+PY=${PY:-python}
+WORK=${WORK:-data/generalisation}
+OUT=results/generalisation
+ITER=${ITER:-6000}
+SEEDS=${SEEDS:-"0 1 2"}
+mkdir -p "$WORK" "$OUT"
+
+# the family: members 0-8 train, 9-11 are kept for validation (not used by this script)
+[ -d "$WORK/family" ] || $PY networks/family.py --count 12 --seed 0 --out "$WORK/family" > /dev/null
+TRAIN_NETS=$(for k in 0 1 2 3 4 5 6 7 8; do echo "$WORK/family/family-0-00$k/family-0-00$k.net.xml"; done)
+
+# demonstrations (default agent mode: followers see the ego), CIL-style noise
+[ -f "$WORK/train-junction.npz" ] || $PY -m gcil.collect --out "$WORK/train-junction.npz" --episodes 300 \
+    --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
+[ -f "$WORK/family.npz" ] || $PY -m gcil.collect --out "$WORK/family.npz" --episodes 30 --net $TRAIN_NETS \
+    --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
+
+for data in train-junction family; do
+  for feat in paper route; do
+    for s in $SEEDS; do
+      ck="$WORK/gcil-$data-$feat-s$s.pt"
+      [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/$data.npz" --model gcil --features $feat --seed $s \
+          --iterations $ITER --eval-every 500 --out "$ck" --quiet > /dev/null
+      rm -rf "$OUT/$data-$feat-s$s"
+      $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$ck" --no-traces \
+          --out "$OUT/$data-$feat-s$s" > /dev/null
+    done
+  done
+done
+$PY evaluation/tables.py "$OUT"/*-s*/ --out "$OUT/README.md"

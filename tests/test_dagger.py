@@ -1,0 +1,80 @@
+"""DAgger end to end on a tiny set (real SUMO, real training), resume, held-out refusal."""
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gcil import dataset as D
+from gcil.dagger import concat
+
+REPO = Path(__file__).resolve().parent.parent
+TRAIN = str(REPO / "networks" / "train" / "train.net.xml")
+TEE = str(REPO / "networks" / "tee" / "tee.net.xml")
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, timeout=600, cwd=REPO)
+
+
+@pytest.fixture(scope="module")
+def demos(tmp_path_factory):
+    out = tmp_path_factory.mktemp("dagger") / "demos.npz"
+    res = run("gcil.collect", "--out", str(out), "--episodes", "2", "--quiet")
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def dagger(demos, out, *extra):
+    return run("gcil.dagger", "--data", str(demos), "--net", TRAIN, "--val-net", TEE, "--out", str(out),
+               "--episodes", "1", "--random-scenes", "1", "--train-iterations", "30", "--val-trials", "1",
+               "--beta", "0.5", "--quiet", *extra)
+
+
+def test_one_iteration_adds_expert_labelled_on_policy_states_and_resumes(demos, tmp_path):
+    out = tmp_path / "run"
+    res = dagger(demos, out, "--iterations", "1")
+    assert res.returncode == 0, res.stderr
+    d0, d1 = D.load(out / "data-0.npz"), D.load(out / "data-1.npz")
+    n0 = d0.num_steps
+    assert d1.num_steps > n0
+    for k in ("ego_features", "action", "agent_features"):  # the aggregate starts with the demonstrations
+        np.testing.assert_array_equal(d1[k][:len(d0[k])], d0[k])
+    new_exec, new_label, learner = d1["executed_action"][n0:], d1["action"][n0:], d1["noisy"][n0:]
+    assert learner.any() and (~learner).any()  # beta = 0.5: both drove
+    # where the expert drove, it executed its own label; where the learner drove, the
+    # label is still the expert's, and the two differ
+    np.testing.assert_array_equal(new_exec[~learner], new_label[~learner])
+    assert (np.abs(new_exec[learner] - new_label[learner]).sum(1) > 0).mean() > 0.5
+    with open(out / "dagger.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["iteration"] for r in rows] == ["0", "1"] and rows[1]["beta"] == "0.5"
+    assert int(rows[1]["new_steps"]) == d1.num_steps - n0
+    for name in ("iter-0.pt", "iter-1.pt", "best.pt", "dagger.png"):
+        assert (out / name).is_file()
+    again = dagger(demos, out, "--iterations", "1")
+    assert again.returncode == 2 and "--resume" in again.stderr
+    more = dagger(demos, out, "--iterations", "2", "--resume")
+    assert more.returncode == 0, more.stderr
+    with open(out / "dagger.csv", newline="") as fh:
+        assert [r["iteration"] for r in csv.DictReader(fh)] == ["0", "1", "2"]
+    assert D.load(out / "data-2.npz").num_steps > d1.num_steps
+
+
+def test_the_held_out_junctions_are_refused(demos, tmp_path):
+    res = run("gcil.dagger", "--data", str(demos), "--net", TRAIN, "--val-net",
+              str(REPO / "networks" / "skew" / "skew.net.xml"), "--out", str(tmp_path / "x"))
+    assert res.returncode == 2 and "held out" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_concat_renumbers_episodes_and_agent_rows():
+    a = {"episode": np.array([0, 0, 1]), "agent_offsets": np.array([0, 1, 3, 3]), "agent_features": np.zeros((3, 6)),
+         "episode_seed": np.array([5, 6])}
+    b = {"episode": np.array([0, 0]), "agent_offsets": np.array([0, 2, 4]), "agent_features": np.ones((4, 6)),
+         "episode_seed": np.array([7])}
+    c = concat([a, b])
+    np.testing.assert_array_equal(c["episode"], [0, 0, 1, 2, 2])
+    np.testing.assert_array_equal(c["agent_offsets"], [0, 1, 3, 3, 5, 7])
+    np.testing.assert_array_equal(c["episode_seed"], [5, 6, 7])
