@@ -139,7 +139,7 @@ def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, .
         if d not in DENSITY_CHOICES:
             raise ConfigError(f"unknown density {d!r}; known: {', '.join(DENSITY_CHOICES)}")
     densities = list(TEST_DENSITIES) if "all" in args.density else list(dict.fromkeys(args.density))
-    if "train" in densities and len(densities) > 1:
+    if "train" in args.density and len(set(args.density)) > 1:
         raise ConfigError("--density train plays the training junction; run it apart from the test densities")
     commands = list(dict.fromkeys(args.command or COMMANDS))
     for c in commands:
@@ -189,9 +189,13 @@ def plan(args) -> RunPlan:
         raise ConfigError("--trials must be at least 1")
     if args.seed < 0:
         raise ConfigError("--seed must be a non-negative integer")
-    workers = (os.cpu_count() or 1) if args.workers is None else args.workers
+    cores = os.cpu_count() or 1
+    workers = cores if args.workers is None else args.workers
     if workers < 1:
         raise ConfigError("--workers must be at least 1")
+    if workers > cores:
+        print(f"note: --workers {workers} capped at the machine's {cores} cores (one SUMO per core)", file=sys.stderr)
+        workers = cores
     net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
     commands = _playable_commands(junction, net, commands)
@@ -231,20 +235,88 @@ def run_config(p: RunPlan) -> dict:
             "expert_config": asdict(ExpertConfig())}
 
 
+def _previous_run(run_path: Path) -> dict:
+    try:
+        data = json.loads(run_path.read_text())
+    except (OSError, ValueError):
+        raise ConfigError(f"--resume: {run_path} is not readable JSON; the run in {run_path.parent} cannot be "
+                          "matched to a configuration; start it in another --out") from None
+    return data if isinstance(data, dict) else {}
+
+
+def _check_rows(done: dict, jobs, trials_path: Path) -> None:
+    """Every saved row must be one of this run's trials, with its seed and net: a resume
+    never keeps a row that another configuration decided, nor drops one silently."""
+    by_key = {j.key: j for j in jobs}
+    for key, row in done.items():
+        job = by_key.get(key)
+        if job is None:
+            raise ConfigError(f"--resume: {trials_path} holds a trial this run does not have "
+                              f"({' '.join(map(str, key))}); start the run in another --out")
+        if str(row.get("seed")) != str(job.seed) or row.get("net") != job.net_label:
+            raise ConfigError(f"--resume: {trials_path} row {' '.join(map(str, key))} has seed {row.get('seed')} "
+                              f"on {row.get('net')}, this run plays seed {job.seed} on {job.net_label}; "
+                              "start the run in another --out")
+
+
+class _Lock:
+    """``<out>/.lock`` holding the pid of the run that writes the folder; a lock left by
+    a process that no longer exists is taken over."""
+
+    def __init__(self, out: Path) -> None:
+        self.path = out / ".lock"
+
+    def __enter__(self):
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        for _ in range(2):
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+            except FileExistsError:
+                try:
+                    pid = int(self.path.read_text().strip() or 0)
+                except (OSError, ValueError):
+                    pid = 0
+                if pid and _alive(pid):
+                    raise ConfigError(f"{self.path.parent} is being written by another benchmark run (pid {pid}); "
+                                      "wait for it to finish or choose another --out") from None
+                self.path.unlink(missing_ok=True)  # stale: its process is gone
+                continue
+            with os.fdopen(fd, "w") as fh:
+                fh.write(f"{os.getpid()}\n")
+            return self
+        raise ConfigError(f"could not take the lock {self.path}; remove it if no benchmark runs there")
+
+    def __exit__(self, *exc) -> None:
+        self.path.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
     """Check ``p.out`` against ``resume``, write and return the run's metadata."""
     out = p.out
     trials_path, run_path = out / "trials.csv", out / "run.json"
     config = run_config(p)
-    previous = json.loads(run_path.read_text()) if run_path.exists() else {}
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out} is a file; give a folder")
+    previous = _previous_run(run_path) if run_path.exists() else {}
     if out.exists() and (trials_path.exists() or run_path.exists()):
         if not resume:
             raise ConfigError(f"{out} already holds a run; add --resume to continue it or choose another --out")
-        if previous:
-            old = previous.get("config")
-            if old is not None and old != config:
-                raise ConfigError(f"--resume: {out} holds a run with another configuration; "
-                                  "repeat its options or choose another --out")
+        if not previous or previous.get("config") is None:
+            raise ConfigError(f"--resume: {run_path} is missing or holds no configuration, so the trials in "
+                              f"{out} cannot be matched to this run; start it in another --out")
+        if previous["config"] != config:
+            raise ConfigError(f"--resume: {out} holds a run with another configuration; "
+                              "repeat its options or choose another --out")
     elif resume and not out.exists():
         raise ConfigError(f"--resume: {out} does not exist; drop --resume to start the run")
     out.mkdir(parents=True, exist_ok=True)
@@ -315,10 +387,10 @@ def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
             print(f"\nerror: a worker process died; {len(done)} of {len(jobs)} trials are saved in "
                   f"{trials_path}; continue with --resume", file=sys.stderr)
             status = 1
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         print(f"\ninterrupted: {len(done)} of {len(jobs)} trials are saved in {trials_path}; "
               "continue with the same command and --resume", file=sys.stderr)
-        status = 130
+        status = 128 + exc.signum if isinstance(exc, Terminated) else 130
     finally:
         writer.close()
         tracer.close()
@@ -326,7 +398,7 @@ def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
     return status
 
 
-def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> None:
+def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> int:
     """Canonical trials.csv, folded traces, summary.csv, final run.json; print the table."""
     out = p.out
     trials_path = out / "trials.csv"
@@ -346,30 +418,69 @@ def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> N
     print(R.format_table2(summary) if p.ablation else R.format_table1(summary))
     errors = meta["outcomes"].get("error", 0)
     print(f"{len(rows)} trials in {meta['wall_s_last_session']} s with {p.workers} workers"
-          + (f"; {errors} errors (see the error column)" if errors else "") + f"; results in {_label(out)}")
+          + f"; results in {_label(out)}")
+    if errors:
+        print(f"error: {errors} of {len(rows)} trials could not be played (outcome 'error', left out of the "
+              f"rates); their messages are in the error column of {_label(trials_path)}", file=sys.stderr)
+    return 3 if errors else 0
 
 
 def execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
-    """Run (or resume) the plan: open the folder, play what is missing, finish the files."""
+    """Run (or resume) the plan: lock and open the folder, play what is missing, finish the files."""
+    if p.out.exists() and not p.out.is_dir():
+        raise ConfigError(f"--out {p.out} is a file; give a folder")
+    if resume and not p.out.exists():
+        raise ConfigError(f"--resume: {p.out} does not exist; drop --resume to start the run")
+    try:
+        lock = _Lock(p.out).__enter__()
+    except OSError as exc:
+        raise ConfigError(f"cannot write to {p.out}: {exc.strerror or exc}") from None
+    try:
+        return _execute(p, argv, resume, progress)
+    except OSError as exc:  # disk full, read-only folder: the rows so far are on disk
+        raise ConfigError(f"cannot write to {p.out}: {exc.strerror or exc}; the finished trials are kept, "
+                          "continue with the same command and --resume once it is writable") from None
+    finally:
+        lock.__exit__()
+
+
+def _execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
     meta = _open_run(p, argv, resume)
     trials_path = p.out / "trials.csv"
     jobs = jobs_for(p)
     done = {R.key_of(r): r for r in R.read_trials(trials_path)}
+    _check_rows(done, jobs, trials_path)
     wanted = {j.key for j in jobs}
-    if trials_path.exists():  # drop a torn line and anything foreign before appending
-        R.write_csv(trials_path, R.TRIAL_FIELDS, [r for k, r in done.items() if k in wanted])
+    if trials_path.exists():  # drop a torn line before appending
+        R.write_csv(trials_path, R.TRIAL_FIELDS, list(done.values()))
     t0 = time.perf_counter()
     status = _play(p, jobs, done, progress)
     if status == 0:
-        _finish(p, meta, done, wanted, time.perf_counter() - t0)
+        status = _finish(p, meta, done, wanted, time.perf_counter() - t0)
     return status
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP: stop like Ctrl-C (rows kept, workers ended), exit 128 + signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _on_signal(signum, frame) -> None:
+    raise Terminated(signum)
 
 
 @guarded
 def main(argv: list[str] | None = None) -> int:
+    import signal
     argv = list(sys.argv[1:] if argv is None else argv)
     args = parse(argv)
-    return execute(plan(args), argv, args.resume, progress=not args.quiet)
+    p = plan(args)
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _on_signal)
+    return execute(p, argv, args.resume, progress=not args.quiet)
 
 
 if __name__ == "__main__":

@@ -1,9 +1,12 @@
 """Benchmark metrics: rates with Wilson 95 % intervals, navigation time (pure, no SUMO).
 
-A group is one (method, graph, density, command) cell. Rates are percentages of the
-group's trials; ``error`` trials (a crash inside SUMO) count in ``n`` and in no other
-outcome, so a method is never flattered by its crashes. Navigation time is the mean
-over successful trials only (NaN when there is none).
+A group is one (method, graph, density, command) cell. ``n`` counts the trials that were
+played; rates are percentages of them. ``error`` trials (the trial could not be played:
+a SUMO failure, a scene that does not fit) are not a result of the method: they are
+left out of ``n`` and of every rate, and reported apart as ``error_rate``, the
+percentage of all the group's trials. A group with only errors has NaN rates (not
+measured), never 0. Navigation time is the mean over successful trials only (NaN when
+there is none).
 """
 from __future__ import annotations
 
@@ -34,15 +37,16 @@ def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
 
 def summarise_group(outcomes: list[str], nav_times: list[float]) -> dict:
     """Rates (%) with intervals for one group's trial outcomes and nav times (NaN if not a success)."""
-    n = len(outcomes)
     counts = {o: 0 for o in OUTCOMES}
     for o in outcomes:
         if o not in counts:
             raise ValueError(f"unknown outcome {o!r}; known: {', '.join(OUTCOMES)}")
         counts[o] += 1
+    n = len(outcomes) - counts["error"]
     row = {"n": n}
     for o in OUTCOMES:
         row[f"{o}_rate"] = 100.0 * counts[o] / n if n else math.nan
+    row["error_rate"] = 100.0 * counts["error"] / len(outcomes) if outcomes else math.nan
     for o in ("success", "collision"):
         lo, hi = wilson(counts[o], n)
         row[f"{o}_lo"], row[f"{o}_hi"] = 100.0 * lo, 100.0 * hi

@@ -185,14 +185,18 @@ def format_table1(summary: list[dict]) -> str:
             cr = [c["collision_rate"] if c else math.nan for c in cells]
             nt = [c["nav_time_mean_s"] if c else math.nan for c in cells]
             present = [x for x in sr if not math.isnan(x)]
-            avg_sr = sum(present) / len(present)
+            avg_sr = sum(present) / len(present) if present else math.nan
             present_c = [x for x in cr if not math.isnan(x)]
-            avg_cr = sum(present_c) / len(present_c)
+            avg_cr = sum(present_c) / len(present_c) if present_c else math.nan
             name = f"{m}[{g}]" if g and m == "gcil" and g != "n-close" else m
             f = lambda x, w=6, p=1: f"{'-':>{w}s}" if math.isnan(x) else f"{x:{w}.{p}f}"
             lines.append(f"{d:7s} {name:22s} | {' '.join(f(x) for x in sr)} {f(avg_sr)} | "
                          f"{' '.join(f(x) for x in cr)} {f(avg_cr)} | {' '.join(f(x, 5) for x in nt)}")
     lines.append("SR/CR: success/collision rate (%); t: mean navigation time of successful trials (s)")
+    errored = [s for s in summary if s.get("error_rate") and not math.isnan(s["error_rate"]) and s["error_rate"] > 0]
+    if errored:
+        lines.append("not played (error rows, left out of the rates; '-' = nothing measured): " + ", ".join(
+            f"{s['method']} {s['density']}-{s['command']} {s['error_rate']:.0f} %" for s in errored))
     return "\n".join(lines)
 
 

@@ -48,11 +48,29 @@ _STATE: dict = {}
 
 
 def _init_worker() -> None:
+    _die_with_parent()
     try:
         import torch
         torch.set_num_threads(1)  # one process per core; torch threads would oversubscribe
     except ImportError:
         pass
+
+
+def _die_with_parent() -> None:
+    """Linux: the kernel kills this worker when its parent dies, however it dies (SIGKILL
+    included), so no worker outlives the run. Elsewhere a no-op."""
+    import signal
+    import sys
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() == 1:  # the parent died before prctl took effect
+        os._exit(1)
 
 
 def _sim(net: str, cfg):

@@ -36,10 +36,10 @@ def test_group_rates_intervals_and_nav_time():
     outcomes = ["success"] * 5 + ["collision"] * 3 + ["timeout", "error"]
     times = [10.0, 12.0, 14.0, 16.0, 18.0] + [math.nan] * 5
     row = summarise_group(outcomes, times)
-    assert row["n"] == 10
+    assert row["n"] == 9  # the error trial was not played: not a failure of the method
     assert (row["success_rate"], row["collision_rate"], row["timeout_rate"], row["error_rate"],
-            row["off_route_rate"]) == (50.0, 30.0, 10.0, 10.0, 0.0)
-    assert (row["success_lo"], row["success_hi"]) == pytest.approx((23.66, 76.34), abs=0.01)
+            row["off_route_rate"]) == pytest.approx((500 / 9, 300 / 9, 100 / 9, 10.0, 0.0))
+    assert (row["success_lo"], row["success_hi"]) == pytest.approx((26.67, 81.12), abs=0.01)
     assert row["nav_time_mean_s"] == 14.0
     assert row["nav_time_std_s"] == pytest.approx(math.sqrt(10.0))
 
@@ -77,3 +77,10 @@ def test_tables_in_the_papers_layout():
     assert line.split("|")[3].split() == ["10.0", "-", "10.0"]
     t2 = format_table2(summarise([r for r in rows if r["command"] == "right"])).splitlines()
     assert t2[1].split() == ["n-close", "2", "0.0", "[0.0,", "65.8]", "100.0", "-"]
+
+
+def test_a_group_of_errors_only_is_not_measured_rather_than_zero():
+    row = summarise_group(["error", "error"], [math.nan, math.nan])
+    assert row["n"] == 0 and row["error_rate"] == 100.0
+    assert math.isnan(row["success_rate"]) and math.isnan(row["collision_rate"])
+    assert math.isnan(row["success_lo"]) and math.isnan(row["success_hi"])

@@ -1,0 +1,150 @@
+"""Results that survive faults and misuse (real benchmark processes, small runs)."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from evaluation.report import format_table1
+from evaluation.metrics import summarise
+
+REPO = Path(__file__).resolve().parent.parent
+BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
+SMALL = ["--density", "easy", "--command", "left", "--method", "blind", "--trials", "3", "--workers", "1", "--quiet"]
+
+
+def bench(*args):
+    return subprocess.run(BENCH + list(args), capture_output=True, text=True, timeout=300, cwd=REPO)
+
+
+def one_line_exit_2(res, needle):
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert needle in res.stderr, res.stderr
+
+
+@pytest.fixture()
+def done_run(tmp_path):
+    out = tmp_path / "run"
+    res = bench(*SMALL, "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    return out
+
+
+def test_resume_refuses_a_run_whose_run_json_is_gone_or_garbage(done_run):
+    rows = (done_run / "trials.csv").read_bytes()
+    (done_run / "run.json").unlink()
+    one_line_exit_2(bench(*SMALL[:-3], "--trials", "2", "--workers", "1", "--quiet", "--out", str(done_run),
+                          "--resume"), "cannot be matched")
+    (done_run / "run.json").write_text("{not json")
+    one_line_exit_2(bench(*SMALL, "--seed", "6", "--out", str(done_run), "--resume"), "not readable JSON")
+    assert (done_run / "trials.csv").read_bytes() == rows  # nothing was deleted
+
+
+def test_resume_refuses_rows_another_configuration_decided(done_run):
+    trials = pd.read_csv(done_run / "trials.csv", dtype=str, keep_default_na=False)
+    trials.loc[0, "seed"] = "12345"
+    trials.to_csv(done_run / "trials.csv", index=False)
+    one_line_exit_2(bench(*SMALL, "--out", str(done_run), "--resume"), "has seed 12345")
+
+
+def test_a_second_run_on_the_same_folder_is_refused_and_a_stale_lock_taken_over(tmp_path):
+    out = tmp_path / "locked"
+    out.mkdir()
+    (out / ".lock").write_text(f"{os.getpid()}\n")  # a live process holds it
+    one_line_exit_2(bench(*SMALL, "--out", str(out)), f"pid {os.getpid()}")
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    (out / ".lock").write_text(f"{dead.pid}\n")
+    res = bench(*SMALL, "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    assert not (out / ".lock").exists()
+
+
+def test_two_concurrent_runs_never_both_write(tmp_path):
+    out = tmp_path / "both"
+    # slow enough (the expert, 30 trials, one worker) that the second starts while the first runs
+    args = ["--density", "hard", "--method", "expert", "--trials", "10", "--workers", "1", "--quiet", "--out", str(out)]
+    a = subprocess.Popen(BENCH + args, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while not (out / ".lock").exists() and time.time() < deadline:
+        time.sleep(0.02)
+    b = bench(*args)
+    _, a_err = a.communicate(timeout=300)
+    assert a.returncode == 0, a_err
+    one_line_exit_2(b, "another benchmark run")
+    trials = pd.read_csv(out / "trials.csv")
+    assert len(trials) == 30 and not trials.duplicated(["method", "density", "command", "trial"]).any()
+
+
+def _children(pid):
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    return [int(p) for p in out]
+
+
+def test_sigterm_keeps_the_rows_ends_the_workers_and_resume_completes_the_run(tmp_path):
+    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+    full = tmp_path / "full"
+    assert bench(*args, "--out", str(full)).returncode == 0
+    part = tmp_path / "part"
+    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if (part / "trials.csv").exists() and len((part / "trials.csv").read_text().splitlines()) >= 4:
+            break
+        time.sleep(0.05)
+    kids = _children(proc.pid)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the run finished before the signal")
+    assert proc.returncode == 128 + signal.SIGTERM and "--resume" in err and "Traceback" not in err
+    time.sleep(1.0)
+    alive = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
+             Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
+    assert not alive, f"processes left behind: {alive}"
+    res = bench(*args, "--out", str(part), "--resume")
+    assert res.returncode == 0, res.stderr
+    a = pd.read_csv(full / "trials.csv").drop(columns=["wall_s"])
+    b = pd.read_csv(part / "trials.csv").drop(columns=["wall_s"])
+    pd.testing.assert_frame_equal(a, b)
+    assert (full / "summary.csv").read_bytes() == (part / "summary.csv").read_bytes()
+
+
+def test_workers_are_capped_at_the_cores_with_a_note(tmp_path):
+    res = bench(*SMALL[:-3], "--trials", "1", "--workers", "1000", "--quiet", "--out", str(tmp_path / "w"))
+    assert res.returncode == 0, res.stderr
+    assert f"capped at the machine's {os.cpu_count()} cores" in res.stderr
+    assert json.loads((tmp_path / "w" / "run.json").read_text())["workers"] == os.cpu_count()
+
+
+@pytest.mark.parametrize("args,needle", [
+    (["--density", "all", "train"], "run it apart"),
+    (["--density", "easy", "--agent-mode", "polite"], "--agent-mode"),
+])
+def test_mixed_or_unknown_options_are_refused(args, needle, tmp_path):
+    one_line_exit_2(bench(*args, "--out", str(tmp_path / "x")), needle)
+
+
+def test_out_that_is_a_file_is_one_line(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    one_line_exit_2(bench(*SMALL, "--out", str(f)), "is a file")
+
+
+def test_error_rows_show_in_the_table_and_never_count_as_failures():
+    rows = [{"method": "blind", "graph": "", "density": "hard", "command": c, "outcome": o, "nav_time_s": ""}
+            for c, o in (("forward", "error"), ("forward", "error"), ("left", "success"), ("left", "error"),
+                         ("right", "collision"))]
+    summary = summarise(rows)
+    table = format_table1(summary)
+    line = next(ln for ln in table.splitlines() if ln.startswith("hard"))
+    assert line.split("|")[1].split()[0] == "-"  # forward: nothing was measured, not 0 %
+    assert "100.0" in line.split("|")[1]  # left: 1 of 1 played trials succeeded
+    assert "not played" in table and "forward 100 %" in table and "left 50 %" in table
