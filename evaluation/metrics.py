@@ -32,7 +32,9 @@ def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
     z2 = z * z
     centre = (p + z2 / (2 * n)) / (1 + z2 / n)
     half = z * math.sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n)
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    lo, hi = centre - half, centre + half
+    # at k = 0 or k = n the bound is exactly 0 or 1; floating point leaves ~1e-15
+    return (0.0 if k == 0 or lo < 1e-12 else lo, 1.0 if k == n or hi > 1.0 - 1e-12 else hi)
 
 
 def summarise_group(outcomes: list[str], nav_times: list[float]) -> dict:

@@ -42,9 +42,16 @@ def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> No
 def read(path: str | Path) -> dict:
     """The raw checkpoint dict, validated; errors are one line naming the file."""
     path = Path(path)
+    if path.is_dir():
+        raise CheckpointError(f"checkpoint {path} is a folder; pass a .pt file in it (e.g. {path / 'gcil.pt'})")
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist; train one with `python -m gcil.train` "
-                              "or pass the path of a shipped one (checkpoints/)")
+                              "or pass the path of a shipped one (gcil/checkpoints/)")
+    with open(path, "rb") as fh:
+        head = fh.read(4)
+    if head[:2] != b"PK" and head[:1] != b"\x80":  # torch.save writes a zip (or, legacy, a pickle)
+        raise CheckpointError(f"{path} is not a torch checkpoint file (it starts with {head!r}); "
+                              "pass a .pt file written by gcil.train")
     try:
         with warnings.catch_warnings():  # torch warns about foreign pickles before failing on them
             warnings.simplefilter("ignore")

@@ -51,6 +51,12 @@ def _major_pair(arms: list[float]) -> tuple[int, int]:
 
 
 def validate(p: dict) -> dict:
+    for key in ("arms", "lengths"):
+        if not all(math.isfinite(float(x)) for x in p[key]):
+            raise ConfigError(f"--{key} must be finite numbers, got {' '.join(str(x) for x in p[key])}")
+    for key in ("lane_width", "speed", "radius"):
+        if not math.isfinite(float(p[key])):
+            raise ConfigError(f"--{key.replace('_', '-')} must be a finite number, got {p[key]}")
     arms = [float(a) % 360.0 for a in p["arms"]]
     if not 3 <= len(arms) <= 6:
         raise ConfigError(f"--arms needs 3 to 6 bearings, got {len(arms)}")
@@ -117,8 +123,13 @@ def new(args) -> int:
     if not args.name.replace("-", "").replace("_", "").isalnum():
         raise ConfigError(f"--name {args.name!r} must be letters, digits, '-' or '_'")
     folder = Path(args.out) if args.out else HERE / args.name
+    if folder.exists() and not folder.is_dir():
+        raise ConfigError(f"--out {folder} is a file; give a folder for the junction's files")
     made_by = "python networks/author.py " + " ".join(sys.argv[1:] if args.argv is None else args.argv)
-    net = make(args.name, p, folder, made_by)
+    try:
+        net = make(args.name, p, folder, made_by)
+    except OSError as exc:
+        raise ConfigError(f"cannot write the junction to {folder}: {exc.strerror or exc}") from None
     print(f"wrote {net}")
     return check_report(net, None)
 

@@ -188,10 +188,12 @@ def _load(path: str, junction_id: str | None) -> Junction:
         try:
             node = net.getNode(junction_id)
         except KeyError:
-            raise NetworkError(f"junction {junction_id!r} does not exist in {path}") from None
+            known = ", ".join(sorted(n.getID() for n in candidates)) or "none"
+            raise NetworkError(f"junction {junction_id!r} does not exist in {path}; candidates: {known}") from None
         if node not in candidates:
+            known = ", ".join(sorted(n.getID() for n in candidates)) or "none"
             raise NetworkError(f"junction {junction_id!r} in {path} is not an unsignalled junction "
-                               f"with three or more arms (type {node.getType()})")
+                               f"with three or more arms (type {node.getType()}); candidates: {known}")
     elif not candidates:
         raise NetworkError(f"{path} has no unsignalled junction with three or more arms "
                            "(signalled junctions are not supported)")

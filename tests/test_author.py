@@ -61,8 +61,10 @@ def test_check_shows_how_start_ranges_adapt_to_a_short_arm(tmp_path):
                         "--lengths", "100", "100", "100", "60"])
     assert res.returncode == 0, res.stderr
     lines = {ln.split()[0]: ln for ln in res.stdout.splitlines() if ln.split() and "-" in ln.split()[0]}
-    # the ego's arm is short: its start range shrinks to leave room for its follower
-    assert lines["hard-forward"].split(None, 1)[1].startswith("fits (7 agents; start ranges scaled: ego x0.")
+    # the ego's arm is short: its start range shrinks to leave room for its follower, which
+    # is left out of the trials where it would start less than 15 m behind the ego
+    status = lines["hard-forward"].split(None, 1)[1]
+    assert status.startswith("fits (6-7 of 7 agents; up to 1 left out for room") and "ego x0." in status
     assert "fits (3 agents)" in lines["easy-forward"]  # no follower in easy scenes: nothing to shrink
 
 

@@ -148,3 +148,44 @@ def test_error_rows_show_in_the_table_and_never_count_as_failures():
     assert line.split("|")[1].split()[0] == "-"  # forward: nothing was measured, not 0 %
     assert "100.0" in line.split("|")[1]  # left: 1 of 1 played trials succeeded
     assert "not played" in table and "forward 100 %" in table and "left 50 %" in table
+
+
+AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
+
+
+@pytest.mark.parametrize("cmd,needle", [
+    (AUTHOR + ["new", "--name", "x", "--arms", "0", "90", "nan", "270"], "finite"),
+    (AUTHOR + ["new", "--name", "x", "--arms", "0", "90", "180", "270", "--lengths", "inf"], "finite"),
+    (BENCH + ["--density", "easy", "--junction", "nowhere"], "candidates: "),
+    (BENCH + ["--density", "easy", "--checkpoint", str(REPO / "gcil" / "checkpoints")], "is a folder"),
+    (BENCH + ["--density", "easy", "--checkpoint", str(REPO / "README.md")], "not a torch checkpoint file"),
+])
+def test_more_bad_input_is_one_line(cmd, needle, tmp_path):
+    res = subprocess.run(cmd + (["--out", str(tmp_path / "o")] if cmd[:2] == AUTHOR[:2] else []),
+                         capture_output=True, text=True, timeout=120, cwd=REPO)
+    one_line_exit_2(res, needle)
+    assert not list(tmp_path.glob("o/*.nod.xml"))  # nothing left behind by a rejected junction
+
+
+def test_author_new_onto_a_file_is_one_line(tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("x")
+    res = subprocess.run(AUTHOR + ["new", "--name", "x", "--arms", "0", "90", "180", "270", "--out", str(f)],
+                         capture_output=True, text=True, timeout=120, cwd=REPO)
+    one_line_exit_2(res, "is a file")
+
+
+def test_rebuilding_a_net_gives_the_same_bytes(tmp_path):
+    sys.path.insert(0, str(REPO))
+    from networks.build import run_netconvert
+    for suffix in (".nod.xml", ".edg.xml"):
+        (tmp_path / f"tee{suffix}").write_bytes((REPO / "networks" / "tee" / f"tee{suffix}").read_bytes())
+    first = run_netconvert(tmp_path, "tee").read_bytes()
+    time.sleep(1.1)
+    assert run_netconvert(tmp_path, "tee").read_bytes() == first
+    assert str(tmp_path).encode() not in first  # no machine's paths in the header
+
+
+def test_wilson_bounds_at_the_ends_are_exact():
+    from evaluation.metrics import wilson
+    assert wilson(0, 70)[0] == 0.0 and wilson(70, 70)[1] == 1.0
