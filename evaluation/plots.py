@@ -199,23 +199,49 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scene", help="scene of the top-down picture, e.g. hard-left (default: hard-left if run)")
     ap.add_argument("--trial", type=int, default=0, help="trial of the top-down picture (default: 0)")
     args = ap.parse_args(argv)
-    import pandas as pd
     d = Path(args.dir)
     need = [d / "trials.csv", d / "summary.csv", d / "traces.csv.gz"]
     missing = [p.name for p in need if not p.exists()]
     if missing:
         raise ConfigError(f"{d} is not a finished benchmark folder (missing {', '.join(missing)}); "
                           "run evaluation/benchmark.py first (or finish it with --resume)")
-    trials = pd.read_csv(d / "trials.csv", dtype={"graph": str}, keep_default_na=False)
-    summary = pd.read_csv(d / "summary.csv", dtype={"graph": str}, keep_default_na=False,
-                          na_values={c: [""] for c in ("success_rate", "success_lo", "success_hi",
-                                                       "collision_rate", "collision_lo", "collision_hi")})
+    trials, summary = _read_tables(d)
     traces = R.read_traces(d / "traces.csv.gz")
-    made = [rates(summary, d), control_curves(traces, trials, d), topdown(traces, trials, d, args.scene, args.trial)]
-    for p in made:
+    try:
+        made = {"rates.png": rates(summary, d), "control_curves.png": control_curves(traces, trials, d),
+                "top-down picture": topdown(traces, trials, d, args.scene, args.trial)}
+    except OSError as exc:
+        raise ConfigError(f"cannot write the figures into {d}: {exc.strerror or exc}") from None
+    for p in made.values():
         if p is not None:
             print(p)
+    skipped = [name for name, p in made.items() if p is None]
+    if skipped:
+        print(f"note: no {' and no '.join(skipped)}: the run has no successful Left trial with a trace "
+              "(control curves) or no trace of a whole scene (top-down)", file=sys.stderr)
     return 0
+
+
+def _read_tables(d: Path):
+    """trials.csv and summary.csv of a finished run; one line if they are damaged or disagree."""
+    import pandas as pd
+    try:
+        trials = pd.read_csv(d / "trials.csv", dtype={"graph": str}, keep_default_na=False)
+        summary = pd.read_csv(d / "summary.csv", dtype={"graph": str}, keep_default_na=False,
+                              na_values={c: [""] for c in ("success_rate", "success_lo", "success_hi",
+                                                           "collision_rate", "collision_lo", "collision_hi")})
+        cells_t = set(zip(trials["method"], trials["graph"], trials["density"], trials["command"]))
+        cells_s = set(zip(summary["method"], summary["graph"], summary["density"], summary["command"]))
+        float_cols = summary[["success_rate", "collision_rate"]].astype(float)
+    except (ValueError, KeyError, pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{d}: trials.csv or summary.csv is not a benchmark table ({str(exc).splitlines()[0][:80]}); "
+                          "rerun the benchmark with --resume to rewrite them") from None
+    if cells_s != cells_t:
+        raise ConfigError(f"{d}/summary.csv holds {len(cells_s)} of the {len(cells_t)} cells in trials.csv; "
+                          "rerun the benchmark with --resume to rewrite it")
+    if float_cols.isna().all().all():
+        raise ConfigError(f"{d}: no trial was played (every row is an error); nothing to plot")
+    return trials, summary
 
 
 if __name__ == "__main__":

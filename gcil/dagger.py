@@ -244,7 +244,11 @@ def main(argv: list[str] | None = None) -> int:
     for net in args.net + args.val_net:
         Junction.from_net(net)
     D.load(args.data)
-    run(args, argv)
+    try:
+        run(args, argv)
+    except OSError as exc:
+        raise ConfigError(f"cannot write to {args.out}: {exc.strerror or exc}; finished iterations are kept, "
+                          "continue with --resume") from None
     return 0
 
 

@@ -290,7 +290,10 @@ def main(argv: list[str] | None = None) -> int:
     from sumo_bridge.features import FEATURE_SETS
     if args.features not in FEATURE_SETS:
         raise ConfigError(f"unknown --features {args.features!r}; known: {', '.join(FEATURE_SETS)}")
-    res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features)
+    try:
+        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features)
+    except OSError as exc:
+        raise ConfigError(f"cannot write {out} or its curve: {exc.strerror or exc}") from None
     b = res["best"]
     print(f"{res['out']}: best val loss {b['val_loss']:.5f} at iteration {b['iteration']} "
           f"(forward {b['val_forward']:.5f}, left {b['val_left']:.5f}, right {b['val_right']:.5f}); "

@@ -189,3 +189,17 @@ def test_rebuilding_a_net_gives_the_same_bytes(tmp_path):
 def test_wilson_bounds_at_the_ends_are_exact():
     from evaluation.metrics import wilson
     assert wilson(0, 70)[0] == 0.0 and wilson(70, 70)[1] == 1.0
+
+
+def test_plots_refuse_a_truncated_or_garbage_summary(tmp_path):
+    import shutil
+    src = REPO / "results" / "benchmark"
+    for name, damage in (("cut", lambda t: "\n".join(t.splitlines()[:3]) + "\n"), ("junk", lambda t: "\x00\x01garbage,,\n\"")):
+        d = tmp_path / name
+        shutil.copytree(src, d, ignore=shutil.ignore_patterns("*.png"))
+        (d / "summary.csv").write_text(damage((d / "summary.csv").read_text()))
+        res = subprocess.run([sys.executable, str(REPO / "evaluation" / "plots.py"), str(d)],
+                             capture_output=True, text=True, timeout=120, cwd=REPO)
+        one_line_exit_2(res, "summary.csv" if name == "cut" else "not a benchmark table")
+        assert not list(d.glob("*.png"))
+
