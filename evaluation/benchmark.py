@@ -179,11 +179,10 @@ def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list
 def plan(args) -> RunPlan:
     """Validate the options into a run plan (raises GcilError on bad input)."""
     from sumo_bridge import TEST_NET, TRAIN_NET
-    from sumo_bridge.config import AGENT_MODES
+    from sumo_bridge.config import check_agent_mode
     from sumo_bridge.junction import Junction
 
-    if args.agent_mode not in AGENT_MODES:
-        raise ConfigError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
+    check_agent_mode(args.agent_mode)
     densities, commands, names, trials, graphs = _scenes_of(args)
     if trials < 1:
         raise ConfigError("--trials must be at least 1")

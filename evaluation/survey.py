@@ -106,9 +106,8 @@ def main(argv=None) -> int:
     ap.add_argument("--summary-csv", help="write the per-scene summary to this CSV file")
     ap.add_argument("--agent-mode", default="follow", help="follow (default) or paper: how agents treat the ego")
     args = ap.parse_args(argv)
-    from sumo_bridge.config import AGENT_MODES
-    if args.agent_mode not in AGENT_MODES:
-        raise GcilError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
+    from sumo_bridge.config import check_agent_mode
+    check_agent_mode(args.agent_mode)
     if args.seeds < 1:
         raise GcilError("--seeds must be at least 1")
     check_methods(args.policy)

@@ -271,10 +271,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
-    from sumo_bridge.config import AGENT_MODES
+    from sumo_bridge.config import check_agent_mode
     from sumo_bridge.scenes import get_scene
-    if args.agent_mode not in AGENT_MODES:
-        raise GcilError(f"unknown --agent-mode {args.agent_mode!r}; known: {', '.join(AGENT_MODES)}")
+    check_agent_mode(args.agent_mode)
     if args.episodes < 1:
         raise GcilError("--episodes must be at least 1")
     if args.seed < 0:

@@ -226,14 +226,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     args = ap.parse_args(argv)
-    from sumo_bridge.features import FEATURE_SETS
+    from sumo_bridge.features import check_feature_set
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene
 
     from .models import check_kind
     check_kind(args.model)
-    if args.features not in FEATURE_SETS:
-        raise ConfigError(f"unknown --features {args.features!r}; known: {', '.join(FEATURE_SETS)}")
+    check_feature_set(args.features)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
             or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta within [0, 1], "

@@ -29,7 +29,7 @@ import torch
 from torch import nn
 
 from sumo_bridge.errors import ConfigError
-from sumo_bridge.features import FEATURE_SETS, ROUTE_FEATURES
+from sumo_bridge.features import ROUTE_FEATURES, check_feature_set
 from sumo_bridge.vocabulary import COMMANDS
 
 KINDS = ("gcil", "nn-cil", "set-cil")
@@ -192,8 +192,7 @@ MODELS = {"gcil": GCIL, "nn-cil": NNCIL, "set-cil": SetCIL}
 def make_model(kind: str, feature_set: str = "paper", **hparams) -> CILModel:
     """A fresh model; ``feature_set`` ``route`` appends the route features (10-d) to the
     control module's input (``hparams["route_dim"]``)."""
-    if feature_set not in FEATURE_SETS:
-        raise ConfigError(f"unknown feature set {feature_set!r}; known: {', '.join(FEATURE_SETS)}")
+    check_feature_set(feature_set)
     if feature_set == "route":
         hparams = {**hparams, "route_dim": len(ROUTE_FEATURES)}
     return MODELS[check_kind(kind)](**hparams)

@@ -287,9 +287,8 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
     if out.is_dir():
         raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
-    from sumo_bridge.features import FEATURE_SETS
-    if args.features not in FEATURE_SETS:
-        raise ConfigError(f"unknown --features {args.features!r}; known: {', '.join(FEATURE_SETS)}")
+    from sumo_bridge.features import check_feature_set
+    check_feature_set(args.features)
     try:
         res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features)
     except OSError as exc:

@@ -13,6 +13,13 @@ AGENT_MODES = ("follow", "paper")
 """``follow``: agents ignore the ego at the junction only; ``paper``: everywhere."""
 
 
+def check_agent_mode(mode: str) -> str:
+    """``mode`` if it is one of :data:`AGENT_MODES`; a one-line error naming them otherwise."""
+    if mode not in AGENT_MODES:
+        raise ConfigError(f"unknown --agent-mode {mode!r}; known: {', '.join(AGENT_MODES)}")
+    return mode
+
+
 def _check_positive(obj, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)

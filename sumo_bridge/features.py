@@ -62,6 +62,14 @@ def node_features(x_ego: np.ndarray, x_agents: np.ndarray) -> np.ndarray:
 # --- the route feature set ------------------------------------------------------------
 FEATURE_SETS = ("paper", "route")
 """``paper``: ``x_ego`` and ``x_i`` as above. ``route``: the same, plus :data:`ROUTE_FEATURES`."""
+def check_feature_set(name: str) -> str:
+    """``name`` if it is one of :data:`FEATURE_SETS`; a one-line error naming them otherwise."""
+    if name not in FEATURE_SETS:
+        from .errors import ConfigError
+        raise ConfigError(f"unknown feature set {name!r} (--features); known: {', '.join(FEATURE_SETS)}")
+    return name
+
+
 LOOKAHEAD_M = (5.0, 10.0, 20.0)
 """Arc lengths ahead of the ego's projection at which the reference path is sampled (m)."""
 ROUTE_CLIP_M = 50.0
