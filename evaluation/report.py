@@ -101,9 +101,21 @@ def write_summary(path: Path, summary: list[dict]) -> None:
 
 
 class TraceWriter:
+    """Appends trace rows to ``traces.part.csv``. Reopened by a resumed run, it first cuts a
+    line torn by the interruption (a kill, a full disk) and marks where the run resumed, so
+    a trial's rerun block is never glued to its torn first block."""
+
     def __init__(self, path: Path) -> None:
+        if path.exists() and path.stat().st_size:
+            with open(path, "rb+") as fh:
+                data = fh.read()
+                fh.truncate(data.rfind(b"\n") + 1)
+        resumed = path.exists() and path.stat().st_size > 0
         self.fh = open(path, "a", newline="")
         self.w = csv.writer(self.fh)
+        if resumed:
+            self.fh.write("#resumed\n")
+            self.fh.flush()
 
     def write(self, rows: list[tuple]) -> None:
         self.w.writerows(rows)
@@ -131,6 +143,7 @@ def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
         with open(part, newline="") as fh:
             for row in csv.reader(fh):
                 if len(row) != len(TRACE_FIELDS):
+                    prev = None  # a resume marker or a damaged line: the next row starts a block
                     continue
                 key = tuple(row[:5])
                 if key != prev:

@@ -203,3 +203,32 @@ def test_plots_refuse_a_truncated_or_garbage_summary(tmp_path):
         one_line_exit_2(res, "summary.csv" if name == "cut" else "not a benchmark table")
         assert not list(d.glob("*.png"))
 
+
+
+def _small_tmpfs(path: Path, size: str):
+    path.mkdir()
+    res = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)], capture_output=True)
+    return res.returncode == 0
+
+
+def test_a_full_disk_mid_run_keeps_the_rows_and_resume_completes_the_run(tmp_path):
+    import shutil
+    disk = tmp_path / "disk"
+    if not _small_tmpfs(disk, "160k"):
+        pytest.skip("cannot mount a small tmpfs here (needs root and mount permission)")
+    try:
+        args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+        res = bench(*args, "--out", str(disk / "run"))
+        assert res.returncode == 2, (res.returncode, res.stderr)
+        assert len(res.stderr.strip().splitlines()) == 1 and "--resume" in res.stderr and "Traceback" not in res.stderr
+        kept = pd.read_csv(disk / "run" / "trials.csv")
+        assert 0 < len(kept) < 24  # the disk filled mid-run; what was saved is readable
+        shutil.copytree(disk / "run", tmp_path / "moved")
+    finally:
+        subprocess.run(["umount", str(disk)], capture_output=True)
+    assert bench(*args, "--out", str(tmp_path / "moved"), "--resume").returncode == 0
+    assert bench(*args, "--out", str(tmp_path / "full")).returncode == 0
+    a = pd.read_csv(tmp_path / "full" / "trials.csv").drop(columns=["wall_s"])
+    b = pd.read_csv(tmp_path / "moved" / "trials.csv").drop(columns=["wall_s"])
+    pd.testing.assert_frame_equal(a, b)
+    assert (tmp_path / "full" / "traces.csv.gz").read_bytes() == (tmp_path / "moved" / "traces.csv.gz").read_bytes()
