@@ -35,4 +35,30 @@ for data in train-junction family; do
     done
   done
 done
-$PY evaluation/tables.py "$OUT"/*-s*/ --out "$OUT/README.md"
+# DAgger on the family with the route features: iteration 0 is the family/route model above
+# (same data, seed and steps), iteration 1 adds on-policy states labelled by the expert; the
+# checkpoint is chosen on the validation members 9-11 (best.pt), never on the test junction
+VAL_NETS=$(for k in 09 10 11; do echo "$WORK/family/family-0-0$k/family-0-0$k.net.xml"; done)
+for s in $SEEDS; do
+  $PY -m gcil.dagger --data "$WORK/family.npz" --net $TRAIN_NETS --val-net $VAL_NETS --out "$WORK/dagger-route-s$s" \
+      --model gcil --features route --iterations 1 --beta 0.5 --episodes 10 --random-scenes 30 \
+      --train-iterations $ITER --val-trials 10 --seed $s --quiet --resume > /dev/null
+  rm -rf "$OUT/family-route-dagger-s$s"
+  $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$WORK/dagger-route-s$s/best.pt" \
+      --no-traces --out "$OUT/family-route-dagger-s$s" > /dev/null
+  cp "$WORK/dagger-route-s$s/dagger.csv" "$OUT/dagger-route-s$s.csv"
+  # the iteration-1 checkpoint itself, measured to show DAgger's effect (not used to choose)
+  rm -rf "$OUT/family-route-dagger-iter1-s$s"
+  $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$WORK/dagger-route-s$s/iter-1.pt" \
+      --no-traces --out "$OUT/family-route-dagger-iter1-s$s" > /dev/null
+done
+# the same family/route recipe with twice the optimiser steps (the shipped paper recipe's 12,000)
+for s in $SEEDS; do
+  ck="$WORK/gcil-family-route-12k-s$s.pt"
+  [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/family.npz" --model gcil --features route --seed $s \
+      --iterations 12000 --eval-every 500 --out "$ck" --quiet > /dev/null
+  rm -rf "$OUT/family-route-12k-s$s"
+  $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$ck" --no-traces \
+      --out "$OUT/family-route-12k-s$s" > /dev/null
+done
+$PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
