@@ -232,3 +232,32 @@ def test_a_full_disk_mid_run_keeps_the_rows_and_resume_completes_the_run(tmp_pat
     b = pd.read_csv(tmp_path / "moved" / "trials.csv").drop(columns=["wall_s"])
     pd.testing.assert_frame_equal(a, b)
     assert (tmp_path / "full" / "traces.csv.gz").read_bytes() == (tmp_path / "moved" / "traces.csv.gz").read_bytes()
+
+
+def test_sigkill_of_the_parent_alone_leaves_no_worker_and_resume_completes_the_run(tmp_path):
+    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+    full = tmp_path / "full"
+    assert bench(*args, "--out", str(full)).returncode == 0
+    part = tmp_path / "part"
+    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if (part / "trials.csv").exists() and len((part / "trials.csv").read_text().splitlines()) >= 4:
+            break
+        time.sleep(0.05)
+    kids = _children(proc.pid)
+    proc.kill()  # the parent only: its workers must not outlive it
+    proc.wait()
+    if len((part / "trials.csv").read_text().splitlines()) - 1 >= 24:
+        pytest.skip("the run finished before the kill")
+    time.sleep(1.5)
+    alive = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
+             Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
+    assert kids and not alive, f"processes left behind: {alive}"
+    res = bench(*args, "--out", str(part), "--resume")  # the dead run's lock is taken over
+    assert res.returncode == 0, res.stderr
+    a = pd.read_csv(full / "trials.csv").drop(columns=["wall_s"])
+    b = pd.read_csv(part / "trials.csv").drop(columns=["wall_s"])
+    pd.testing.assert_frame_equal(a, b)
+    assert (full / "traces.csv.gz").read_bytes() == (part / "traces.csv.gz").read_bytes()
