@@ -69,17 +69,30 @@ class TrialWriter:
 
 
 def read_trials(path: Path) -> list[dict]:
-    """Rows of a trials.csv; a torn last line (a run killed mid-write) is dropped."""
+    """Rows of a trials.csv; a torn or damaged line (a run killed mid-write, a garbled
+    value) is dropped, so its trial is played again on ``--resume``."""
     if not path.exists():
         return []
-    with open(path, newline="") as fh:
-        text = fh.read()
+    with open(path, newline="", encoding="utf-8", errors="replace") as fh:
+        lines = fh.read().replace("\x00", "").replace("\r", "").split("\n")
+    header = next(csv.reader(lines[:1]), [])
     rows = []
-    for r in csv.DictReader(io.StringIO(text)):
-        if None in r or any(r.get(k) is None for k in TRIAL_FIELDS) or r["outcome"] not in OUTCOMES:
+    for line in lines[1:]:  # line by line: one damaged line never hides the others
+        try:
+            values = next(csv.reader([line]), [])
+        except csv.Error:
+            continue
+        if len(values) != len(header):
+            continue
+        r = dict(zip(header, values))
+        if any(r.get(k) is None for k in TRIAL_FIELDS) or r["outcome"] not in OUTCOMES:
             continue
         try:
             int(r["trial"])
+            int(r["seed"])
+            for k in ("nav_time_s", "steps", "wall_s"):
+                if r[k] != "":
+                    float(r[k])
         except ValueError:
             continue
         rows.append(r)

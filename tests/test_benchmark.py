@@ -139,6 +139,10 @@ def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run
         pytest.skip("the run finished before the worker was killed")
     assert proc.returncode == 1 and "a worker process died" in err and "--resume" in err
     assert "Traceback" not in err
+    time.sleep(1.5)
+    left = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
+            Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
+    assert not left, f"processes left behind after a worker was killed: {left}"
     res = bench(*RESUME_ARGS, "--out", str(part), "--resume")
     assert res.returncode == 0, res.stderr
     _assert_equal_runs(full_run, part)

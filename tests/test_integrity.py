@@ -7,6 +7,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -261,3 +262,49 @@ def test_sigkill_of_the_parent_alone_leaves_no_worker_and_resume_completes_the_r
     b = pd.read_csv(part / "trials.csv").drop(columns=["wall_s"])
     pd.testing.assert_frame_equal(a, b)
     assert (full / "traces.csv.gz").read_bytes() == (part / "traces.csv.gz").read_bytes()
+
+
+@pytest.mark.parametrize("damage", ["random bytes", "non-numeric nav_time_s"])
+def test_resume_over_damaged_rows_replays_them_and_equals_a_clean_run(done_run, damage, tmp_path):
+    clean = pd.read_csv(done_run / "trials.csv").drop(columns=["wall_s"])
+    path = done_run / "trials.csv"
+    if damage == "random bytes":
+        path.write_bytes(np.random.default_rng(0).bytes(4000))
+    else:
+        t = pd.read_csv(path, dtype=str, keep_default_na=False)
+        t.loc[t["outcome"] == "success", "nav_time_s"] = "fast"
+        t.to_csv(path, index=False)
+    res = bench(*SMALL, "--out", str(done_run), "--resume")
+    assert res.returncode == 0 and "Traceback" not in res.stderr, res.stderr
+    pd.testing.assert_frame_equal(pd.read_csv(path).drop(columns=["wall_s"]), clean)
+
+
+@pytest.fixture(scope="module")
+def read_only_fs(tmp_path_factory):
+    """A tmpfs holding a finished benchmark folder and a tiny dataset, remounted read-only."""
+    import shutil
+    root = tmp_path_factory.mktemp("rofs")
+    data = root / "tiny.npz"
+    res = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(data), "--episodes", "2", "--quiet"],
+                         capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    ro = root / "ro"
+    ro.mkdir()
+    if subprocess.run(["mount", "-t", "tmpfs", "-o", "size=2m", "tmpfs", str(ro)], capture_output=True).returncode:
+        pytest.skip("cannot mount a tmpfs here (needs root and mount permission)")
+    shutil.copytree(REPO / "results" / "ablation", ro / "ablation", ignore=shutil.ignore_patterns("*.png"))
+    subprocess.run(["mount", "-o", "remount,ro", str(ro)], check=True, capture_output=True)
+    yield ro, data
+    subprocess.run(["umount", str(ro)], capture_output=True)
+
+
+@pytest.mark.parametrize("tool", ["benchmark", "train", "plots", "author"])
+def test_a_read_only_filesystem_is_one_line(tool, read_only_fs):
+    ro, data = read_only_fs
+    cmd = {"benchmark": BENCH + SMALL + ["--out", str(ro / "run")],
+           "train": [sys.executable, "-m", "gcil.train", "--data", str(data), "--model", "gcil", "--iterations", "2",
+                     "--out", str(ro / "m.pt"), "--quiet"],
+           "plots": [sys.executable, str(REPO / "evaluation" / "plots.py"), str(ro / "ablation")],
+           "author": AUTHOR + ["new", "--name", "x", "--arms", "0", "90", "180", "270", "--out", str(ro / "x")]}[tool]
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
+    one_line_exit_2(res, "Read-only file system")
