@@ -26,8 +26,9 @@ from .policy import BACKENDS, LearnedPolicy
 from .shipped import SHIPPED, shipped_checkpoint
 
 
-def states(n_states: int, agents: int, seed: int = 0, data: str | None = None) -> list:
-    """``(x_ego, x_agents, positions, command)`` tuples."""
+def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, route: bool = False) -> list:
+    """``(x_ego, x_agents, positions, command)`` tuples; ``route``: ``x_ego`` carries the
+    route features too (recorded ones with ``data``, random ones otherwise)."""
     rng = np.random.default_rng(seed)
     cmds = ("forward", "left", "right")
     if data:
@@ -37,14 +38,19 @@ def states(n_states: int, agents: int, seed: int = 0, data: str | None = None) -
         for t in rng.choice(ds.num_steps, size=n_states, replace=ds.num_steps < n_states):
             f, p = ds.agents_at(int(t))
             pos = np.vstack([ds["ego_positions"][t][None], p]).astype(float)
-            out.append((ds["ego_features"][t].astype(float), f.astype(float), pos, cmds[int(ds["command"][t])]))
+            x_ego = ds["ego_features"][t].astype(float)
+            if route:
+                if "route_features" not in ds.arrays:
+                    raise GcilError(f"{data} has no route features; give a dataset from the current gcil.collect")
+                x_ego = np.concatenate([x_ego, ds["route_features"][t].astype(float)])
+            out.append((x_ego, f.astype(float), pos, cmds[int(ds["command"][t])]))
         return out
     out = []
     for i in range(n_states):
         pos = rng.uniform(-40, 40, (agents + 1, 2))
         rel = pos[1:] - pos[0]
         xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, 3))])
-        out.append((rng.normal(0, 10, 6), xa, pos, cmds[i % 3]))
+        out.append((rng.normal(0, 10, 16 if route else 6), xa, pos, cmds[i % 3]))
     return out
 
 
@@ -74,14 +80,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.agents < 0 or args.calls < 15:
         raise GcilError("--agents must be >= 0 and --calls >= 15")
     paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
-    obs = states(1000, args.agents, data=args.data)
+    obs = {False: states(1000, args.agents, data=args.data)}
     rows = []
     for p in paths:
         us = {}
         for backend in BACKENDS:
             pol = LearnedPolicy.from_checkpoint(p, backend=backend)
-            us[backend] = time_policy(pol, obs, args.calls)
+            if pol.route not in obs:  # a route checkpoint: the same states with route features
+                obs[pol.route] = states(1000, args.agents, data=args.data, route=True)
+            us[backend] = time_policy(pol, obs[pol.route], args.calls)
         rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
+                     "features": pol.model.feature_set,
                      **{f"{b}_us": v for b, v in us.items()},
                      "numpy_over_numba": us["numpy"] / us["numba"], "torch_over_numba": us["torch"] / us["numba"]})
     res = {"agents": args.agents if not args.data else "dataset", "calls": args.calls,

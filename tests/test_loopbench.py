@@ -30,3 +30,16 @@ def test_inference_bench_times_both_backends_of_a_checkpoint():
     assert row["kind"] == "gcil" and row["graph"] == "n-close"
     assert row["numba_us"] > 0 and row["numpy_us"] > 0 and row["torch_us"] > 0
     assert abs(row["torch_over_numba"] - row["torch_us"] / row["numba_us"]) < 1e-9
+
+
+def test_inference_bench_times_a_route_checkpoint_on_route_sized_states(tmp_path):
+    import torch
+    from gcil import checkpoint as C
+    from gcil.models import make_model
+    torch.manual_seed(0)
+    C.save(tmp_path / "route.pt", make_model("gcil", "route"), "n-close", {})
+    res = subprocess.run([sys.executable, "-m", "gcil.bench", "--checkpoints", str(tmp_path / "route.pt"),
+                          "--calls", "30", "--json"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    row = json.loads(res.stdout)["rows"][0]
+    assert row["features"] == "route" and row["numba_us"] > 0 and row["torch_us"] > 0
