@@ -265,7 +265,8 @@ class _Lock:
     def __init__(self, out: Path) -> None:
         self.path = out / ".lock"
 
-    def __enter__(self):
+    def acquire(self) -> None:
+        """Create the folder and take its lock (ConfigError if a live run holds it)."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
         for _ in range(2):
             try:
@@ -282,10 +283,10 @@ class _Lock:
                 continue
             with os.fdopen(fd, "w") as fh:
                 fh.write(f"{os.getpid()}\n")
-            return self
+            return
         raise ConfigError(f"could not take the lock {self.path}; remove it if no benchmark runs there")
 
-    def __exit__(self, *exc) -> None:
+    def release(self) -> None:
         self.path.unlink(missing_ok=True)
 
 
@@ -300,12 +301,10 @@ def _alive(pid: int) -> bool:
 
 
 def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
-    """Check ``p.out`` against ``resume``, write and return the run's metadata."""
+    """Check the (locked, existing) folder against ``resume``, write and return the run's metadata."""
     out = p.out
     trials_path, run_path = out / "trials.csv", out / "run.json"
     config = run_config(p)
-    if out.exists() and not out.is_dir():
-        raise ConfigError(f"--out {out} is a file; give a folder")
     previous = _previous_run(run_path) if run_path.exists() else {}
     if out.exists() and (trials_path.exists() or run_path.exists()):
         if not resume:
@@ -316,9 +315,6 @@ def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
         if previous["config"] != config:
             raise ConfigError(f"--resume: {out} holds a run with another configuration; "
                               "repeat its options or choose another --out")
-    elif resume and not out.exists():
-        raise ConfigError(f"--resume: {out} does not exist; drop --resume to start the run")
-    out.mkdir(parents=True, exist_ok=True)
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     meta = {"made_by": "python evaluation/benchmark.py " + " ".join(argv), "config": config,
             "workers": p.workers, "started": started, "finished": None, "git_commit": _git_commit(),
@@ -430,8 +426,9 @@ def execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
         raise ConfigError(f"--out {p.out} is a file; give a folder")
     if resume and not p.out.exists():
         raise ConfigError(f"--resume: {p.out} does not exist; drop --resume to start the run")
+    lock = _Lock(p.out)
     try:
-        lock = _Lock(p.out).__enter__()
+        lock.acquire()
     except OSError as exc:
         raise ConfigError(f"cannot write to {p.out}: {exc.strerror or exc}") from None
     try:
@@ -440,7 +437,7 @@ def execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
         raise ConfigError(f"cannot write to {p.out}: {exc.strerror or exc}; the finished trials are kept, "
                           "continue with the same command and --resume once it is writable") from None
     finally:
-        lock.__exit__()
+        lock.release()
 
 
 def _execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import re
 import sys
 from pathlib import Path
 
@@ -74,7 +75,6 @@ def markdown(rows: list[dict]) -> str:
 def seed_summary(rows: list[dict]) -> str:
     """Per recipe (folder name without ``-s<seed>``) and method: per density, the mean
     success rate over its commands, as mean [min-max] over the training seeds."""
-    import re
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         m = re.fullmatch(r"(.+)-s(\d+)", r["folder"])

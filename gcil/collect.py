@@ -41,16 +41,19 @@ class Recorder:
     def reset(self, spec) -> None:
         self.rows = []
 
-    def drive(self, obs, command: str, label: tuple[float, float]) -> tuple[tuple[float, float], bool]:
-        """(the action to execute, whether it is not the expert's own)."""
+    def drive(self, obs, command: str, label: tuple[float, float], x_ego, x_agents, route
+              ) -> tuple[tuple[float, float], bool]:
+        """(the action to execute, whether it is not the expert's own); the state's features
+        are given, computed once for the record and for a learner that drives."""
         return label, False
 
     def act(self, obs, command):
         label = self.expert.act(obs, command)
-        executed, other = self.drive(obs, command, label)
         x_ego, x_agents = obs.features()
+        route = obs.route_features()
+        executed, other = self.drive(obs, command, label, x_ego, x_agents, route)
         self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y), [(a.x, a.y) for a in obs.agents],
-                          label, executed, other, obs.route_features()))
+                          label, executed, other, route))
         return executed
 
 
@@ -81,7 +84,7 @@ class NoisyExpert(Recorder):
         shape = 1.0 - abs(2.0 * u - 1.0)  # triangular pulse
         return ps * shape, pt * shape
 
-    def drive(self, obs, command, label):
+    def drive(self, obs, command, label, *features):
         steer, throttle = label
         ds, dt = self._perturbation(obs.step)
         return (max(-1.0, min(1.0, steer + ds)), max(-1.0, min(1.0, throttle + dt))), ds != 0.0 or dt != 0.0

@@ -53,10 +53,12 @@ class MixtureRecorder(Recorder):
         super().__init__(expert)
         self.learner, self.beta, self.rng = learner, beta, rng
 
-    def drive(self, obs, command, label):
+    def drive(self, obs, command, label, x_ego, x_agents, route):
         if self.beta >= 1.0 or self.rng.random() < self.beta:
             return label, False
-        return self.learner.act(obs, command), True
+        if self.learner.route:
+            x_ego = np.concatenate([x_ego, route])
+        return self.learner.act_features(x_ego, x_agents, obs.positions(), command), True
 
 
 def concat(datasets: list[dict]) -> dict:

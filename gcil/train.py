@@ -206,7 +206,7 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
     agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(ego_inputs(ds, feature_set)[train_mask].std(0), ds["agent_features"][agent_train].std(0))
+    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), ds["agent_features"][agent_train].std(0))
 
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")

@@ -35,7 +35,7 @@ HERE = Path(__file__).resolve().parent
 if __package__ in (None, ""):  # run as a script: make the repository importable
     sys.path.insert(0, str(HERE.parent))
 
-from networks.author import make, validate  # noqa: E402
+from networks.author import density_fit, make, validate  # noqa: E402
 from sumo_bridge.cli import guarded  # noqa: E402
 from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
 
@@ -60,20 +60,17 @@ def draw(rng: np.random.Generator) -> dict:
 
 
 def accepted(net: Path) -> str:
-    """Why ``check`` would not accept the net, or ''."""
+    """Why ``check`` would not accept the net (its own scene test), or ''."""
     from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import TEST_SCENES, get_scene, scene_fit
+    from sumo_bridge.scenes import get_scene
     try:
         j = Junction.from_net(net)
     except GcilError as exc:
         return str(exc)
     cmds = j.ego_approach().commands
-    for name in TEST_SCENES:
-        preset = get_scene(name)
-        if preset.command in cmds:
-            reason = scene_fit(preset, j).reason
-            if reason:
-                return reason
+    for name, (reason, *_) in density_fit(j).items():
+        if reason and get_scene(name).command in cmds:
+            return reason
     return "" if cmds else "no movement from the ego's approach"
 
 

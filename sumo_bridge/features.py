@@ -20,6 +20,8 @@ import math
 
 import numpy as np
 
+from .errors import ConfigError
+
 EGO_FEATURES = ("d_goal", "dx_goal", "dy_goal", "v_err", "vx", "vy")
 AGENT_FEATURES = ("d", "dx", "dy", "v_rel", "vx_rel", "vy_rel")
 NODE_FEATURES = tuple(f"ego_{n}" for n in EGO_FEATURES) + tuple(f"agent_{n}" for n in AGENT_FEATURES)
@@ -65,7 +67,6 @@ FEATURE_SETS = ("paper", "route")
 def check_feature_set(name: str) -> str:
     """``name`` if it is one of :data:`FEATURE_SETS`; a one-line error naming them otherwise."""
     if name not in FEATURE_SETS:
-        from .errors import ConfigError
         raise ConfigError(f"unknown feature set {name!r} (--features); known: {', '.join(FEATURE_SETS)}")
     return name
 

@@ -21,3 +21,13 @@ def train_junction():
 @pytest.fixture(scope="session")
 def test_junction():
     return Junction.from_net(TEST_NET)
+
+
+@pytest.fixture(scope="session")
+def full_run(tmp_path_factory):
+    """The fault tests' uninterrupted reference run (tests/faults.py FAULT_ARGS), made once."""
+    from faults import FAULT_ARGS, bench
+    out = tmp_path_factory.mktemp("full") / "full"
+    res = bench(*FAULT_ARGS, "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    return out

@@ -4,22 +4,13 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
-REPO = Path(__file__).resolve().parent.parent
-BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
-
-
-def bench(*args, timeout=300):
-    return subprocess.run(BENCH + list(args), capture_output=True, text=True, timeout=timeout, cwd=REPO)
-
-
-def without_wall_clock(path):
-    return pd.read_csv(path, dtype=str, keep_default_na=False).drop(columns=["wall_s"])
+from faults import (FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind, start,
+                    wait_for_rows, without_wall_clock)
 
 
 @pytest.fixture(scope="module")
@@ -79,73 +70,40 @@ def test_plots_are_written_from_the_result_files(small_run):
         assert (out / name).stat().st_size > 20_000
 
 
-RESUME_ARGS = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
-
-
-@pytest.fixture(scope="module")
-def full_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("full") / "full"
-    res = bench(*RESUME_ARGS, "--out", str(out))
-    assert res.returncode == 0, res.stderr
-    return out
-
-
-def _wait_for_rows(trials, n, deadline_s=120):
-    deadline = time.time() + deadline_s
-    while time.time() < deadline:
-        if trials.exists() and len(trials.read_text().splitlines()) >= n + 1:
-            return
-        time.sleep(0.05)
-
-
-def _assert_equal_runs(a, b):
-    errors = [(r["method"], r["command"], r["trial"], r["error"]) for _, r in
-              pd.read_csv(b / "trials.csv", dtype=str, keep_default_na=False).iterrows() if r["outcome"] == "error"]
-    assert not errors, f"error rows after resume: {errors[:3]}"
-    pd.testing.assert_frame_equal(without_wall_clock(a / "trials.csv"), without_wall_clock(b / "trials.csv"))
-    assert (a / "summary.csv").read_bytes() == (b / "summary.csv").read_bytes()
-    assert (a / "traces.csv.gz").read_bytes() == (b / "traces.csv.gz").read_bytes()
-    assert not (b / "traces.part.csv").exists()
-
-
 def test_resume_after_a_kill_equals_an_uninterrupted_run(full_run, tmp_path):
     part = tmp_path / "part"
-    proc = subprocess.Popen(BENCH + RESUME_ARGS + ["--out", str(part)], cwd=REPO, start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _wait_for_rows(part / "trials.csv", 5)
+    proc = start(part, start_new_session=True)
+    wait_for_rows(part / "trials.csv", 5)
     os.killpg(proc.pid, signal.SIGKILL)  # the whole run, workers included
     proc.wait()
     n_before = len((part / "trials.csv").read_text().splitlines()) - 1
     assert 5 <= n_before < 24, "the kill came too late to test anything"
-    again = bench(*RESUME_ARGS, "--out", str(part))
+    again = bench(*FAULT_ARGS, "--out", str(part))
     assert again.returncode == 2 and "--resume" in again.stderr  # never overwrites a run silently
-    res = bench(*RESUME_ARGS, "--out", str(part), "--resume")
+    res = bench(*FAULT_ARGS, "--out", str(part), "--resume")
     assert res.returncode == 0, res.stderr
-    _assert_equal_runs(full_run, part)
+    assert_equal_runs(full_run, part)
     assert json.loads((part / "run.json").read_text())["resumed"] == 1
 
 
 def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run, tmp_path):
     part = tmp_path / "part"
-    proc = subprocess.Popen(BENCH + RESUME_ARGS + ["--out", str(part)], cwd=REPO,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    _wait_for_rows(part / "trials.csv", 3)
-    kids = subprocess.run(["pgrep", "-P", str(proc.pid)], capture_output=True, text=True).stdout.split()
+    proc = start(part, stderr=subprocess.PIPE)
+    wait_for_rows(part / "trials.csv", 3)
+    kids = children(proc.pid)
     workers = [k for k in kids if "spawn_main" in Path(f"/proc/{k}/cmdline").read_text(errors="ignore")]
     assert workers, "no worker process found"
-    os.kill(int(workers[0]), signal.SIGKILL)
+    os.kill(workers[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=120)
     if proc.returncode == 0:
         pytest.skip("the run finished before the worker was killed")
     assert proc.returncode == 1 and "a worker process died" in err and "--resume" in err
     assert "Traceback" not in err
-    time.sleep(1.5)
-    left = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
-            Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
+    left = left_behind(kids)
     assert not left, f"processes left behind after a worker was killed: {left}"
-    res = bench(*RESUME_ARGS, "--out", str(part), "--resume")
+    res = bench(*FAULT_ARGS, "--out", str(part), "--resume")
     assert res.returncode == 0, res.stderr
-    _assert_equal_runs(full_run, part)
+    assert_equal_runs(full_run, part)
 
 
 @pytest.mark.parametrize("args,needle", [

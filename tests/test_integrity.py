@@ -14,13 +14,8 @@ import pytest
 from evaluation.report import format_table1
 from evaluation.metrics import summarise
 
-REPO = Path(__file__).resolve().parent.parent
-BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
+from faults import BENCH, FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind, start, wait_for_rows
 SMALL = ["--density", "easy", "--command", "left", "--method", "blind", "--trials", "3", "--workers", "1", "--quiet"]
-
-
-def bench(*args):
-    return subprocess.run(BENCH + list(args), capture_output=True, text=True, timeout=300, cwd=REPO)
 
 
 def one_line_exit_2(res, needle):
@@ -83,39 +78,20 @@ def test_two_concurrent_runs_never_both_write(tmp_path):
     assert len(trials) == 30 and not trials.duplicated(["method", "density", "command", "trial"]).any()
 
 
-def _children(pid):
-    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
-    return [int(p) for p in out]
-
-
-def test_sigterm_keeps_the_rows_ends_the_workers_and_resume_completes_the_run(tmp_path):
-    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
-    full = tmp_path / "full"
-    assert bench(*args, "--out", str(full)).returncode == 0
+def test_sigterm_keeps_the_rows_ends_the_workers_and_resume_completes_the_run(full_run, tmp_path):
     part = tmp_path / "part"
-    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if (part / "trials.csv").exists() and len((part / "trials.csv").read_text().splitlines()) >= 4:
-            break
-        time.sleep(0.05)
-    kids = _children(proc.pid)
+    proc = start(part, stderr=subprocess.PIPE)
+    wait_for_rows(part / "trials.csv", 3)
+    kids = children(proc.pid)
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     if proc.returncode == 0:
         pytest.skip("the run finished before the signal")
     assert proc.returncode == 128 + signal.SIGTERM and "--resume" in err and "Traceback" not in err
-    time.sleep(1.0)
-    alive = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
-             Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
-    assert not alive, f"processes left behind: {alive}"
-    res = bench(*args, "--out", str(part), "--resume")
+    assert kids and not left_behind(kids)
+    res = bench(*FAULT_ARGS, "--out", str(part), "--resume")
     assert res.returncode == 0, res.stderr
-    a = pd.read_csv(full / "trials.csv").drop(columns=["wall_s"])
-    b = pd.read_csv(part / "trials.csv").drop(columns=["wall_s"])
-    pd.testing.assert_frame_equal(a, b)
-    assert (full / "summary.csv").read_bytes() == (part / "summary.csv").read_bytes()
+    assert_equal_runs(full_run, part)
 
 
 def test_workers_are_capped_at_the_cores_with_a_note(tmp_path):
@@ -212,14 +188,13 @@ def _small_tmpfs(path: Path, size: str):
     return res.returncode == 0
 
 
-def test_a_full_disk_mid_run_keeps_the_rows_and_resume_completes_the_run(tmp_path):
+def test_a_full_disk_mid_run_keeps_the_rows_and_resume_completes_the_run(full_run, tmp_path):
     import shutil
     disk = tmp_path / "disk"
     if not _small_tmpfs(disk, "160k"):
         pytest.skip("cannot mount a small tmpfs here (needs root and mount permission)")
     try:
-        args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
-        res = bench(*args, "--out", str(disk / "run"))
+        res = bench(*FAULT_ARGS, "--out", str(disk / "run"))
         assert res.returncode == 2, (res.returncode, res.stderr)
         assert len(res.stderr.strip().splitlines()) == 1 and "--resume" in res.stderr and "Traceback" not in res.stderr
         kept = pd.read_csv(disk / "run" / "trials.csv")
@@ -227,41 +202,23 @@ def test_a_full_disk_mid_run_keeps_the_rows_and_resume_completes_the_run(tmp_pat
         shutil.copytree(disk / "run", tmp_path / "moved")
     finally:
         subprocess.run(["umount", str(disk)], capture_output=True)
-    assert bench(*args, "--out", str(tmp_path / "moved"), "--resume").returncode == 0
-    assert bench(*args, "--out", str(tmp_path / "full")).returncode == 0
-    a = pd.read_csv(tmp_path / "full" / "trials.csv").drop(columns=["wall_s"])
-    b = pd.read_csv(tmp_path / "moved" / "trials.csv").drop(columns=["wall_s"])
-    pd.testing.assert_frame_equal(a, b)
-    assert (tmp_path / "full" / "traces.csv.gz").read_bytes() == (tmp_path / "moved" / "traces.csv.gz").read_bytes()
+    assert bench(*FAULT_ARGS, "--out", str(tmp_path / "moved"), "--resume").returncode == 0
+    assert_equal_runs(full_run, tmp_path / "moved")
 
 
-def test_sigkill_of_the_parent_alone_leaves_no_worker_and_resume_completes_the_run(tmp_path):
-    args = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
-    full = tmp_path / "full"
-    assert bench(*args, "--out", str(full)).returncode == 0
+def test_sigkill_of_the_parent_alone_leaves_no_worker_and_resume_completes_the_run(full_run, tmp_path):
     part = tmp_path / "part"
-    proc = subprocess.Popen(BENCH + args + ["--out", str(part)], cwd=REPO,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if (part / "trials.csv").exists() and len((part / "trials.csv").read_text().splitlines()) >= 4:
-            break
-        time.sleep(0.05)
-    kids = _children(proc.pid)
+    proc = start(part)
+    wait_for_rows(part / "trials.csv", 3)
+    kids = children(proc.pid)
     proc.kill()  # the parent only: its workers must not outlive it
     proc.wait()
     if len((part / "trials.csv").read_text().splitlines()) - 1 >= 24:
         pytest.skip("the run finished before the kill")
-    time.sleep(1.5)
-    alive = [k for k in kids if Path(f"/proc/{k}").exists() and "zombie" not in
-             Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
-    assert kids and not alive, f"processes left behind: {alive}"
-    res = bench(*args, "--out", str(part), "--resume")  # the dead run's lock is taken over
+    assert kids and not left_behind(kids)
+    res = bench(*FAULT_ARGS, "--out", str(part), "--resume")  # the dead run's lock is taken over
     assert res.returncode == 0, res.stderr
-    a = pd.read_csv(full / "trials.csv").drop(columns=["wall_s"])
-    b = pd.read_csv(part / "trials.csv").drop(columns=["wall_s"])
-    pd.testing.assert_frame_equal(a, b)
-    assert (full / "traces.csv.gz").read_bytes() == (part / "traces.csv.gz").read_bytes()
+    assert_equal_runs(full_run, part)
 
 
 @pytest.mark.parametrize("damage", ["random bytes", "non-numeric nav_time_s"])

@@ -1,0 +1,58 @@
+"""Helpers of the fault-injection tests (tests/test_benchmark.py, tests/test_integrity.py):
+start a real benchmark, interrupt it, check what is left and compare with a clean run."""
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+
+REPO = Path(__file__).resolve().parent.parent
+BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
+FAULT_ARGS = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
+"""24 trials on two workers: long enough to interrupt, short enough to rerun."""
+
+
+def bench(*args, timeout=300):
+    return subprocess.run(BENCH + list(args), capture_output=True, text=True, timeout=timeout, cwd=REPO)
+
+
+def start(out: Path, stderr=subprocess.DEVNULL, **kw) -> subprocess.Popen:
+    """The fault run in the background, writing to ``out``."""
+    return subprocess.Popen(BENCH + FAULT_ARGS + ["--out", str(out)], cwd=REPO, stdout=subprocess.DEVNULL,
+                            stderr=stderr, text=True, **kw)
+
+
+def wait_for_rows(trials: Path, n: int, deadline_s: float = 120) -> None:
+    deadline = time.time() + deadline_s
+    while time.time() < deadline:
+        if trials.exists() and len(trials.read_text().splitlines()) >= n + 1:
+            return
+        time.sleep(0.05)
+
+
+def children(pid: int) -> list[int]:
+    out = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    return [int(p) for p in out]
+
+
+def left_behind(pids, settle_s: float = 1.5) -> list[int]:
+    """Those of ``pids`` still running (not zombies) after ``settle_s``."""
+    time.sleep(settle_s)
+    return [k for k in pids if Path(f"/proc/{k}").exists() and "zombie" not in
+            Path(f"/proc/{k}/status").read_text(errors="ignore").lower()]
+
+
+def without_wall_clock(path: Path) -> pd.DataFrame:
+    return pd.read_csv(path, dtype=str, keep_default_na=False).drop(columns=["wall_s"])
+
+
+def assert_equal_runs(a: Path, b: Path) -> None:
+    """``b`` (interrupted and resumed) equals ``a`` (uninterrupted): rows, summary, traces."""
+    errors = [(r["method"], r["command"], r["trial"], r["error"]) for _, r in
+              pd.read_csv(b / "trials.csv", dtype=str, keep_default_na=False).iterrows() if r["outcome"] == "error"]
+    assert not errors, f"error rows after resume: {errors[:3]}"
+    pd.testing.assert_frame_equal(without_wall_clock(a / "trials.csv"), without_wall_clock(b / "trials.csv"))
+    assert (a / "summary.csv").read_bytes() == (b / "summary.csv").read_bytes()
+    assert (a / "traces.csv.gz").read_bytes() == (b / "traces.csv.gz").read_bytes()
+    assert not (b / "traces.part.csv").exists()
