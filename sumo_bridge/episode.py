@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import contextmanager
 from math import cos, radians, sin
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol, runtime_checkable
@@ -226,21 +227,18 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
               trial_cfg: TrialConfig | None = None, record: bool = True,
               record_agents: bool = False) -> TrialResult:
     """Play one trial of ``spec`` with ``policy`` in ``sim`` (reset to ``spec.seed``)."""
-    cfg = trial_cfg or sim.cfg
-    sim.reset(spec.seed, spec.net_file)
-    api = sim.api
-    try:
-        spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
-        return _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents)
-    except BaseException as exc:
-        # a pending moveToXY followed by load/close can crash libsumo: settle it first
-        try:
-            sim.step()
-        except Exception:
-            pass
-        if isinstance(exc, Exception) and type(exc).__module__.startswith(("libsumo", "traci")):
-            raise SimulationError(f"SUMO error in scene {spec.scene} seed {spec.seed}: {exc}") from None
-        raise
+    loop = TrialLoop(sim, spec, ego_cfg, trial_cfg, record, record_agents)
+    reset = getattr(policy, "reset", None)
+    if reset is not None:
+        reset(spec)
+    act, advance, command = policy.act, loop.advance, spec.command
+    wall0 = time.perf_counter()
+    with loop.guard():
+        obs = loop.observation
+        while obs is not None:
+            steer, throttle = act(obs, command)
+            obs = advance(steer, throttle)
+    return loop.result(time.perf_counter() - wall0)
 
 
 class _JunctionBlindness:
@@ -318,62 +316,106 @@ def _judge(result: TrialResult, ego: EgoState, hit, d_goal: float, proj, t: floa
     return None
 
 
-def _loop(sim, api, spec, policy, ego_cfg, cfg, record, record_agents) -> TrialResult:
-    dt = cfg.step_length_s
-    path = spec.movement.path
-    x0, y0, yaw0 = path.point_at(spec.ego_start_s_m)
-    ego = EgoState(x0, y0, yaw0, spec.ego_speed_mps)
-    half_len = 0.5 * ego_cfg.length_m
-    sizes: dict = {}
-    plans = {a.vehicle_id: a for a in spec.agents}
-    agents = read_agents(api, sizes)
-    proj = path.project(ego.x, ego.y)
-    gx, gy = spec.goal_xy
-    reset = getattr(policy, "reset", None)
-    if reset is not None:
-        reset(spec)
-    move, set_speed, vstep = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed, api.simulationStep
-    get_collisions = api.simulation.getCollisions
-    log = [] if record else None
-    agent_log = [] if record_agents else None
-    result = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
-    min_goal = math.hypot(gx - ego.x, gy - ego.y)
-    contact = _Contact(ego_cfg, sizes)
-    blind = None if cfg.agent_mode == "paper" else _JunctionBlindness(api, spec, half_len)
-    wall0 = time.perf_counter()
-    for k in range(1, cfg.max_steps + 1):
-        obs = Observation((k - 1) * dt, k - 1, spec.command, ego, agents, spec.goal_xy, path,
-                          proj.s_m, proj.lateral_m, spec.goal_s_m, ego_cfg.preferred_speed_mps, plans,
-                          spec.movement)
-        steer, throttle = policy.act(obs, spec.command)
-        ego = kin_step(ego, steer, throttle, ego_cfg, dt)
-        c, s = math.cos(ego.yaw), math.sin(ego.yaw)
-        move(EGO_ID, "", 0, ego.x + half_len * c, ego.y + half_len * s, yaw_to_sumo_angle(ego.yaw), 2,
-             MOVE_MATCH_THRESHOLD_M)
-        set_speed(EGO_ID, ego.speed)
-        vstep()
-        agents = read_agents(api, sizes)
-        t = k * dt
-        if log is not None:
-            log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))
-        if agent_log is not None:
-            agent_log.append(agents)
-        if result.sumo_collision_step is None:
-            _note_sumo_collision(result, get_collisions(), k)
-        hit = contact.first_hit(ego, agents)
-        proj = path.project(ego.x, ego.y, proj.index)
-        if blind is not None:
-            blind.update(proj.s_m, agents)
-        d_goal = math.hypot(gx - ego.x, gy - ego.y)
-        min_goal = min(min_goal, d_goal)
-        outcome = _judge(result, ego, hit, d_goal, proj, t, spec, cfg)
-        if outcome is not None:
-            result.outcome = outcome
-            break
-    result.loop_wall_s = time.perf_counter() - wall0
-    result.steps, result.sim_time_s = k, k * dt
-    result.min_goal_distance_m = min_goal
-    if log is not None:
-        result.log = np.array(log, dtype=float).reshape(-1, 7)
-    result.agent_log = agent_log
-    return result
+class TrialLoop:
+    """One trial as a stepper: :func:`run_trial` and the Gymnasium environment both drive it.
+
+    Built, it resets ``sim`` to ``spec.seed`` and spawns the scene; :attr:`observation`
+    is the first :class:`Observation`. Each :meth:`advance` applies one action (bicycle
+    model, ego placed in SUMO, one SUMO step), judges the step and returns the next
+    observation, or None once the trial has ended (:attr:`outcome`). :meth:`result`
+    gives the :class:`TrialResult`. Run SUMO calls inside :meth:`guard`.
+    """
+
+    def __init__(self, sim: Simulation, spec: TrialSpec, ego_cfg: EgoConfig = EgoConfig(),
+                 trial_cfg: TrialConfig | None = None, record: bool = True, record_agents: bool = False) -> None:
+        self.sim, self.spec, self.ego_cfg = sim, spec, ego_cfg
+        self.cfg = cfg = trial_cfg or sim.cfg
+        sim.reset(spec.seed, spec.net_file)
+        self.api = api = sim.api
+        with self.guard():
+            spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
+        path = spec.movement.path
+        x0, y0, yaw0 = path.point_at(spec.ego_start_s_m)
+        self.ego = EgoState(x0, y0, yaw0, spec.ego_speed_mps)
+        self.half_len = 0.5 * ego_cfg.length_m
+        self.sizes: dict = {}
+        self.plans = {a.vehicle_id: a for a in spec.agents}
+        self.agents = read_agents(api, self.sizes)
+        self.proj = path.project(self.ego.x, self.ego.y)
+        self.k = 0
+        self.outcome: str | None = None
+        self.log = [] if record else None
+        self.agent_log = [] if record_agents else None
+        self.res = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
+        self.min_goal = math.hypot(spec.goal_xy[0] - self.ego.x, spec.goal_xy[1] - self.ego.y)
+        self.contact = _Contact(ego_cfg, self.sizes)
+        self.blind = None if cfg.agent_mode == "paper" else _JunctionBlindness(api, spec, self.half_len)
+        self._move, self._set_speed = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed
+        self._vstep, self._collisions = api.simulationStep, api.simulation.getCollisions
+        self.observation: Observation | None = self._observe()
+
+    @contextmanager
+    def guard(self):
+        """SUMO errors become :class:`SimulationError`; a pending move is settled first."""
+        try:
+            yield
+        except BaseException as exc:
+            # a pending moveToXY followed by load/close can crash libsumo: settle it first
+            try:
+                self.sim.step()
+            except Exception:
+                pass
+            if isinstance(exc, Exception) and type(exc).__module__.startswith(("libsumo", "traci")):
+                raise SimulationError(f"SUMO error in scene {self.spec.scene} seed {self.spec.seed}: {exc}") from None
+            raise
+
+    def _observe(self) -> Observation:
+        spec, proj = self.spec, self.proj
+        return Observation(self.k * self.cfg.step_length_s, self.k, spec.command, self.ego, self.agents,
+                           spec.goal_xy, spec.movement.path, proj.s_m, proj.lateral_m, spec.goal_s_m,
+                           self.ego_cfg.preferred_speed_mps, self.plans, spec.movement)
+
+    def advance(self, steer: float, throttle: float) -> Observation | None:
+        """Apply one action and step; the next observation, or None when the trial ended."""
+        if self.outcome is not None:
+            raise SimulationError(f"trial {self.spec.scene} seed {self.spec.seed} has ended ({self.outcome})")
+        ego = self.ego = kin_step(self.ego, steer, throttle, self.ego_cfg, self.cfg.step_length_s)
+        half = self.half_len
+        self._move(EGO_ID, "", 0, ego.x + half * math.cos(ego.yaw), ego.y + half * math.sin(ego.yaw),
+                   yaw_to_sumo_angle(ego.yaw), 2, MOVE_MATCH_THRESHOLD_M)
+        self._set_speed(EGO_ID, ego.speed)
+        self._vstep()
+        self.k = k = self.k + 1
+        agents = self.agents = read_agents(self.api, self.sizes)
+        t = k * self.cfg.step_length_s
+        if self.log is not None:
+            self.log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))
+        if self.agent_log is not None:
+            self.agent_log.append(agents)
+        res, spec = self.res, self.spec
+        if res.sumo_collision_step is None:
+            _note_sumo_collision(res, self._collisions(), k)
+        hit = self.contact.first_hit(ego, agents)
+        proj = self.proj = spec.movement.path.project(ego.x, ego.y, self.proj.index)
+        if self.blind is not None:
+            self.blind.update(proj.s_m, agents)
+        d_goal = math.hypot(spec.goal_xy[0] - ego.x, spec.goal_xy[1] - ego.y)
+        self.min_goal = min(self.min_goal, d_goal)
+        outcome = _judge(res, ego, hit, d_goal, proj, t, spec, self.cfg)
+        if outcome is None and k >= self.cfg.max_steps:
+            outcome = "timeout"
+        self.outcome = outcome
+        self.observation = None if outcome is not None else self._observe()
+        return self.observation
+
+    def result(self, loop_wall_s: float = 0.0) -> TrialResult:
+        """The trial's result so far (steps, outcome, logs); ``timeout`` while it runs."""
+        res = self.res
+        res.outcome = self.outcome or "timeout"
+        res.loop_wall_s = loop_wall_s
+        res.steps, res.sim_time_s = self.k, self.k * self.cfg.step_length_s
+        res.min_goal_distance_m = self.min_goal
+        if self.log is not None:
+            res.log = np.array(self.log, dtype=float).reshape(-1, 7)
+        res.agent_log = self.agent_log
+        return res
