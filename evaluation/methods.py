@@ -3,13 +3,17 @@
 A method is a name: the learned models (``gcil``, ``nn-cil``, ``set-cil``, built from a
 checkpoint, the shipped one unless given) and the rule-based drivers of the bridge
 (``expert``, ``blind``). Everything built here has the bridge's
-``act(observation, command) -> (steer, throttle)`` interface. The benchmark resolves
+``act(observation, command) -> (steer, throttle)`` interface. A user's own policy is a
+spec ``module.path:factory`` or ``path/to/file.py:factory``: the factory, called with no
+arguments in every worker, returns an object with that ``act`` (and optionally
+``reset(trial)``); it runs under the same seeds, resume and reports as the built-ins. The benchmark resolves
 names into :class:`MethodSpec` (name, graph, checkpoint) so that workers can rebuild
 the same policy from plain data.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable
 
 from sumo_bridge.errors import ConfigError
@@ -33,17 +37,86 @@ METHODS = LEARNED + tuple(RULE_BASED)
 DEFAULT_METHODS = ("gcil", "nn-cil", "set-cil", "expert")
 
 
+def is_user_method(name: str) -> bool:
+    """A user's policy: ``module.path:factory`` or ``path/to/file.py:factory``."""
+    return ":" in name
+
+
+def _user_module(where: str):
+    import importlib
+    import importlib.util
+    import os
+    import sys
+    if where.endswith(".py") or os.sep in where:
+        path = Path(where).resolve()
+        if not path.is_file():
+            raise ConfigError(f"--method {where}: no such file")
+        name = f"gcil_user_{abs(hash(str(path)))}"
+        if name in sys.modules:
+            return sys.modules[name]
+        spec = importlib.util.spec_from_file_location(name, path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+        return module
+    if os.getcwd() not in sys.path:  # `module.path` relative to where the user runs the command
+        sys.path.insert(0, os.getcwd())
+    try:
+        return importlib.import_module(where)
+    except ModuleNotFoundError as exc:
+        raise ConfigError(f"--method {where}: cannot import {exc.name!r}") from None
+
+
+def user_factory(name: str) -> Callable[[], object]:
+    """The factory of a ``module:factory`` method spec; a bad spec fails in one line."""
+    where, _, attr = name.rpartition(":")
+    if not where or not attr.isidentifier():
+        raise ConfigError(f"--method {name!r}: give module.path:factory or path/to/file.py:factory")
+    try:
+        module = _user_module(where)
+    except ConfigError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the user's module failed while importing
+        raise ConfigError(f"--method {name}: importing {where} failed: {type(exc).__name__}: {exc}") from None
+    factory = getattr(module, attr, None)
+    if not callable(factory):
+        raise ConfigError(f"--method {name}: {where} has no callable {attr!r}")
+    return factory
+
+
+def make_user_policy(name: str):
+    """Call the user's factory (no arguments); the policy must have ``act(obs, command)``."""
+    try:
+        policy = user_factory(name)()
+    except ConfigError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - the user's factory failed
+        raise ConfigError(f"--method {name}: the factory raised {type(exc).__name__}: {exc}") from None
+    if not callable(getattr(policy, "act", None)):
+        raise ConfigError(f"--method {name}: the factory returned {type(policy).__name__}, which has no "
+                          "act(observation, command) method")
+    return policy
+
+
 def check_methods(names: list[str]) -> list[str]:
-    """``names`` without repeats; an unknown name lists the known ones."""
+    """``names`` without repeats; an unknown name lists the known ones. A user's
+    ``module:factory`` spec is loaded and called once here, so a bad one fails up front."""
     for n in names:
-        if n not in METHODS:
-            raise ConfigError(f"unknown method {n!r}; known: {', '.join(METHODS)}")
+        if is_user_method(n):
+            make_user_policy(n)
+        elif n not in METHODS:
+            raise ConfigError(f"unknown method {n!r}; known: {', '.join(METHODS)}, or module.path:factory "
+                              "for your own policy")
     return list(dict.fromkeys(names))
 
 
 def make_policy(name: str, checkpoint=None, **kwargs):
     """Build a method by name: a learned one from ``checkpoint`` (default: the shipped
     checkpoint of its kind), a rule-based one with its config ``kwargs``."""
+    if is_user_method(name):
+        if checkpoint is not None:
+            raise ConfigError(f"{name} is your own policy and takes no --checkpoint")
+        return make_user_policy(name)
     check_methods([name])
     if name in LEARNED:
         from gcil.policy import LearnedPolicy

@@ -25,6 +25,7 @@ import numpy as np  # noqa: E402
 from evaluation import report as R  # noqa: E402
 from sumo_bridge.cli import guarded  # noqa: E402
 from sumo_bridge.errors import ConfigError  # noqa: E402
+from sumo_bridge.render import draw_net  # noqa: E402
 
 REPO = Path(__file__).resolve().parent.parent
 COLOURS = {"gcil": "C0", "nn-cil": "C1", "set-cil": "C2", "expert": "k", "blind": "C3"}
@@ -114,28 +115,6 @@ def rates(summary, out: Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-
-
-def _lane_polygon(shape, width: float) -> np.ndarray:
-    p = np.asarray(shape, dtype=float)
-    d = np.gradient(p, axis=0)
-    n = np.column_stack([-d[:, 1], d[:, 0]])
-    n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-9)
-    return np.vstack([p + n * width / 2, (p - n * width / 2)[::-1]])
-
-
-def draw_net(ax, net_file: Path) -> None:
-    """Every lane and junction shape of the net, light grey."""
-    from sumo_bridge.junction import read_net
-    net = read_net(str(net_file))
-    for edge in net.getEdges(withInternal=True):
-        for lane in edge.getLanes():
-            poly = _lane_polygon([p[:2] for p in lane.getShape()], lane.getWidth())
-            ax.fill(poly[:, 0], poly[:, 1], color="0.85", lw=0)
-    for node in net.getNodes():
-        shape = np.asarray([p[:2] for p in node.getShape()])
-        if len(shape) >= 3:
-            ax.fill(shape[:, 0], shape[:, 1], color="0.8", lw=0)
 
 
 def topdown(traces, trials, out: Path, scene: str | None, trial: int) -> Path | None:

@@ -10,9 +10,7 @@ import os
 import time
 from dataclasses import dataclass
 
-import numpy as np
-
-from sumo_bridge.vocabulary import COMMANDS, DENSITIES
+from sumo_bridge.scenes import trial_seed  # noqa: F401 - the benchmark's seeds, re-exported
 
 from .methods import MethodSpec, build
 
@@ -36,12 +34,6 @@ class Job:
     @property
     def key(self) -> tuple:
         return (self.method.name, self.method.graph, self.density, self.command, self.trial)
-
-
-def trial_seed(run_seed: int, density: str, command: str, trial: int) -> int:
-    """The SUMO / scene seed of a trial: the same for every method, so methods meet the same traffic."""
-    ss = np.random.SeedSequence([run_seed, DENSITIES.index(density), COMMANDS.index(command), trial])
-    return int(ss.generate_state(1, dtype=np.uint32)[0] & 0x7FFFFFFF)
 
 
 _STATE: dict = {}

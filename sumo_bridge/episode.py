@@ -352,7 +352,9 @@ class TrialLoop:
         self.blind = None if cfg.agent_mode == "paper" else _JunctionBlindness(api, spec, self.half_len)
         self._move, self._set_speed = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed
         self._vstep, self._collisions = api.simulationStep, api.simulation.getCollisions
-        self.observation: Observation | None = self._observe()
+        self.last = self._observe()
+        """The observation of the latest step, also once the trial has ended."""
+        self.observation: Observation | None = self.last
 
     @contextmanager
     def guard(self):
@@ -405,7 +407,8 @@ class TrialLoop:
         if outcome is None and k >= self.cfg.max_steps:
             outcome = "timeout"
         self.outcome = outcome
-        self.observation = None if outcome is not None else self._observe()
+        self.last = self._observe()
+        self.observation = None if outcome is not None else self.last
         return self.observation
 
     def result(self, loop_wall_s: float = 0.0) -> TrialResult:

@@ -21,7 +21,7 @@ import numpy as np
 from .config import TrialConfig
 from .errors import SceneError
 from .junction import ROLES, Junction, Movement
-from .vocabulary import COMMANDS, TEST_DENSITIES
+from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
 
 VEHICLE_TYPES = {
     # id: (vClass, length_m, width_m), as in data/vtypes.add.xml
@@ -464,3 +464,9 @@ def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "rand
             agents.append(AgentSpec(role, cmd, vtype, (lo, lo + 12.0)))
     return ScenePreset(name, command, "random", tuple(agents),
                        ego_start_m=(20.0, 35.0), ego_speed_mps=(3.0, 8.0), net="test")
+
+
+def trial_seed(run_seed: int, density: str, command: str, trial: int) -> int:
+    """The SUMO / scene seed of a trial: the same for every method, so methods meet the same traffic."""
+    ss = np.random.SeedSequence([run_seed, DENSITIES.index(density), COMMANDS.index(command), trial])
+    return int(ss.generate_state(1, dtype=np.uint32)[0] & 0x7FFFFFFF)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import io
 import itertools
+import os
 from importlib import resources
 from pathlib import Path
 
@@ -44,6 +45,27 @@ def sumo_command(net_file: str | Path, seed: int, cfg: TrialConfig = TrialConfig
     return cmd
 
 
+def running_libsumo() -> "Simulation | None":
+    """The libsumo :class:`Simulation` running in this process, if any (there is at most one)."""
+    return _libsumo_owner
+
+
+def has_display() -> bool:
+    """Whether a display is there for sumo-gui (X11 or Wayland)."""
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def check_gui() -> None:
+    """sumo-gui needs a display and its binary; one line naming what is missing."""
+    from sumolib import checkBinary
+    if not has_display():
+        raise ConfigError("sumo-gui needs a display (DISPLAY is not set); write frames instead "
+                          "(render_mode='rgb_array', or --gif)")
+    binary = checkBinary("sumo-gui")
+    if not Path(binary).exists() and not any((Path(d) / binary).exists() for d in os.get_exec_path()):
+        raise ConfigError("the sumo-gui binary is not installed; install eclipse-sumo, or write frames instead")
+
+
 def _import_backend(backend: str):
     if backend not in BACKENDS:
         raise ConfigError(f"unknown SUMO backend {backend!r}; known: {', '.join(BACKENDS)}")
@@ -57,7 +79,7 @@ def _import_backend(backend: str):
     return mod
 
 
-def _start_traci(cmd: list[str], label: str):
+def _start_traci(cmd: list[str], label: str, binary: str = "sumo"):
     """SUMO as a subprocess with a TraCI connection; polls the port every 20 ms instead
     of ``traci.start``'s 1 s sleeps."""
     import subprocess
@@ -67,7 +89,8 @@ def _start_traci(cmd: list[str], label: str):
     from sumolib.miscutils import getFreeSocketPort
 
     port = getFreeSocketPort()
-    proc = subprocess.Popen([checkBinary("sumo")] + cmd[1:] + ["--remote-port", str(port)],
+    extra = ["--start", "--quit-on-end", "--delay", "100"] if binary == "sumo-gui" else []
+    proc = subprocess.Popen([checkBinary(binary)] + cmd[1:] + extra + ["--remote-port", str(port)],
                             stdout=subprocess.DEVNULL)
     with contextlib.redirect_stdout(io.StringIO()):  # traci prints every retry
         return traci.connect(port, numRetries=500, proc=proc, waitBetweenRetries=0.02, label=label)
@@ -81,7 +104,10 @@ class Simulation:
     """
 
     def __init__(self, net_file: str | Path, trial_cfg: TrialConfig = TrialConfig(),
-                 backend: str = "libsumo") -> None:
+                 backend: str = "libsumo", gui: bool = False) -> None:
+        if gui and backend != "traci":
+            raise ConfigError("sumo-gui runs over TraCI: use backend='traci' with gui=True")
+        self.gui = gui
         self.net_file = str(net_file)
         self.cfg = trial_cfg
         self.backend = backend
@@ -110,7 +136,7 @@ class Simulation:
                     self.api.start([checkBinary("sumo")] + cmd[1:])
                     _libsumo_owner = self
                 else:
-                    self.api = _start_traci(cmd, self._label)
+                    self.api = _start_traci(cmd, self._label, "sumo-gui" if self.gui else "sumo")
                 self._running = True
             else:
                 self.api.load(cmd[1:])

@@ -1,0 +1,167 @@
+"""Watch one benchmark trial: replay it from its seed and write an animated GIF, or show it in sumo-gui.
+
+    python -m evaluation.watch DIR --scene hard-left --trial 0 --method gcil --gif out.gif
+    python -m evaluation.watch DIR --scene hard-left --trial 0 --method expert --gui
+
+DIR is a benchmark results folder. The trial's seed comes from ``DIR/trials.csv``, the
+net, junction, agent mode and the method's checkpoint from ``DIR/run.json``; the trial
+is played again (trials are deterministic per seed on one machine) and drawn top-down
+each ``--every`` steps: lanes, the ego's path and goal, the ego (red) and every agent
+coloured by vehicle class, with the time, speed and, at the end, the outcome. The
+replay's outcome and step count are checked against the saved row; a difference is
+reported (e.g. another machine's floating point) and the GIF shows what the replay did.
+``--gui`` opens sumo-gui over TraCI instead (needs a display).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+if __package__ in (None, ""):
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from evaluation.methods import MethodSpec, build  # noqa: E402
+from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.errors import ConfigError  # noqa: E402
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def _read_run(d: Path) -> tuple[dict, list[dict]]:
+    import csv
+    if not (d / "run.json").is_file() or not (d / "trials.csv").is_file():
+        raise ConfigError(f"{d} is not a benchmark results folder (run.json and trials.csv are needed)")
+    try:
+        config = json.loads((d / "run.json").read_text())["config"]
+    except (ValueError, KeyError) as exc:
+        raise ConfigError(f"{d}/run.json is not a benchmark run record ({exc})") from None
+    with open(d / "trials.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    return config, rows
+
+
+def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None):
+    """(MethodSpec, the trial's row) for the request; one line naming the choices otherwise."""
+    specs = config["methods"]
+    names = sorted({m["method"] for m in specs})
+    if method is None:
+        if len(names) > 1:
+            raise ConfigError(f"the run holds {', '.join(names)}; choose one with --method")
+        method = names[0]
+    cands = [m for m in specs if m["method"] == method and (graph is None or m["graph"] == graph)]
+    if not cands:
+        raise ConfigError(f"no method {method!r}" + (f" with graph {graph!r}" if graph else "")
+                          + f" in this run; it holds {', '.join(names)}")
+    m = cands[0]
+    density, _, command = scene.partition("-")
+    row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m["graph"]
+                and r["density"] == density and r["command"] == command and r["trial"] == str(trial)), None)
+    if row is None:
+        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method}; scenes: "
+                          + ", ".join(sorted({f"{r['density']}-{r['command']}" for r in rows})))
+    ck = m["checkpoint"]
+    if ck and not Path(ck).is_absolute():
+        ck = str(REPO / ck)
+    return MethodSpec(m["method"], m["graph"], ck), row
+
+
+def _net(config: dict) -> str:
+    net = Path(config["net"])
+    return str(net if net.is_absolute() else REPO / net)
+
+
+def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False):
+    """Play the trial again; (TrialResult, frames) with one RGB frame per ``every`` steps."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.render import TopDown
+    from sumo_bridge.scenes import get_scene, make_trial
+    from sumo_bridge.sim import Simulation, check_gui
+
+    if gui:
+        check_gui()
+    net = _net(config)
+    junction = Junction.from_net(net, config.get("junction"))
+    cfg = TrialConfig(agent_mode=config.get("agent_mode", "follow"))
+    trial = make_trial(get_scene(row["scene"]), junction, int(row["seed"]), cfg)
+    policy = build(spec)
+    frames, view = [], None if gui else TopDown(size_px)
+    with Simulation(net, cfg, backend="traci" if gui else "libsumo", gui=gui) as sim:
+        loop = TrialLoop(sim, trial, trial_cfg=cfg)
+        if hasattr(policy, "reset"):
+            policy.reset(trial)
+        with loop.guard():
+            obs = loop.observation
+            while True:
+                if view is not None and (loop.k % every == 0 or obs is None):
+                    frames.append(_draw(view, net, junction, trial, loop, spec))
+                if obs is None:
+                    break
+                obs = loop.advance(*policy.act(obs, trial.command))
+        return loop.result(), frames
+
+
+def _draw(view, net, junction, trial, loop, spec: MethodSpec):
+    import numpy as np
+    e = loop.ego
+    label = spec.label
+    text = f"{label} {trial.scene}\nt={loop.k * 0.1:4.1f} s  v={e.speed:4.1f} m/s"
+    if loop.outcome:
+        text += f"\n{loop.outcome}" + (f" ({loop.res.collision_kind})" if loop.res.collision_kind else "")
+    from sumo_bridge.scenes import EGO_TYPE
+    return view.frame(net, junction.center, np.asarray(trial.movement.path.points)[:, :2], trial.goal_xy,
+                      (e.x, e.y, e.yaw, EGO_TYPE[1], EGO_TYPE[2]), loop.agents, text)
+
+
+def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500) -> Path:
+    from PIL import Image
+    if not frames:
+        raise ConfigError("no frames to write")
+    images = [Image.fromarray(f).convert("P", palette=Image.ADAPTIVE, colors=64) for f in frames]
+    durations = [frame_ms] * (len(images) - 1) + [hold_ms]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True)
+    return path
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    ap = argparse.ArgumentParser(prog="python -m evaluation.watch", description=__doc__.splitlines()[0])
+    ap.add_argument("dir", help="a benchmark results folder")
+    ap.add_argument("--scene", required=True, help="density-command, e.g. hard-left")
+    ap.add_argument("--trial", type=int, default=0, help="trial index in the scene (default: 0)")
+    ap.add_argument("--method", default=None, help="method of the run (needed when it holds several)")
+    ap.add_argument("--graph", default=None, help="gcil graph strategy (ablation runs)")
+    ap.add_argument("--gif", default=None, help="write the animation here (default: DIR/watch_<method>_<scene>_<trial>.gif)")
+    ap.add_argument("--every", type=int, default=2, help="draw every N-th step (default: 2, i.e. 5 frames per s)")
+    ap.add_argument("--size", type=int, default=360, help="frame size in pixels (default: 360)")
+    ap.add_argument("--gui", action="store_true", help="show the trial in sumo-gui instead (needs a display)")
+    args = ap.parse_args(argv)
+    if args.every < 1 or args.size < 64:
+        raise ConfigError("--every must be at least 1 and --size at least 64")
+    d = Path(args.dir)
+    config, rows = _read_run(d)
+    spec, row = _pick(config, rows, args.scene, args.trial, args.method, args.graph)
+    res, frames = replay(config, spec, row, args.every, args.size, args.gui)
+    saved = f"{row['outcome']} after {row['steps']} steps"
+    got = f"{res.outcome} after {res.steps} steps"
+    note = "as in trials.csv" if saved == got else f"trials.csv says {saved}: the replay differs"
+    if args.gui:
+        print(f"replayed in sumo-gui: {got} ({note})")
+        return 0
+    tag = spec.label.replace("/", "_").replace(":", "_").replace("[", "_").replace("]", "")
+    out = Path(args.gif) if args.gif else d / f"watch_{tag}_{args.scene}_{args.trial}.gif"
+    try:
+        write_gif(frames, out, frame_ms=100 * args.every)
+    except OSError as exc:
+        raise ConfigError(f"cannot write {out}: {exc.strerror or exc}") from None
+    print(f"{out}: {len(frames)} frames, {got} ({note})")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

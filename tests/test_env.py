@@ -1,0 +1,210 @@
+"""The Gymnasium environment: API conformance, equality with the benchmark's trial loop,
+vector envs, rewards and ends, rendering, bad input. Real SUMO through libsumo."""
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import gcil.env as E
+from evaluation.methods import make_policy
+from sumo_bridge.episode import run_trial
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.expert import ExpertPolicy
+from sumo_bridge.scenes import trial_seed
+
+
+@pytest.fixture()
+def env():
+    e = E.JunctionEnv(density="hard", command="left", render_mode="rgb_array")
+    yield e
+    e.close()
+
+
+def _drive(env, seed, act):
+    """Drive one episode with ``act(env, obs, info)``; (outcome, steps, ego track, rewards)."""
+    obs, info = env.reset(seed=seed)
+    track, rewards = [], []
+    while True:
+        obs, r, term, trunc, info = env.step(act(env, obs, info))
+        ego = env.unwrapped._loop.ego
+        track.append((ego.x, ego.y, ego.yaw, ego.speed))
+        rewards.append(r)
+        if term or trunc:
+            return info, len(track), np.array(track), np.array(rewards), (term, trunc)
+
+
+def test_check_env_passes():
+    e = E.JunctionEnv(density="middle", command="right", render_mode="rgb_array")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # infinite Box bounds and the untested human mode are warned about
+        check_env(e)
+    e.close()
+
+
+def test_registered_id_makes_the_env():
+    e = gym.make(E.ENV_ID, density="easy", command="forward")
+    obs, info = e.reset(seed=5)
+    assert e.observation_space.contains(obs)
+    assert info["scene"] == "easy-forward" and info["seed"] == 5 and info["outcome"] is None
+    e.close()
+
+
+@pytest.mark.parametrize("scene,trial", [("hard-left", 0), ("hard-forward", 3), ("middle-right", 1)])
+def test_episode_through_the_env_equals_run_trial_with_the_same_policy(env, scene, trial):
+    density, command = scene.split("-")
+    env = E.JunctionEnv(density=density, command=command)
+    seed = trial_seed(0, density, command, trial)
+    gcil = make_policy("gcil")
+    info, steps, track, _, _ = _drive(env, seed, lambda e, o, i: gcil.act(e.unwrapped.observation, command))
+    ref = run_trial(env._sim, env.spec_trial, make_policy("gcil"), trial_cfg=env.trial_cfg)
+    assert (info["outcome"], steps) == (ref.outcome, ref.steps)
+    assert info["collision_kind"] == ref.collision_kind
+    np.testing.assert_array_equal(track, ref.log[:, 3:7])
+    # the expert through info["expert_action"] is the benchmark's expert, step for step
+    info, steps, track, _, _ = _drive(env, seed, lambda e, o, i: i["expert_action"])
+    ref = run_trial(env._sim, env.spec_trial, ExpertPolicy(), trial_cfg=env.trial_cfg)
+    assert (info["outcome"], steps) == (ref.outcome, ref.steps)
+    np.testing.assert_array_equal(track, ref.log[:, 3:7])
+    env.close()
+
+
+def test_reset_seed_is_the_benchmark_trial_and_deterministic(env):
+    seed = trial_seed(0, "hard", "left", 2)
+    a, ia = env.reset(seed=seed)
+    b, ib = env.reset(options={"trial": 2, "run_seed": 0})
+    assert ia["seed"] == ib["seed"] == seed
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+    assert int(a["mask"].sum()) == len(env.observation.agents) > 0
+    # nearest agent first, padding zero, adjacency rows of the real nodes sum to 1
+    d = a["agents"][: int(a["mask"].sum()), 0]
+    assert np.all(np.diff(d) >= 0) and not a["agents"][int(a["mask"].sum()):].any()
+    n = int(a["mask"].sum()) + 1
+    np.testing.assert_allclose(a["adjacency"][:n].sum(1), 1.0, rtol=1e-6)
+    assert not a["adjacency"][n:].any()
+
+
+def test_rewards_and_episode_ends(env):
+    info, steps, track, rewards, (term, trunc) = _drive(env, trial_seed(0, "hard", "left", 0),
+                                                        lambda e, o, i: i["expert_action"])
+    assert info["outcome"] == "success" and term and not trunc
+    cfg = env.reward_cfg
+    progress = info["s_m"] - env.spec_trial.ego_start_s_m
+    expected = cfg.progress_per_m * progress + cfg.time_per_s * 0.1 * steps + cfg.success
+    assert rewards.sum() == pytest.approx(expected, abs=0.05)
+    with pytest.raises(ConfigError, match="call reset"):
+        env.step([0.0, 0.0])
+    blind = E.JunctionEnv(density="hard", command="left", expert=False)
+    info, _, _, rewards, (term, trunc) = _drive(blind, trial_seed(0, "hard", "left", 0), lambda e, o, i: [0.0, 1.0])
+    assert info["outcome"] in ("collision", "off_route") and term and rewards[-1] < -4
+    assert "expert_action" not in info
+    slow = E.JunctionEnv(density="easy", command="right", timeout_s=1.0, expert=False)
+    info, steps, _, _, (term, trunc) = _drive(slow, 3, lambda e, o, i: [0.0, -1.0])
+    assert info["outcome"] == "timeout" and trunc and not term and steps == 10
+    blind.close()
+    slow.close()
+
+
+def test_route_features_and_random_scenes():
+    e = E.JunctionEnv(scene="random", features="route", net="networks/tee/tee.net.xml")
+    a, ia = e.reset(seed=11)
+    b, ib = e.reset(seed=11)
+    c, _ = e.reset(seed=12)
+    assert a["ego"].shape == (16,) and e.observation_space.contains(a)
+    np.testing.assert_array_equal(a["ego"], b["ego"])
+    assert ia["scene"] == "random" and not np.array_equal(a["ego"], c["ego"])
+    e.close()
+
+
+def test_rgb_frames_change_as_the_trial_moves(env):
+    env.reset(seed=7)
+    f0 = env.render()
+    for _ in range(20):
+        env.step([0.0, 1.0])
+    f1 = env.render()
+    assert f0.shape == (400, 400, 3) and f0.dtype == np.uint8
+    assert (f0 != f1).any(axis=-1).sum() > 100  # the ego moved: many pixels differ
+
+
+def test_async_vector_env_runs_one_sumo_per_worker():
+    seeds = [trial_seed(0, "hard", "left", 0), trial_seed(0, "hard", "left", 1)]
+    venv = gym.vector.AsyncVectorEnv([lambda: E.JunctionEnv(density="hard", command="left")] * 2, context="spawn")
+    try:
+        obs, infos = venv.reset(seed=seeds)
+        assert obs["agents"].shape == (2, 10, 6) and list(infos["seed"]) == seeds
+        for _ in range(5):
+            obs, rewards, term, trunc, infos = venv.step(np.stack(infos["expert_action"]).astype(np.float32))
+    finally:
+        venv.close()
+    single = E.JunctionEnv(density="hard", command="left")
+    for i, s in enumerate(seeds):
+        o, info = single.reset(seed=s)
+        for _ in range(5):
+            o, *_ , info = single.step(np.float32(info["expert_action"]))
+        np.testing.assert_allclose(obs["ego"][i], o["ego"], rtol=1e-6)
+    single.close()
+
+
+def test_two_envs_in_one_process_share_libsumo_and_a_stale_one_says_so():
+    a = E.JunctionEnv(density="easy", command="left", expert=False)
+    b = E.JunctionEnv(density="easy", command="left", expert=False)
+    a.reset(seed=1)
+    b.reset(seed=2)
+    with pytest.raises(ConfigError, match="one env per process"):
+        a.step([0.0, 0.0])
+    b.step([0.0, 0.0])
+    a.close()
+    b.close()
+    assert not E._SHARED.users and E._SHARED.owner is None  # the last close releases the simulation
+    c = E.JunctionEnv(density="easy", command="left", expert=False)
+    c.reset(seed=1)
+    c.step([0.0, 0.0])
+    c.close()
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"density": "rush"}, "unknown density"),
+    ({"command": "up"}, "unknown command"),
+    ({"features": "lidar"}, "feature set"),
+    ({"graph": "ring"}, "graph strategy"),
+    ({"max_agents": 0}, "max_agents"),
+    ({"render_mode": "ascii"}, "render_mode"),
+    ({"agent_mode": "polite"}, "agent-mode"),
+    ({"scene": "hard-left", "density": "hard"}, None),
+])
+def test_bad_options_fail_in_one_line(kwargs, message):
+    if message is None:  # scene wins over the default density/command: no error
+        E.JunctionEnv(**kwargs).close()
+        return
+    with pytest.raises(ConfigError, match=message):
+        E.JunctionEnv(**kwargs)
+
+
+def test_human_mode_without_a_display_is_one_line(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    with pytest.raises(ConfigError, match="needs a display"):
+        E.JunctionEnv(render_mode="human")
+
+
+def test_bad_actions_are_refused(env):
+    env.reset(seed=1)
+    for bad in ([0.0], [np.nan, 0.0], "go"):
+        with pytest.raises((ConfigError, ValueError)):
+            env.step(bad)
+
+
+def test_dict_policy_runs_an_env_trained_policy_in_the_benchmark_loop(env):
+    seen = []
+
+    def fn(d):
+        seen.append(d)
+        return 0.0, -1.0
+
+    pol = E.DictPolicy(fn)
+    obs, _ = env.reset(seed=4)
+    pol.act(env.observation, "left")
+    for k in obs:
+        np.testing.assert_array_equal(seen[0][k], obs[k])
