@@ -116,14 +116,17 @@ def _draw(view, net, junction, trial, loop, spec: MethodSpec):
                       (e.x, e.y, e.yaw, EGO_TYPE[1], EGO_TYPE[2]), loop.agents, text)
 
 
-def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500) -> Path:
+def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500, comment: str = "") -> Path:
+    """An animated GIF of RGB frames (64-colour palette), the last frame held; ``comment``
+    goes into the file (GIF comment extension)."""
     from PIL import Image
     if not frames:
         raise ConfigError("no frames to write")
     images = [Image.fromarray(f).convert("P", palette=Image.ADAPTIVE, colors=64) for f in frames]
     durations = [frame_ms] * (len(images) - 1) + [hold_ms]
     path.parent.mkdir(parents=True, exist_ok=True)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True,
+                   comment=comment.encode())
     return path
 
 
@@ -156,7 +159,8 @@ def main(argv: list[str] | None = None) -> int:
     tag = spec.label.replace("/", "_").replace(":", "_").replace("[", "_").replace("]", "")
     out = Path(args.gif) if args.gif else d / f"watch_{tag}_{args.scene}_{args.trial}.gif"
     try:
-        write_gif(frames, out, frame_ms=100 * args.every)
+        write_gif(frames, out, frame_ms=100 * args.every,
+                  comment="made by: python -m evaluation.watch " + " ".join(argv))
     except OSError as exc:
         raise ConfigError(f"cannot write {out}: {exc.strerror or exc}") from None
     print(f"{out}: {len(frames)} frames, {got} ({note})")

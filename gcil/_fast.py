@@ -168,6 +168,31 @@ def set_sum(xe, xa, w1, b1, w2, b2, w3, b3):
     return out
 
 
+@njit(cache=True)
+def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
+    """The padded agent rows (nearest first, stable), their mask and the graph over the
+    ego and those rows: the Gymnasium env's observation arrays, in one call."""
+    n = x_agents.shape[0]
+    order = np.arange(n)
+    for i in range(1, n):  # insertion sort by distance: stable, n is small
+        j = i
+        while j > 0 and x_agents[order[j - 1], 0] > x_agents[order[j], 0]:
+            order[j - 1], order[j] = order[j], order[j - 1]
+            j -= 1
+    k = min(n, n_max)
+    agents = np.zeros((n_max, x_agents.shape[1]), dtype=np.float32)
+    mask = np.zeros(n_max, dtype=np.int8)
+    sub = np.empty((k + 1, 2))
+    sub[0] = pos[0]
+    for r in range(k):
+        agents[r] = x_agents[order[r]]
+        mask[r] = 1
+        sub[r + 1] = pos[order[r] + 1]
+    adj = np.zeros((n_max + 1, n_max + 1), dtype=np.float32)
+    adj[:k + 1, :k + 1] = adjacency(sub, code, alpha_m, nearest)
+    return agents, mask, adj
+
+
 class CompiledForward:
     """The forward pass of :class:`gcil.policy.NumpyForward`'s weights in the kernels above."""
 
@@ -215,3 +240,4 @@ def warm_up() -> None:
     mlp3(nn_input(np.zeros(6), np.zeros((1, 6)), 1)[:6], *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     set_sum(np.zeros(6), np.zeros((1, 6)), *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     control(np.zeros(2), *[np.zeros((2, 2)) if i % 2 == 0 else np.zeros(2) for i in range(12)])
+    pack_observation(np.zeros((2, 6)), pos, 4, 0, 10.0, 3)

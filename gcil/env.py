@@ -62,6 +62,7 @@ which needs a display and the sumo-gui binary; without either it fails in one li
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -75,7 +76,8 @@ from sumo_bridge.features import AGENT_FEATURES, EGO_FEATURES, ROUTE_FEATURES, c
 from sumo_bridge.sim import check_gui
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
-from .graphs import adjacency, check_strategy
+from ._fast import STRATEGY_CODES, pack_observation
+from .graphs import ALPHA_M, NEAREST, check_strategy
 
 ENV_ID = "gcil-sumo/Junction-v0"
 DEFAULT_NET = Path(__file__).resolve().parent.parent / "networks" / "test" / "test.net.xml"
@@ -109,58 +111,15 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
     """The env's ``Dict`` observation of a bridge :class:`~sumo_bridge.episode.Observation`
     (see the module doc): what :class:`JunctionEnv` returns, and what a policy trained on
     the env sees when :class:`DictPolicy` runs it in the benchmark."""
-    n = max_agents
     x_ego, x_agents = obs.features()
     if features == "route":
         x_ego = np.concatenate([x_ego, obs.route_features()])
-    order = np.argsort(x_agents[:, 0], kind="stable")[:n] if len(x_agents) else np.zeros(0, int)
-    k = len(order)
-    agents = np.zeros((n, len(AGENT_FEATURES)), np.float32)
-    agents[:k] = x_agents[order]
-    mask = np.zeros(n, np.int8)
-    mask[:k] = 1
-    pos = obs.positions()
-    adj = np.zeros((n + 1, n + 1), np.float32)
-    adj[:k + 1, :k + 1] = adjacency(np.vstack([pos[:1], pos[1:][order]]), strategy=graph)
+    # one compiled call (the kernels of the learned policies' loop): padding, nearest
+    # first, and the same graph as gcil.graphs.adjacency (tested)
+    agents, mask, adj = pack_observation(x_agents, obs.positions(), max_agents, STRATEGY_CODES[graph],
+                                         ALPHA_M, NEAREST)
     return {"ego": x_ego.astype(np.float32), "agents": agents, "mask": mask, "adjacency": adj,
-            "command": int(COMMANDS.index(obs.command))}
-
-
-class DictPolicy:
-    """A policy on the env's observations as a benchmark policy: ``act(obs, command)``
-    calls ``fn(observation_dict(obs, ...))``, which returns (steer, throttle). Give the
-    env's ``features``, ``graph`` and ``max_agents``."""
-
-    def __init__(self, fn, features: str = "paper", graph: str = "n-close", max_agents: int = 10,
-                 name: str = "dict-policy") -> None:
-        self.fn, self.name = fn, name
-        self.features, self.graph = check_feature_set(features), check_strategy(graph)
-        self.max_agents = max_agents
-
-    def act(self, obs, command: str) -> tuple[float, float]:
-        steer, throttle = self.fn(observation_dict(obs, self.features, self.graph, self.max_agents))
-        return float(steer), float(throttle)
-
-
-def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_agents: int = 10) -> dict:
-    """The env's ``Dict`` observation of a bridge :class:`~sumo_bridge.episode.Observation`
-    (see the module doc): what :class:`JunctionEnv` returns, and what a policy trained on
-    the env sees when :class:`DictPolicy` runs it in the benchmark."""
-    n = max_agents
-    x_ego, x_agents = obs.features()
-    if features == "route":
-        x_ego = np.concatenate([x_ego, obs.route_features()])
-    order = np.argsort(x_agents[:, 0], kind="stable")[:n] if len(x_agents) else np.zeros(0, int)
-    k = len(order)
-    agents = np.zeros((n, len(AGENT_FEATURES)), np.float32)
-    agents[:k] = x_agents[order]
-    mask = np.zeros(n, np.int8)
-    mask[:k] = 1
-    pos = obs.positions()
-    adj = np.zeros((n + 1, n + 1), np.float32)
-    adj[:k + 1, :k + 1] = adjacency(np.vstack([pos[:1], pos[1:][order]]), strategy=graph)
-    return {"ego": x_ego.astype(np.float32), "agents": agents, "mask": mask, "adjacency": adj,
-            "command": int(COMMANDS.index(obs.command))}
+            "command": COMMANDS.index(obs.command)}
 
 
 class DictPolicy:
@@ -275,13 +234,16 @@ class JunctionEnv(gym.Env):
     def step(self, action):
         if self._loop is None or self._loop.outcome is not None:
             raise ConfigError("step() after the episode ended: call reset() first")
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != (2,) or not np.all(np.isfinite(a)):
+        try:
+            steer, throttle = (float(v) for v in np.ravel(action))
+        except (TypeError, ValueError):
+            steer = throttle = math.nan
+        if not (math.isfinite(steer) and math.isfinite(throttle)):
             raise ConfigError(f"an action is (steer, throttle), two finite numbers; got {action!r}")
         self._check_owner()
         loop = self._loop
         with loop.guard():
-            obs = loop.advance(float(a[0]), float(a[1]))
+            obs = loop.advance(steer, throttle)
         cfg, s = self.reward_cfg, loop.proj.s_m
         reward = cfg.progress_per_m * (s - self._s_prev) + cfg.time_per_s * self.trial_cfg.step_length_s
         self._s_prev = s

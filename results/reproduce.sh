@@ -49,3 +49,9 @@ for d in benchmark benchmark_paper ablation ablation_paper train_scenes skew \
 done
 $PY evaluation/compare.py results/benchmark --ablation results/ablation --out results/paper_comparison.md
 $PY evaluation/compare.py results/benchmark_paper --ablation results/ablation_paper --out results/paper_comparison_paper.md
+# animations of one hard trial (replayed from its seed; checked against trials.csv)
+mkdir -p results/animations
+for m in gcil expert; do
+  $PY -m evaluation.watch results/benchmark --scene hard-left --trial 0 --method $m \
+      --gif "results/animations/${m}_hard-left_0.gif" > /dev/null
+done

@@ -72,18 +72,29 @@ class Observation:
         return np.array([(a.x, a.y, a.yaw, a.speed) for a in self.agents], dtype=float).reshape(-1, 4)
 
     def features(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(x_ego (6,), x_agents (N, 6))`` as in :mod:`sumo_bridge.features`."""
-        e = self.ego
-        x_ego = F.ego_features(e.x, e.y, e.yaw, e.speed, e.slip, self.goal_xy, self.preferred_speed_mps)
-        return x_ego, F.agent_features(e.x, e.y, e.yaw, e.speed, e.slip, self.agent_array())
+        """``(x_ego (6,), x_agents (N, 6))`` as in :mod:`sumo_bridge.features`.
+
+        Computed once per observation (the env, a recorder and a policy may all ask);
+        the arrays are shared, so treat them as read-only."""
+        cached = self.__dict__.get("_features")
+        if cached is None:
+            e = self.ego
+            x_ego = F.ego_features(e.x, e.y, e.yaw, e.speed, e.slip, self.goal_xy, self.preferred_speed_mps)
+            cached = self.__dict__["_features"] = (
+                x_ego, F.agent_features(e.x, e.y, e.yaw, e.speed, e.slip, self.agent_array()))
+        return cached
 
     def route_features(self) -> np.ndarray:
-        """``r`` (10,): the ego's route in its own frame, :data:`sumo_bridge.features.ROUTE_FEATURES`."""
-        e, path, s = self.ego, self.path, self.path_s_m
-        ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
-        move = self.movement
-        return F.route_features(e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead,
-                                move.entry_s_m - s, move.exit_s_m - s)
+        """``r`` (10,): the ego's route in its own frame, :data:`sumo_bridge.features.ROUTE_FEATURES`
+        (computed once per observation, like :meth:`features`)."""
+        cached = self.__dict__.get("_route")
+        if cached is None:
+            e, path, s = self.ego, self.path, self.path_s_m
+            ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
+            move = self.movement
+            cached = self.__dict__["_route"] = F.route_features(
+                e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead, move.entry_s_m - s, move.exit_s_m - s)
+        return cached
 
     def node_features(self) -> np.ndarray:
         return F.node_features(*self.features())

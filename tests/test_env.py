@@ -208,3 +208,39 @@ def test_dict_policy_runs_an_env_trained_policy_in_the_benchmark_loop(env):
     pol.act(env.observation, "left")
     for k in obs:
         np.testing.assert_array_equal(seen[0][k], obs[k])
+
+
+@pytest.mark.parametrize("strategy", ["n-close", "fully-connected", "star", "unweighted"])
+def test_the_observation_graph_is_gcil_graphs_adjacency_over_the_nearest_agents(strategy):
+    from gcil.graphs import adjacency
+    from sumo_bridge import features as F
+    rng = np.random.default_rng(3)
+    for n in (0, 1, 4, 13):  # 13 agents: the 3 farthest are cut at max_agents 10
+        agents = tuple(AgentLike(*rng.uniform(-40, 40, 2), rng.uniform(-3, 3), rng.uniform(0, 9)) for _ in range(n))
+        obs = _fake_observation(agents)
+        d = E.observation_dict(obs, graph=strategy, max_agents=10)
+        x_ego, x_agents = obs.features()
+        order = np.argsort(x_agents[:, 0], kind="stable")[:10] if n else np.zeros(0, int)
+        pos = obs.positions()
+        ref = adjacency(np.vstack([pos[:1], pos[1:][order]]), strategy=strategy)
+        k = len(order)
+        np.testing.assert_allclose(d["adjacency"][:k + 1, :k + 1], ref, rtol=1e-6, atol=1e-7)
+        assert not d["adjacency"][k + 1:].any() and not d["adjacency"][:, k + 1:].any()
+        np.testing.assert_allclose(d["agents"][:k], x_agents[order], rtol=1e-6)
+        assert d["mask"].tolist() == [1] * k + [0] * (10 - k)
+        assert d["ego"].shape == (len(F.EGO_FEATURES),)
+
+
+class AgentLike:
+    def __init__(self, x, y, yaw, speed):
+        self.id, self.x, self.y, self.yaw, self.speed = "a", float(x), float(y), float(yaw), float(speed)
+        self.length, self.width, self.vclass = 4.5, 1.8, "passenger"
+
+
+def _fake_observation(agents):
+    from sumo_bridge.episode import Observation
+    from sumo_bridge.geometry import Polyline
+    from sumo_bridge.kinematics import EgoState
+    path = Polyline(np.array([[0.0, -50.0], [0.0, 50.0]]))
+    return Observation(0.0, 0, "forward", EgoState(0.0, -5.0, np.pi / 2, 6.0), agents, (0.0, 40.0), path,
+                       45.0, 0.0, 90.0, 8.0)
