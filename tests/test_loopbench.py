@@ -43,3 +43,15 @@ def test_inference_bench_times_a_route_checkpoint_on_route_sized_states(tmp_path
     assert res.returncode == 0, res.stderr
     row = json.loads(res.stdout)["rows"][0]
     assert row["features"] == "route" and row["numba_us"] > 0 and row["torch_us"] > 0
+
+
+def test_env_bench_times_env_and_loop_on_the_same_trials():
+    res = subprocess.run([sys.executable, "-m", "evaluation.envbench", "--trials", "2", "--policy", "blind", "--json"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    r = json.loads(res.stdout)
+    assert r["loop_steps_per_s"] > 0 and r["env_steps_per_s"] > 0 and r["env_with_expert_steps_per_s"] > 0
+    assert abs(r["ratio_env_to_loop"] - r["env_steps_per_s"] / r["loop_steps_per_s"]) < 2e-3
+    bad = subprocess.run([sys.executable, "-m", "evaluation.envbench", "--trials", "0"], capture_output=True,
+                         text=True, timeout=60)
+    assert bad.returncode == 2 and "--trials" in bad.stderr
