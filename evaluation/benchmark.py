@@ -82,7 +82,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--junction", help="junction id in --net when it has several candidates")
     ap.add_argument("--checkpoint", nargs="+", default=None,
                     help="checkpoint files replacing the shipped ones of their model kind (and graph)")
-    ap.add_argument("--workers", type=int, default=None, help=f"processes (default: {os.cpu_count()}, the cores)")
+    ap.add_argument("--workers", type=int, default=None, help=f"processes (default: {os.cpu_count()}, the cores; "
+                    "with --executor ray and --address: trials at a time, default 2 x the cores)")
+    ap.add_argument("--executor", default="process", help="process (default: local worker processes) or ray "
+                    "(trials as Ray tasks; pip install -e \".[ray]\")")
+    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (ray.init address; "
+                    "default: start a local Ray)")
     ap.add_argument("--out", help="results folder (default: results/benchmark-<density>-seed<S>)")
     ap.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     ap.add_argument("--ablation", action="store_true",
@@ -118,6 +123,10 @@ class RunPlan:
     """How agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
     traces: bool = True
     """Record traces (every Left trial and trial 0 of each cell) into traces.csv.gz."""
+    executor: str = "process"
+    """``process`` (local worker processes) or ``ray`` (:mod:`evaluation.ray_executor`)."""
+    address: str | None = None
+    """The Ray cluster to join (``--address``); None starts a local Ray."""
 
     @property
     def trial_config(self):
@@ -176,6 +185,29 @@ def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list
                           "leave them out with --density / --command or give a junction with longer arms")
 
 
+def _workers(args) -> int:
+    """Worker count: the cores by default, capped at them on this machine; on a Ray
+    cluster (``--address``) the trials in flight, default twice the local cores."""
+    if args.executor not in ("process", "ray"):
+        raise ConfigError(f"unknown --executor {args.executor!r}; known: process, ray")
+    if args.address and args.executor != "ray":
+        raise ConfigError("--address is for --executor ray")
+    if args.executor == "ray":
+        from evaluation.ray_executor import import_ray
+        import_ray()  # not installed: one line now, before anything is written
+    cores = os.cpu_count() or 1
+    if args.address:
+        workers = 2 * cores if args.workers is None else args.workers
+    else:
+        workers = cores if args.workers is None else args.workers
+    if workers < 1:
+        raise ConfigError("--workers must be at least 1")
+    if workers > cores and not args.address:
+        print(f"note: --workers {workers} capped at the machine's {cores} cores (one SUMO per core)", file=sys.stderr)
+        workers = cores
+    return workers
+
+
 def plan(args) -> RunPlan:
     """Validate the options into a run plan (raises GcilError on bad input)."""
     from sumo_bridge import TEST_NET, TRAIN_NET
@@ -188,13 +220,7 @@ def plan(args) -> RunPlan:
         raise ConfigError("--trials must be at least 1")
     if args.seed < 0:
         raise ConfigError("--seed must be a non-negative integer")
-    cores = os.cpu_count() or 1
-    workers = cores if args.workers is None else args.workers
-    if workers < 1:
-        raise ConfigError("--workers must be at least 1")
-    if workers > cores:
-        print(f"note: --workers {workers} capped at the machine's {cores} cores (one SUMO per core)", file=sys.stderr)
-        workers = cores
+    workers = _workers(args)
     net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
     commands = _playable_commands(junction, net, commands)
@@ -206,7 +232,8 @@ def plan(args) -> RunPlan:
         tag = "ablation" if args.ablation else "-".join(densities)
         out = REPO / "results" / f"benchmark-{tag}-seed{args.seed}"
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
-                   junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces)
+                   junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces,
+                   args.executor, args.address)
 
 
 def jobs_for(p: RunPlan) -> list:
@@ -317,7 +344,7 @@ def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
                               "repeat its options or choose another --out")
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")
     meta = {"made_by": "python evaluation/benchmark.py " + " ".join(argv), "config": config,
-            "workers": p.workers, "started": started, "finished": None, "git_commit": _git_commit(),
+            "workers": p.workers, "executor": p.executor, "address": p.address, "started": started, "finished": None, "git_commit": _git_commit(),
             "versions": _versions(), "platform": platform.platform(), "cpus": os.cpu_count()}
     if previous:
         meta["started"] = previous.get("started", started)
@@ -376,7 +403,10 @@ def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
 
     status = 0
     try:
-        if p.workers == 1 or len(pending) <= 1:
+        if p.executor == "ray":
+            from evaluation.ray_executor import run_ray
+            run_ray(pending, record, p.workers, p.address)
+        elif p.workers == 1 or len(pending) <= 1:
             _run_serial(pending, record)
         elif not _run_pool(pending, record, p.workers):
             print(f"\nerror: a worker process died; {len(done)} of {len(jobs)} trials are saved in "
