@@ -169,6 +169,93 @@ def set_sum(xe, xa, w1, b1, w2, b2, w3, b3):
 
 
 @njit(cache=True)
+def observe(ego, agents):
+    """The paper's features and the graph's node positions from raw state, in one call:
+    ``ego`` = [x, y, yaw, speed, slip, goal_x, goal_y, v_pref], ``agents`` (N, 4) =
+    [x, y, yaw, speed] world centres. The arithmetic of :mod:`sumo_bridge.features`
+    (tested equal to 1e-12); returns (x_ego (6,), x_agents (N, 6), positions (N + 1, 2))."""
+    x, y, yaw, speed, slip = ego[0], ego[1], ego[2], ego[3], ego[4]
+    c, s = math.cos(yaw), math.sin(yaw)
+    gx, gy = ego[5] - x, ego[6] - y
+    xe = np.empty(6)
+    xe[0] = math.hypot(gx, gy)
+    xe[1] = c * gx + s * gy
+    xe[2] = -s * gx + c * gy
+    xe[3] = speed - ego[7]
+    xe[4] = speed * math.cos(slip)
+    xe[5] = speed * math.sin(slip)
+    n = agents.shape[0]
+    xa = np.empty((n, 6))
+    pos = np.empty((n + 1, 2))
+    pos[0, 0], pos[0, 1] = x, y
+    vx, vy = speed * math.cos(yaw + slip), speed * math.sin(yaw + slip)
+    for i in range(n):
+        rx, ry = agents[i, 0] - x, agents[i, 1] - y
+        ux = agents[i, 3] * math.cos(agents[i, 2]) - vx
+        uy = agents[i, 3] * math.sin(agents[i, 2]) - vy
+        xa[i, 0] = math.hypot(rx, ry)
+        xa[i, 1] = c * rx + s * ry
+        xa[i, 2] = -s * rx + c * ry
+        xa[i, 3] = agents[i, 3] - speed
+        xa[i, 4] = c * ux + s * uy
+        xa[i, 5] = -s * ux + c * uy
+        pos[i + 1, 0], pos[i + 1, 1] = agents[i, 0], agents[i, 1]
+    return xe, xa, pos
+
+
+@njit(cache=True)
+def gcil_act(ego, agents, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
+             t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+    """G-CIL's whole step from raw state: features, graph, forward pass of one branch
+    (its weights ``w1, c1, w2, c2``); ``route`` is empty for the paper's features."""
+    xe, xa, pos = observe(ego, agents)
+    xe = xe / es[:6]
+    for i in range(xa.shape[0]):
+        for j in range(6):
+            xa[i, j] /= as_[j]
+    adj = adjacency(pos, code, alpha_m, nearest)
+    p = gcil_perception(xe, xa, adj, g1, g2, g3)
+    if route.shape[0]:
+        p = np.concatenate((p, route / es[6:]))
+    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+
+
+@njit(cache=True)
+def _mat(flat, meta, k):
+    o, r, c = meta[k, 0], meta[k, 1], meta[k, 2]
+    return flat[o:o + r * c].reshape((r, c))
+
+
+@njit(cache=True)
+def _vec(flat, meta, k):
+    return flat[meta[k, 0]:meta[k, 0] + meta[k, 1]]
+
+
+@njit(cache=True)
+def gcil_act_packed(ego, agents, route, flat, meta, code, alpha_m, nearest, branch):
+    """:func:`gcil_act` with every weight in one flat array (``meta`` rows: offset, rows,
+    cols; see :func:`pack_weights`): six arrays to type-check per call instead of 20."""
+    b = 13 + 4 * branch
+    return gcil_act(ego, agents, route, _vec(flat, meta, 0), _vec(flat, meta, 1), code, alpha_m, nearest,
+                    _mat(flat, meta, 2), _mat(flat, meta, 3), _mat(flat, meta, 4),
+                    _mat(flat, meta, 5), _vec(flat, meta, 6), _mat(flat, meta, 7), _vec(flat, meta, 8),
+                    _mat(flat, meta, 9), _vec(flat, meta, 10), _mat(flat, meta, 11), _vec(flat, meta, 12),
+                    _mat(flat, meta, b), _vec(flat, meta, b + 1), _mat(flat, meta, b + 2), _vec(flat, meta, b + 3))
+
+
+def pack_weights(arrays) -> tuple[np.ndarray, np.ndarray]:
+    """(flat float64 array, meta (K, 3) int64 of offset, rows, cols) of 1-D and 2-D arrays."""
+    meta, parts, offset = [], [], 0
+    for a in arrays:
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        rows, cols = (a.shape[0], a.shape[1]) if a.ndim == 2 else (a.shape[0], 1)
+        meta.append((offset, rows, cols))
+        parts.append(a.ravel())
+        offset += a.size
+    return np.concatenate(parts), np.array(meta, dtype=np.int64)
+
+
+@njit(cache=True)
 def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     """The padded agent rows (nearest first, stable), their mask and the graph over the
     ego and those rows: the Gymnasium env's observation arrays, in one call."""
@@ -205,11 +292,23 @@ class CompiledForward:
         if self.kind == "gcil":
             self.code, self.alpha, self.k = STRATEGY_CODES[graph], float(alpha_m), int(nearest)
             self.gcn = tuple(c(w) for w in ref.gcn)
+            self.flat, self.meta = pack_weights([self.es, self.as_, *self.gcn, *self.trunk,
+                                                 *(x for br in self.branches for x in br)])
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
+
+    def act_raw(self, ego: np.ndarray, agents: np.ndarray, route: np.ndarray, branch: int) -> np.ndarray:
+        """(steer, throttle) from raw state (see :func:`observe`): the closed loop's path,
+        features included, in one compiled call for G-CIL."""
+        if self.kind == "gcil":
+            return gcil_act_packed(ego, agents, route, self.flat, self.meta, self.code, self.alpha, self.k, branch)
+        xe, xa, pos = observe(ego, agents)
+        if route.shape[0]:
+            xe = np.concatenate((xe, route))
+        return self(xe, xa, pos, branch)
 
     def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
         xe_all = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
@@ -240,4 +339,5 @@ def warm_up() -> None:
     mlp3(nn_input(np.zeros(6), np.zeros((1, 6)), 1)[:6], *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     set_sum(np.zeros(6), np.zeros((1, 6)), *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     control(np.zeros(2), *[np.zeros((2, 2)) if i % 2 == 0 else np.zeros(2) for i in range(12)])
+    observe(np.zeros(8), np.zeros((1, 4)))
     pack_observation(np.zeros((2, 6)), pos, 4, 0, 10.0, 3)

@@ -27,6 +27,7 @@ from .graphs import adjacency, check_strategy
 from .models import COMMANDS, CILModel
 
 BACKENDS = ("numba", "numpy", "torch")
+_NO_ROUTE = np.zeros(0)
 
 
 def _dense(seq) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -136,6 +137,12 @@ class LearnedPolicy:
         return float(out[0]), float(out[1])
 
     def act(self, obs, command: str) -> tuple[float, float]:
+        if self._fast is not None:  # features, graph and forward pass compiled, from raw state
+            e, (gx, gy) = obs.ego, obs.goal_xy
+            ego = np.array((e.x, e.y, e.yaw, e.speed, e.slip, gx, gy, obs.preferred_speed_mps))
+            route = obs.route_features() if self.route else _NO_ROUTE
+            out = self._fast.act_raw(ego, obs.agent_array(), route, COMMANDS.index(command))
+            return float(out[0]), float(out[1])
         x_ego, x_agents = obs.features()
         if self.route:
             x_ego = np.concatenate([x_ego, obs.route_features()])

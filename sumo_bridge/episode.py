@@ -208,30 +208,47 @@ MOVE_MATCH_THRESHOLD_M = 5.0
 (measured); with keepRoute=2 the ego is placed exactly wherever it is either way."""
 
 
-def read_agents(api, sizes: dict) -> tuple[AgentState, ...]:
+def vehicle_getters(api) -> tuple:
+    """(getIDList, getPosition, getAngle, getSpeed) of the backend's vehicle domain: with
+    libsumo its C functions themselves, skipping the Python wrappers (about 0.3 us per call,
+    three calls per agent and step); with TraCI the domain's methods."""
+    raw = getattr(api, "_libsumo", None)
+    if raw is not None and hasattr(raw, "vehicle_getPosition"):
+        return raw.vehicle_getIDList, raw.vehicle_getPosition, raw.vehicle_getAngle, raw.vehicle_getSpeed
+    v = api.vehicle
+    return v.getIDList, v.getPosition, v.getAngle, v.getSpeed
+
+
+def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentState, ...]:
     """Agents present now (sorted by id), centres from SUMO's front-bumper positions.
 
     Plain getters: measured faster here than a context subscription, whose cost moves
-    into every simulation step (libsumo getters are below 1 us each).
+    into every simulation step (libsumo getters are below 1 us each); variable
+    subscriptions read no faster for a junction's few agents and make the step slower.
     """
-    v = api.vehicle
-    get_pos, get_angle, get_speed = v.getPosition, v.getAngle, v.getSpeed
-    new = tuple.__new__
+    get_ids, get_pos, get_angle, get_speed = getters or vehicle_getters(api)
+    new, rad = tuple.__new__, _DEG
     out = []
-    for vid in sorted(v.getIDList()):
+    append = out.append
+    for vid in sorted(get_ids()):
         if vid == EGO_ID:
             continue
         size = sizes.get(vid)
         if size is None:
-            size = sizes[vid] = (v.getLength(vid), v.getWidth(vid), v.getVehicleClass(vid))
-        length, width, vclass = size
+            v = api.vehicle
+            length = v.getLength(vid)
+            size = sizes[vid] = (length, v.getWidth(vid), v.getVehicleClass(vid), 0.5 * length)
         fx, fy = get_pos(vid)
         deg = 90.0 - get_angle(vid)
-        yaw = radians(deg + 360.0 if deg <= -180.0 else deg)  # in (-pi, pi]
-        half = 0.5 * length
-        out.append(new(AgentState, (vid, fx - half * cos(yaw), fy - half * sin(yaw), yaw,
-                                    get_speed(vid), length, width, vclass)))
+        yaw = (deg + 360.0 if deg <= -180.0 else deg) * rad  # in (-pi, pi]; = math.radians
+        half = size[3]
+        append(new(AgentState, (vid, fx - half * cos(yaw), fy - half * sin(yaw), yaw,
+                                get_speed(vid), size[0], size[1], size[2])))
     return tuple(out)
+
+
+_DEG = math.pi / 180.0
+"""math.radians multiplies by this very constant (CPython's degToRad)."""
 
 
 def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = EgoConfig(),
@@ -351,7 +368,8 @@ class TrialLoop:
         self.half_len = 0.5 * ego_cfg.length_m
         self.sizes: dict = {}
         self.plans = {a.vehicle_id: a for a in spec.agents}
-        self.agents = read_agents(api, self.sizes)
+        self._getters = vehicle_getters(api)
+        self.agents = read_agents(api, self.sizes, self._getters)
         self.proj = path.project(self.ego.x, self.ego.y)
         self.k = 0
         self.outcome: str | None = None
@@ -399,7 +417,7 @@ class TrialLoop:
         self._set_speed(EGO_ID, ego.speed)
         self._vstep()
         self.k = k = self.k + 1
-        agents = self.agents = read_agents(self.api, self.sizes)
+        agents = self.agents = read_agents(self.api, self.sizes, self._getters)
         t = k * self.cfg.step_length_s
         if self.log is not None:
             self.log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))

@@ -32,6 +32,7 @@ from functools import lru_cache
 from typing import NamedTuple
 
 import numpy as np
+from numba import njit
 
 from .config import EgoConfig
 from .kinematics import clip_unit
@@ -310,20 +311,11 @@ class ExpertPolicy:
 
     def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay) -> bool:
         """Simulate ego (going now) and agent along a shared lane, positions relative to
-        the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal."""
-        cfg = self.cfg
-        dt = 0.2
-        t = 0.0
-        while u_e < u_goal and t < 20.0:
-            if u_a > -half_sum and u_e - u_a - half_sum < cfg.min_gap_m:
-                return False  # the agent has reached the merge point too close behind or beside
-            t += dt
-            v_e = min(v_pref, v_e + self.ego_cfg.max_accel_mps2 * dt)
-            u_e += v_e * dt
-            if t > delay:
-                v_a = min(v_top, v_a + accel_a * dt)
-                u_a += v_a * dt
-        return True
+        the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal
+        (:func:`_stays_ahead_sim`, compiled)."""
+        return _stays_ahead_sim(float(v_e), float(v_pref), float(u_e), float(v_a), float(v_top), float(accel_a),
+                                float(u_a), float(half_sum), float(u_goal), float(delay), self.cfg.min_gap_m,
+                                self.ego_cfg.max_accel_mps2)
 
     def act(self, obs, command: str) -> tuple[float, float]:
         steer = pursuit_steer(obs, self.ego_cfg, self.pursuit)
@@ -337,3 +329,21 @@ class ExpertPolicy:
             return steer, clip_unit(throttle)
         return steer, clip_unit(self.cfg.speed_gain_per_mps * (target - v))
 
+
+@njit(cache=True)
+def _stays_ahead_sim(v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay, min_gap, ego_accel):
+    """The ego (going now, accelerating to ``v_pref``) and the agent (after ``delay``, to
+    ``v_top``) stepped 0.2 s at a time along a shared lane for up to 20 s; False as soon
+    as the agent is within ``min_gap`` behind or beside once it reaches the merge point."""
+    dt = 0.2
+    t = 0.0
+    while u_e < u_goal and t < 20.0:
+        if u_a > -half_sum and u_e - u_a - half_sum < min_gap:
+            return False
+        t += dt
+        v_e = min(v_pref, v_e + ego_accel * dt)
+        u_e += v_e * dt
+        if t > delay:
+            v_a = min(v_top, v_a + accel_a * dt)
+            u_a += v_a * dt
+    return True

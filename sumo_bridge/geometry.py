@@ -8,9 +8,10 @@ from __future__ import annotations
 import math
 from bisect import bisect_right
 from dataclasses import dataclass, field
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
+from numba import njit
 
 
 def sumo_angle_to_yaw(angle_deg: float) -> float:
@@ -28,8 +29,7 @@ def wrap_angle(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
 
 
-@dataclass(frozen=True)
-class Projection:
+class Projection(NamedTuple):
     """Closest point of a polyline to a query point.
 
     ``s_m``: arc length of the closest point; ``lateral_m``: signed offset (left of the
@@ -66,6 +66,8 @@ class Polyline:
         # Plain-Python copies: per-step projection of one point is faster without numpy.
         self._xy = [tuple(p) for p in pts.tolist()]
         self._sl = self.s.tolist()
+        self._pts, self._s = np.ascontiguousarray(pts), np.ascontiguousarray(self.s)
+        self._hd = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in zip(self._xy, self._xy[1:])]
 
     @classmethod
     def concat(cls, shapes: Sequence[Sequence[tuple[float, float]]]) -> "Polyline":
@@ -93,8 +95,17 @@ class Polyline:
         """Closest point on the polyline to (x, y).
 
         With ``hint`` (the previous segment index) only ``window`` segments either side are
-        searched: O(1) per step for a point that moves along the path.
+        searched: O(1) per step for a point that moves along the path. The scan is
+        compiled (:func:`_scan`, the arithmetic of :meth:`project_reference`, tested
+        equal): the expert projects every agent onto several paths at every step.
         """
+        n = len(self._sl) - 1
+        lo, hi = (0, n) if hint is None else (max(0, hint - window), min(n, hint + window + 1))
+        s_m, lat, i = _scan(self._pts, self._s, float(x), float(y), lo, hi)
+        return Projection(s_m, lat, self._hd[i], i)
+
+    def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
+        """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""
         pts, sl = self._xy, self._sl
         n = len(pts) - 1
         lo, hi = (0, n) if hint is None else (max(0, hint - window), min(n, hint + window + 1))
@@ -158,3 +169,22 @@ def boxes_overlap(a: tuple[float, float, float, float, float],
         if abs(dx * ux + dy * uy) >= ra + rb:
             return False
     return True
+
+
+@njit(cache=True)
+def _scan(pts, sl, x, y, lo, hi):
+    """(arc length, signed lateral offset, segment) of the closest point of segments
+    ``lo..hi-1``: :meth:`Polyline.project_reference`'s loop, compiled."""
+    best_d2, best_s, best_lat, best_i = math.inf, 0.0, 0.0, 0
+    for i in range(lo, hi):
+        x0, y0 = pts[i, 0], pts[i, 1]
+        ex, ey = pts[i + 1, 0] - x0, pts[i + 1, 1] - y0
+        seg2 = ex * ex + ey * ey
+        u = ((x - x0) * ex + (y - y0) * ey) / seg2
+        u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
+        px, py = x0 + u * ex - x, y0 + u * ey - y
+        d2 = px * px + py * py
+        if d2 < best_d2:
+            seg = math.sqrt(seg2)
+            best_d2, best_s, best_lat, best_i = d2, sl[i] + u * seg, (ex * (y - y0) - ey * (x - x0)) / seg, i
+    return best_s, best_lat, best_i

@@ -51,6 +51,15 @@ class Movement:
     def approach_lane(self) -> str:
         return self.lanes[0]
 
+    def __hash__(self) -> int:
+        # the dataclass hash of the compared fields, computed once: the expert looks its
+        # conflict zones up by movement at every step
+        h = self.__dict__.get("_hash")
+        if h is None:
+            h = hash((self.command, self.from_edge, self.to_edge, self.lanes, self.entry_s_m, self.exit_s_m))
+            object.__setattr__(self, "_hash", h)
+        return h
+
 
 @dataclass(frozen=True)
 class Approach:

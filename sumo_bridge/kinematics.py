@@ -10,15 +10,15 @@ braking ego stops exactly instead of creeping backwards.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from .config import EgoConfig
 
 
-@dataclass(frozen=True)
-class EgoState:
+class EgoState(NamedTuple):
     """Pose and speed of the ego. Units: m, rad (CCW from east), m/s; ``slip`` is the
-    side-slip angle of the velocity at the centre (rad) from the last steering input."""
+    side-slip angle of the velocity at the centre (rad) from the last steering input.
+    (An immutable tuple: one is made every step.)"""
 
     x: float
     y: float

@@ -1,0 +1,120 @@
+"""The full protocol's wall time beside bare SUMO stepping the same trials, in one run.
+
+    python -m evaluation.protocolbench [--workers 2] [--out DIR] [--json]
+
+Runs the benchmark's full protocol (``--density all`` with the five methods of the
+reference results, then
+``--ablation``) into DIR (a fresh temporary folder by default), then plays every trial
+again bare on the same number of worker processes: the same net, seed and vehicles
+(reset + spawn), stepped by SUMO for the trial's own number of steps with the ego left
+to SUMO and nothing read. Prints both wall times and their ratio; the bare time is also
+given without the resets (load + spawn). The machine is noisy: compare ratios.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+
+REPO = Path(__file__).resolve().parent.parent
+PROTOCOL_METHODS = ("gcil", "nn-cil", "set-cil", "expert", "blind")
+"""The reference protocol's methods (results/benchmark): 3,150 trials with the ablation's 140."""
+
+
+def _bare_trial(args) -> tuple[float, float]:
+    """(reset + spawn s, stepping s) of one trial played bare in this worker's SUMO."""
+    net, junction_id, agent_mode, scene, seed, steps = args
+    from evaluation import runner
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import spawn
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TrialConfig(agent_mode=agent_mode)
+    spec = make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg)
+    sim = runner._sim(net, cfg)
+    t0 = time.perf_counter()
+    sim.reset(seed, net)
+    spawn(sim, spec, cfg=cfg)
+    t1 = time.perf_counter()
+    step = sim.api.simulationStep
+    for _ in range(steps):
+        step()
+    return t1 - t0, time.perf_counter() - t1
+
+
+def _bare(folders: list[Path], workers: int) -> dict:
+    import csv
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    from evaluation.runner import _init_worker
+    jobs = []
+    for d in folders:
+        config = json.loads((d / "run.json").read_text())["config"]
+        net = config["net"] if Path(config["net"]).is_absolute() else str(REPO / config["net"])
+        with open(d / "trials.csv", newline="") as fh:
+            for r in csv.DictReader(fh):
+                if r["outcome"] != "error":
+                    jobs.append((net, config["junction"], config["agent_mode"], r["scene"], int(r["seed"]),
+                                 int(r["steps"])))
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_worker) as ex:
+        parts = list(ex.map(_bare_trial, jobs, chunksize=16))
+    wall = time.perf_counter() - t0
+    reset_s, step_s = sum(p[0] for p in parts), sum(p[1] for p in parts)
+    return {"trials": len(jobs), "steps": sum(j[-1] for j in jobs), "wall_s": round(wall, 2),
+            "wall_s_without_resets": round(wall * step_s / max(reset_s + step_s, 1e-9), 2)}
+
+
+def _protocol(out: Path, workers: int) -> tuple[list[Path], float]:
+    import subprocess
+    bench = [sys.executable, str(REPO / "evaluation" / "benchmark.py"), "--workers", str(workers), "--quiet",
+             "--no-traces"]
+    runs = [(["--density", "all", "--method", *PROTOCOL_METHODS], out / "protocol"), (["--ablation"], out / "ablation")]
+    t0 = time.perf_counter()
+    for extra, d in runs:
+        res = subprocess.run(bench + extra + ["--out", str(d)], capture_output=True, text=True)
+        if res.returncode != 0:
+            raise ConfigError(f"the benchmark failed: {res.stderr.strip().splitlines()[-1] if res.stderr else ''}")
+    return [d for _, d in runs], time.perf_counter() - t0
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m evaluation.protocolbench", description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: the cores)")
+    ap.add_argument("--out", default=None, help="folder for the protocol's results (default: a temporary one)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
+    args = ap.parse_args(argv)
+    if args.workers < 1:
+        raise ConfigError("--workers must be at least 1")
+    with tempfile.TemporaryDirectory(prefix="protocolbench-") as tmp:
+        out = Path(args.out) if args.out else Path(tmp)
+        if args.out and out.exists() and any(out.iterdir()):
+            raise ConfigError(f"--out {out} is not empty; give a new folder")
+        folders, wall = _protocol(out, args.workers)
+        bare = _bare(folders, args.workers)
+    r = {"workers": args.workers, "protocol_wall_s": round(wall, 2), "bare": bare,
+         "ratio_protocol_to_bare": round(wall / bare["wall_s"], 2),
+         "ratio_protocol_to_bare_stepping": round(wall / bare["wall_s_without_resets"], 2)}
+    if args.json:
+        print(json.dumps(r))
+    else:
+        print(f"full protocol (--density all, five methods) + ablation on {args.workers} workers: "
+              f"{bare['trials']} trials, {bare['steps']} steps\n"
+              f"  benchmark wall time                 {wall:8.1f} s\n"
+              f"  bare SUMO, same trials and steps    {bare['wall_s']:8.1f} s  (ratio {r['ratio_protocol_to_bare']:.2f})\n"
+              f"  bare SUMO stepping, resets excluded {bare['wall_s_without_resets']:8.1f} s  "
+              f"(ratio {r['ratio_protocol_to_bare_stepping']:.2f})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
