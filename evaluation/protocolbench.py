@@ -73,10 +73,10 @@ def _bare(folders: list[Path], workers: int) -> dict:
             "wall_s_without_resets": round(wall * step_s / max(reset_s + step_s, 1e-9), 2)}
 
 
-def _protocol(out: Path, workers: int) -> tuple[list[Path], float]:
+def _protocol(out: Path, workers: int, trials: int | None) -> tuple[list[Path], float]:
     import subprocess
     bench = [sys.executable, str(REPO / "evaluation" / "benchmark.py"), "--workers", str(workers), "--quiet",
-             "--no-traces"]
+             "--no-traces"] + ([] if trials is None else ["--trials", str(trials)])
     runs = [(["--density", "all", "--method", *PROTOCOL_METHODS], out / "protocol"), (["--ablation"], out / "ablation")]
     t0 = time.perf_counter()
     for extra, d in runs:
@@ -91,15 +91,19 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m evaluation.protocolbench", description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: the cores)")
     ap.add_argument("--out", default=None, help="folder for the protocol's results (default: a temporary one)")
+    ap.add_argument("--trials", type=int, default=None,
+                    help="trials per scene in both runs (default: the protocol's 70 and the ablation's 35)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = ap.parse_args(argv)
     if args.workers < 1:
         raise ConfigError("--workers must be at least 1")
+    if args.trials is not None and args.trials < 1:
+        raise ConfigError("--trials must be at least 1")
     with tempfile.TemporaryDirectory(prefix="protocolbench-") as tmp:
         out = Path(args.out) if args.out else Path(tmp)
         if args.out and out.exists() and any(out.iterdir()):
             raise ConfigError(f"--out {out} is not empty; give a new folder")
-        folders, wall = _protocol(out, args.workers)
+        folders, wall = _protocol(out, args.workers, args.trials)
         bare = _bare(folders, args.workers)
     r = {"workers": args.workers, "protocol_wall_s": round(wall, 2), "bare": bare,
          "ratio_protocol_to_bare": round(wall / bare["wall_s"], 2),

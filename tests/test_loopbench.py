@@ -2,6 +2,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from gcil.shipped import shipped_checkpoint
 
 
@@ -55,3 +57,28 @@ def test_env_bench_times_env_and_loop_on_the_same_trials():
     bad = subprocess.run([sys.executable, "-m", "evaluation.envbench", "--trials", "0"], capture_output=True,
                          text=True, timeout=60)
     assert bad.returncode == 2 and "--trials" in bad.stderr
+
+
+def test_growth_table_reports_cost_per_agent_count_and_a_slope():
+    res = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--agents", "3", "15", "--trials", "2",
+                          "--policy", "blind", "--json"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    g = json.loads(res.stdout)
+    assert [r["agents"] for r in g["rows"]] == [3, 15]  # the crowd scenes place every agent
+    for r in g["rows"]:
+        assert r["bare_us"] > 0 and r["moved_ego_us"] > 0 and r["blind_us"] > 0
+    (a, b) = g["rows"]
+    assert g["slope_us_per_agent"]["blind_us"] == pytest.approx((b["blind_us"] - a["blind_us"]) / 12, abs=0.01)
+    bad = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--agents", "40", "3"], capture_output=True,
+                         text=True, timeout=60)
+    assert bad.returncode == 2 and "between 1 and 31" in bad.stderr
+
+
+def test_protocol_bench_times_the_protocol_and_bare_sumo_on_the_same_trials():
+    res = subprocess.run([sys.executable, "-m", "evaluation.protocolbench", "--trials", "1", "--workers", "2",
+                          "--json"], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    r = json.loads(res.stdout)
+    assert r["bare"]["trials"] == 5 * 9 + 4  # five methods on nine scenes, four graphs in the ablation
+    assert r["protocol_wall_s"] > 0 and r["bare"]["wall_s"] >= r["bare"]["wall_s_without_resets"] > 0
+    assert r["ratio_protocol_to_bare"] == pytest.approx(r["protocol_wall_s"] / r["bare"]["wall_s"], abs=0.01)
