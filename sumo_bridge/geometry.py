@@ -68,6 +68,7 @@ class Polyline:
         self._sl = self.s.tolist()
         self._pts, self._s = np.ascontiguousarray(pts), np.ascontiguousarray(self.s)
         self._hd = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in zip(self._xy, self._xy[1:])]
+        self._n = len(self._sl) - 1
 
     @classmethod
     def concat(cls, shapes: Sequence[Sequence[tuple[float, float]]]) -> "Polyline":
@@ -99,10 +100,13 @@ class Polyline:
         compiled (:func:`_scan`, the arithmetic of :meth:`project_reference`, tested
         equal): the expert projects every agent onto several paths at every step.
         """
-        n = len(self._sl) - 1
-        lo, hi = (0, n) if hint is None else (max(0, hint - window), min(n, hint + window + 1))
-        s_m, lat, i = _scan(self._pts, self._s, float(x), float(y), lo, hi)
-        return Projection(s_m, lat, self._hd[i], i)
+        n = self._n
+        if hint is None:
+            s_m, lat, i = _scan(self._pts, self._s, x, y, 0, n)
+        else:
+            lo, hi = hint - window, hint + window + 1
+            s_m, lat, i = _scan(self._pts, self._s, x, y, lo if lo > 0 else 0, hi if hi < n else n)
+        return _new(Projection, (s_m, lat, self._hd[i], i))
 
     def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
         """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""
@@ -169,6 +173,9 @@ def boxes_overlap(a: tuple[float, float, float, float, float],
         if abs(dx * ux + dy * uy) >= ra + rb:
             return False
     return True
+
+
+_new = tuple.__new__
 
 
 @njit(cache=True)
