@@ -35,7 +35,7 @@ from sumo_bridge.vocabulary import COMMANDS
 KINDS = ("gcil", "nn-cil", "set-cil")
 
 DEFAULT_HPARAMS = {
-    "gcil": {"gcn_widths": [32, 32, 10]},
+    "gcil": {"gcn_widths": [32, 32, 10], "alpha_m": 10.0},
     "nn-cil": {"mlp_widths": [64, 64, 16], "nearest": 3},
     "set-cil": {"mlp_widths": [64, 64, 16]},
 }

@@ -23,7 +23,7 @@ from sumo_bridge.errors import ConfigError
 
 from . import checkpoint as C
 from .batching import single
-from .graphs import adjacency, check_strategy
+from .graphs import ALPHA_M, adjacency, check_strategy
 from .models import COMMANDS, CILModel
 
 BACKENDS = ("numba", "numpy", "torch")
@@ -103,6 +103,8 @@ class LearnedPolicy:
         self.model, self.graph, self.backend = model.eval(), graph, backend
         self.name = name or model.kind
         self._gcil = model.kind == "gcil"
+        self.alpha_m = float(model.hparams.get("alpha_m", ALPHA_M))
+        """The graph's distance scale the model was trained with (m)."""
         self.route = bool(model.route_dim)
         """Whether the model takes the route features (``obs.route_features()``) too."""
         if self._gcil:
@@ -111,8 +113,8 @@ class LearnedPolicy:
         self._fast = None
         if backend == "numba":
             from ._fast import CompiledForward
-            from .graphs import ALPHA_M, NEAREST
-            self._fast = CompiledForward(self._np, graph, ALPHA_M, NEAREST)
+            from .graphs import NEAREST
+            self._fast = CompiledForward(self._np, graph, self.alpha_m, NEAREST)
 
     @classmethod
     def from_checkpoint(cls, path: str | Path, kind: str | None = None, backend: str = "numba") -> "LearnedPolicy":
@@ -125,7 +127,8 @@ class LearnedPolicy:
         if self._fast is not None:
             out = self._fast(x_ego, x_agents, positions, branch)
             return float(out[0]), float(out[1])
-        adj = adjacency(np.asarray(positions, dtype=float), strategy=self.graph) if self._gcil else None
+        adj = adjacency(np.asarray(positions, dtype=float), strategy=self.graph, alpha_m=self.alpha_m) \
+            if self._gcil else None
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)
         else:

@@ -31,7 +31,7 @@ from sumo_bridge.errors import ConfigError, GcilError
 from . import checkpoint as C
 from . import dataset as D
 from .batching import pad_steps, with_adjacency
-from .graphs import STRATEGIES, check_strategy
+from .graphs import ALPHA_M, STRATEGIES, check_strategy
 from .models import COMMANDS, KINDS, check_kind, make_model
 
 
@@ -101,12 +101,12 @@ def ego_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
     return np.concatenate([ds["ego_features"], ds["route_features"]], axis=1)
 
 
-def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper") -> dict:
+def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M) -> dict:
     """All steps padded (and their adjacency for gcil) as torch tensors."""
     b = pad_steps(ego_inputs(ds, feature_set), ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
     if kind == "gcil":
-        b = with_adjacency(b, graph)
+        b = with_adjacency(b, graph, alpha_m)
     out = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
     out["command"] = torch.from_numpy(ds["command"].astype(np.int64))
     out["action"] = torch.from_numpy(ds["action"].astype(np.float32))
@@ -192,16 +192,15 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
 
 
 def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
-          argv: list[str], progress: bool = True, feature_set: str = "paper") -> dict:
+          argv: list[str], progress: bool = True, feature_set: str = "paper", hparams: dict | None = None) -> dict:
     ds = D.load(data_path)
     digest = D.file_hash(data_path)
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
     gen = torch.Generator().manual_seed(cfg.seed)
     train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
-    data = prepare(ds, kind, graph, feature_set)
-
-    model = make_model(kind, feature_set)
+    model = make_model(kind, feature_set, **(hparams or {}))
+    data = prepare(ds, kind, graph, feature_set, float(model.hparams.get("alpha_m", ALPHA_M)))
     tr = torch.from_numpy(np.flatnonzero(train_mask))
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
@@ -261,6 +260,8 @@ def main(argv: list[str] | None = None) -> int:
                          "sumo_bridge.features.ROUTE_FEATURES)")
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
+    ap.add_argument("--alpha-m", type=float, default=None,
+                    help="gcil: the graph's distance scale alpha in exp(-d^2/alpha^2), m (default: the paper's 10)")
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
     ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")
@@ -279,6 +280,13 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
     else:
         graph = None
+    hparams = {}
+    if args.alpha_m is not None:
+        if kind != "gcil":
+            raise ConfigError(f"--alpha-m applies to gcil only; {kind} builds no graph")
+        if not (args.alpha_m > 0 and args.alpha_m < 1e6):
+            raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
+        hparams["alpha_m"] = float(args.alpha_m)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, seed=args.seed)
@@ -290,7 +298,8 @@ def main(argv: list[str] | None = None) -> int:
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)
     try:
-        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features)
+        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features,
+                    hparams=hparams)
     except OSError as exc:
         raise ConfigError(f"cannot write {out} or its curve: {exc.strerror or exc}") from None
     b = res["best"]
