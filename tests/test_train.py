@@ -74,3 +74,25 @@ def test_train_bad_input_is_one_line_exit_2(small_data, tmp_path, args, needle):
     res = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=60)
     assert res.returncode == 2
     assert needle in res.stderr and len(res.stderr.strip().splitlines()) == 1, res.stderr
+
+
+def test_alpha_is_recorded_and_used_by_every_backend(small_data, tmp_path):
+    from gcil.graphs import adjacency
+    from gcil.policy import LearnedPolicy
+    out = tmp_path / "wide.pt"
+    assert main(["--data", str(small_data), "--model", "gcil", "--alpha-m", "25", "--out", str(out),
+                 "--iterations", "20", "--eval-every", "10", "--batch-size", "96", "--seed", "1", "--quiet"]) == 0
+    assert C.read(out)["hparams"]["alpha_m"] == 25.0
+    pols = {b: LearnedPolicy.from_checkpoint(out, backend=b) for b in ("numba", "numpy", "torch")}
+    assert all(p.alpha_m == 25.0 for p in pols.values())
+    rng = np.random.default_rng(0)
+    xe, xa = rng.normal(size=6), rng.normal(size=(4, 6))
+    pos = rng.uniform(-30, 30, (5, 2))
+    acts = {b: p.act_features(xe, xa, pos, "left") for b, p in pols.items()}
+    np.testing.assert_allclose(acts["numba"], acts["numpy"], rtol=1e-10)
+    np.testing.assert_allclose(acts["torch"], acts["numpy"], atol=1e-4)
+    # the wider graph really is another graph: agents 20 m away weigh more
+    a10, a25 = adjacency(pos, alpha_m=10.0), adjacency(pos, alpha_m=25.0)
+    assert not np.allclose(a10, a25)
+    assert main(["--data", str(small_data), "--model", "set-cil", "--alpha-m", "25", "--out", str(tmp_path / "x.pt"),
+                 "--quiet"]) == 2
