@@ -40,14 +40,15 @@ def pad_steps(x_ego: np.ndarray, agent_features: np.ndarray, agent_offsets: np.n
             "positions": positions}
 
 
-def with_adjacency(batch: dict, strategy: str, alpha_m: float = ALPHA_M) -> dict:
+def with_adjacency(batch: dict, strategy: str, alpha_m: float = ALPHA_M, normalise: bool = True) -> dict:
     """Add ``adj`` for ``strategy`` (edge weights ``exp(-d^2 / alpha_m^2)``); computed in
     chunks to bound memory on big datasets."""
     pos, mask = batch["positions"], batch["mask"]
     node_mask = np.concatenate([np.ones((len(mask), 1), dtype=bool), mask], axis=1)
     adj = np.empty(pos.shape[:2] + pos.shape[1:2], dtype=np.float32)
     for lo in range(0, len(pos), 8192):
-        adj[lo:lo + 8192] = adjacency(pos[lo:lo + 8192], node_mask[lo:lo + 8192], strategy, alpha_m)
+        adj[lo:lo + 8192] = adjacency(pos[lo:lo + 8192], node_mask[lo:lo + 8192], strategy, alpha_m,
+                                      normalise=normalise)
     return {**batch, "adj": adj}
 
 

@@ -35,8 +35,9 @@ def check_strategy(name: str) -> str:
 
 
 def adjacency(positions: np.ndarray, mask: np.ndarray | None = None, strategy: str = "n-close",
-              alpha_m: float = ALPHA_M, nearest: int = NEAREST) -> np.ndarray:
-    """Row-normalised adjacency of one graph or a batch of padded graphs (see module doc)."""
+              alpha_m: float = ALPHA_M, nearest: int = NEAREST, normalise: bool = True) -> np.ndarray:
+    """Row-normalised adjacency of one graph or a batch of padded graphs (see module doc);
+    ``normalise=False`` keeps the raw weights (sum aggregation, a recipe option)."""
     check_strategy(strategy)
     if alpha_m <= 0:
         raise ConfigError(f"alpha_m must be positive, got {alpha_m}")
@@ -79,6 +80,8 @@ def adjacency(positions: np.ndarray, mask: np.ndarray | None = None, strategy: s
     else:
         w = np.ones_like(d2)
     a = np.where(edges, w, 0.0).astype(pos.dtype, copy=False)
+    if not normalise:
+        return a
     rows = a.sum(-1, keepdims=True)
     return np.divide(a, rows, out=np.zeros_like(a), where=rows > 0)
 

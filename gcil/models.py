@@ -117,7 +117,10 @@ class GCIL(CILModel):
 
     def __init__(self, **hparams) -> None:
         super().__init__(**hparams)
-        widths = [12] + list(self.hparams["gcn_widths"])
+        enc = list(self.hparams.get("node_encoder", []))
+        self.encoder = _mlp([12] + enc) if enc else None
+        """Optional per-node MLP before the GCN (``node_encoder`` widths; the paper has none)."""
+        widths = [enc[-1] if enc else 12] + list(self.hparams["gcn_widths"])
         if widths[-1] != 10:
             raise ConfigError(f"GCIL: the last GCN width must be 10 (docs/method.md), got {widths[-1]}")
         self.gcn = nn.ParameterList(
@@ -144,7 +147,11 @@ class GCIL(CILModel):
     def perceive(self, x_ego, agents, mask, adj):
         if adj is None:
             raise ConfigError("GCIL needs an adjacency matrix (adj)")
-        h = self.layers(self.node_matrix(x_ego, agents, mask), adj)[-1]
+        h = self.node_matrix(x_ego, agents, mask)
+        if self.encoder is not None:
+            real = torch.cat([mask.new_ones(mask.shape[0], 1), mask], dim=1).unsqueeze(-1)
+            h = self.encoder(h) * real
+        h = self.layers(h, adj)[-1]
         return torch.cat([h[:, 0], x_ego], dim=1)
 
 

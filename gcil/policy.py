@@ -109,6 +109,9 @@ class LearnedPolicy:
         """Whether the model takes the route features (``obs.route_features()``) too."""
         if self._gcil:
             check_strategy(graph)
+        self.normalise = model.hparams.get("aggregation", "mean") == "mean"
+        if backend != "torch" and model.kind == "gcil" and (model.hparams.get("node_encoder") or not self.normalise):
+            backend = self.backend = "torch"  # the compiled and numpy paths have neither option
         self._np = NumpyForward(model) if backend in ("numpy", "numba") else None
         self._fast = None
         if backend == "numba":
@@ -127,8 +130,8 @@ class LearnedPolicy:
         if self._fast is not None:
             out = self._fast(x_ego, x_agents, positions, branch)
             return float(out[0]), float(out[1])
-        adj = adjacency(np.asarray(positions, dtype=float), strategy=self.graph, alpha_m=self.alpha_m) \
-            if self._gcil else None
+        adj = adjacency(np.asarray(positions, dtype=float), strategy=self.graph, alpha_m=self.alpha_m,
+                        normalise=self.normalise) if self._gcil else None
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)
         else:

@@ -101,12 +101,13 @@ def ego_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
     return np.concatenate([ds["ego_features"], ds["route_features"]], axis=1)
 
 
-def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M) -> dict:
+def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M,
+            normalise: bool = True) -> dict:
     """All steps padded (and their adjacency for gcil) as torch tensors."""
     b = pad_steps(ego_inputs(ds, feature_set), ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
     if kind == "gcil":
-        b = with_adjacency(b, graph, alpha_m)
+        b = with_adjacency(b, graph, alpha_m, normalise)
     out = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
     out["command"] = torch.from_numpy(ds["command"].astype(np.int64))
     out["action"] = torch.from_numpy(ds["action"].astype(np.float32))
@@ -200,7 +201,8 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     gen = torch.Generator().manual_seed(cfg.seed)
     train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
     model = make_model(kind, feature_set, **(hparams or {}))
-    data = prepare(ds, kind, graph, feature_set, float(model.hparams.get("alpha_m", ALPHA_M)))
+    data = prepare(ds, kind, graph, feature_set, float(model.hparams.get("alpha_m", ALPHA_M)),
+                   model.hparams.get("aggregation", "mean") == "mean")
     tr = torch.from_numpy(np.flatnonzero(train_mask))
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
@@ -262,6 +264,10 @@ def main(argv: list[str] | None = None) -> int:
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--alpha-m", type=float, default=None,
                     help="gcil: the graph's distance scale alpha in exp(-d^2/alpha^2), m (default: the paper's 10)")
+    ap.add_argument("--aggregation", default=None, choices=["mean", "sum"],
+                    help="gcil: mean (the paper: row-normalised graph) or sum (raw edge weights)")
+    ap.add_argument("--node-encoder", type=int, nargs="+", default=None,
+                    help="gcil: widths of a per-node MLP before the GCN (default: none, as in the paper)")
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
     ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")
@@ -287,6 +293,14 @@ def main(argv: list[str] | None = None) -> int:
         if not (args.alpha_m > 0 and args.alpha_m < 1e6):
             raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
         hparams["alpha_m"] = float(args.alpha_m)
+    if args.aggregation is not None:
+        if kind != "gcil":
+            raise ConfigError(f"--aggregation applies to gcil only; {kind} builds no graph")
+        hparams["aggregation"] = args.aggregation
+    if args.node_encoder is not None:
+        if kind != "gcil" or min(args.node_encoder) < 1:
+            raise ConfigError("--node-encoder applies to gcil and takes positive widths")
+        hparams["node_encoder"] = list(args.node_encoder)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, seed=args.seed)

@@ -16,6 +16,8 @@ fresh benchmark;        $B --density all $ALL --out results/benchmark
 fresh benchmark_paper;  $B --density all $ALL --agent-mode paper --out results/benchmark_paper
 fresh ablation;         $B --ablation --out results/ablation
 fresh ablation_paper;   $B --ablation --agent-mode paper --out results/ablation_paper
+# the ablation at 200 trials per graph, so that the four strategies' 95 % intervals separate
+fresh ablation_200;     $B --ablation --trials 200 --out results/ablation_200
 # closed loop on the training scenes (unseen seeds), every shipped checkpoint
 fresh train_scenes
 $B --density train $ALL --out results/train_scenes \
@@ -43,7 +45,7 @@ done
 $PY evaluation/tables.py results/expert_junctions/*-follow results/expert_junctions/*-paper \
     --out results/expert_junctions/README.md
 
-for d in benchmark benchmark_paper ablation ablation_paper train_scenes skew \
+for d in benchmark benchmark_paper ablation ablation_paper ablation_200 train_scenes skew \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null
 done

@@ -62,17 +62,35 @@ def test_a_second_run_on_the_same_folder_is_refused_and_a_stale_lock_taken_over(
     assert not (out / ".lock").exists()
 
 
+SLOW_POLICY = """
+import time
+from sumo_bridge.expert import ExpertPolicy
+
+class Slow(ExpertPolicy):  # the expert, 2 ms per step slower: a run that lasts seconds
+    def act(self, obs, command):
+        time.sleep(0.002)
+        return super().act(obs, command)
+
+def make():
+    return Slow()
+"""
+
+
 def test_two_concurrent_runs_never_both_write(tmp_path):
     out = tmp_path / "both"
-    # slow enough (the expert, 30 trials, one worker) that the second starts while the first runs
-    args = ["--density", "hard", "--method", "expert", "--trials", "10", "--workers", "1", "--quiet", "--out", str(out)]
+    (tmp_path / "slow.py").write_text(SLOW_POLICY)
+    # slow enough (about 2 ms per step, 30 trials, one worker) that the second starts while the first runs
+    args = ["--density", "hard", "--method", f"{tmp_path / 'slow.py'}:make", "--trials", "10", "--workers", "1",
+            "--quiet", "--out", str(out)]
     a = subprocess.Popen(BENCH + args, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
     while not (out / ".lock").exists() and time.time() < deadline:
         time.sleep(0.02)
     b = bench(*args)
+    still_running = a.poll() is None
     _, a_err = a.communicate(timeout=300)
     assert a.returncode == 0, a_err
+    assert still_running, "the first run ended before the second was refused; the test did not race them"
     one_line_exit_2(b, "another benchmark run")
     trials = pd.read_csv(out / "trials.csv")
     assert len(trials) == 30 and not trials.duplicated(["method", "density", "command", "trial"]).any()
