@@ -62,3 +62,34 @@ for s in $SEEDS; do
       --out "$OUT/family-route-12k-s$s" > /dev/null
 done
 $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
+
+# --- second round ------------------------------------------------------------------------
+# NN-CIL and Set-CIL under the family/route recipe, and three G-CIL variants (a wider graph,
+# sum aggregation, a per-node encoder), three seeds each; trainings on one torch thread
+# (they ran two at a time on the 2 cores; two threads each thrashed). Checkpoints in $WORK2.
+WORK2=${WORK2:-data/g2}
+mkdir -p "$WORK2"
+for s in $SEEDS; do
+  for spec in "set-cil::set-cil" "nn-cil::nn-cil" "gcil:--alpha-m 25:gcil-a25" "gcil:--aggregation sum:gcil-sum" \
+              "gcil:--node-encoder 32 32:gcil-enc"; do
+    kind=${spec%%:*}; rest=${spec#*:}; extra=${rest%%:*}; tag=${rest#*:}
+    ck="$WORK2/$tag-family-route-s$s.pt"
+    # shellcheck disable=SC2086
+    [ -f "$ck" ] || OMP_NUM_THREADS=1 $PY -m gcil.train --data "$WORK/family.npz" --model $kind --features route \
+        $extra --seed $s --iterations $ITER --eval-every 500 --out "$ck" --quiet > /dev/null
+    rm -rf "$OUT/family-route-$tag-s$s"
+    $PY evaluation/benchmark.py --quiet --density all --method $kind --checkpoint "$ck" --no-traces \
+        --out "$OUT/family-route-$tag-s$s" > /dev/null
+  done
+done
+# DAgger continued to four iterations (expert share 0.5^i) from the seed-0 run above;
+# best.pt is chosen on the validation members, as before
+[ -d "$WORK/dagger4-s0" ] || cp -r "$WORK/dagger-route-s0" "$WORK/dagger4-s0"
+$PY -m gcil.dagger --data "$WORK/family.npz" --net $TRAIN_NETS --val-net $VAL_NETS --out "$WORK/dagger4-s0" \
+    --model gcil --features route --iterations 4 --beta 0.5 --episodes 10 --random-scenes 30 \
+    --train-iterations $ITER --val-trials 10 --seed 0 --quiet --resume > /dev/null
+cp "$WORK/dagger4-s0/dagger.csv" "$OUT/dagger4-route-s0.csv"
+rm -rf "$OUT/family-route-dagger4-s0"
+$PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$WORK/dagger4-s0/best.pt" \
+    --no-traces --out "$OUT/family-route-dagger4-s0" > /dev/null
+$PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
