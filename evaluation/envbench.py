@@ -7,8 +7,9 @@ For each trial seed the scene is played three times in this process's one SUMO: 
 :class:`gcil.env.JunctionEnv` with the same policy acting on ``env.unwrapped.observation``,
 once without and once with the expert's action in ``info``. Every env step builds the
 ``Dict`` observation (features, padding, the graph's adjacency), which the loop does not.
-Resets are excluded; rates are medians over trials of steps / wall time, ratios are env /
-loop. The three plays take the same steps (deterministic trials), which is checked.
+Resets are excluded; each trial is played ``--repeat`` times per variant, interleaved,
+and its fastest play counts (the work is deterministic, the machine's noise is not);
+rates are medians over trials of steps / wall time, ratios are env / loop. The three plays take the same steps (deterministic trials), which is checked.
 highway-env's intersection is timed beside them when it is installed (random actions,
 its default config), also per simulated second, since its step is a longer decision.
 """
@@ -59,7 +60,7 @@ def _highway_rate(steps: int = 300) -> tuple[float, float, str] | None:
     return n / (time.perf_counter() - t0), per_step_s, newest
 
 
-def measure(scene: str = "hard-left", trials: int = 10, seed: int = 0, policy: str = "gcil") -> dict:
+def measure(scene: str = "hard-left", trials: int = 10, seed: int = 0, policy: str = "gcil", repeat: int = 3) -> dict:
     from gcil.env import JunctionEnv
     from sumo_bridge.episode import run_trial
     from sumo_bridge.scenes import trial_seed
@@ -71,20 +72,23 @@ def measure(scene: str = "hard-left", trials: int = 10, seed: int = 0, policy: s
     loop, env_rates, env_expert = [], [], []
     for i in range(trials):
         s = trial_seed(seed, density, command, i)
-        plain.reset(seed=s)
-        res = run_trial(plain._sim, plain.spec_trial, pol, trial_cfg=plain.trial_cfg, record=False)
-        loop.append(res.steps / res.loop_wall_s)
-        rate, n1 = _env_rate(plain, s, pol, command)
-        env_rates.append(rate)
-        rate, n2 = _env_rate(labelled, s, pol, command)
-        env_expert.append(rate)
-        if not res.steps == n1 == n2:
-            raise ConfigError(f"trial seed {s}: the loop took {res.steps} steps, the env {n1} and {n2}")
+        best = [0.0, 0.0, 0.0]
+        for _ in range(repeat):  # the three plays interleaved, best of `repeat` each
+            plain.reset(seed=s)
+            res = run_trial(plain._sim, plain.spec_trial, pol, trial_cfg=plain.trial_cfg, record=False)
+            r1, n1 = _env_rate(plain, s, pol, command)
+            r2, n2 = _env_rate(labelled, s, pol, command)
+            if not res.steps == n1 == n2:
+                raise ConfigError(f"trial seed {s}: the loop took {res.steps} steps, the env {n1} and {n2}")
+            best = [max(best[0], res.steps / res.loop_wall_s), max(best[1], r1), max(best[2], r2)]
+        loop.append(best[0])
+        env_rates.append(best[1])
+        env_expert.append(best[2])
     plain.close()
     labelled.close()
     lo, pe, le = (statistics.median(x) for x in (loop, env_rates, env_expert))
     hw = _highway_rate()
-    return {"scene": scene, "trials": trials, "seed": seed, "policy": policy,
+    return {"scene": scene, "trials": trials, "seed": seed, "policy": policy, "repeat": repeat,
             "loop_steps_per_s": round(lo, 1), "env_steps_per_s": round(pe, 1),
             "env_with_expert_steps_per_s": round(le, 1), "ratio_env_to_loop": round(pe / lo, 3),
             "ratio_env_with_expert_to_loop": round(le / lo, 3),
@@ -96,7 +100,7 @@ def measure(scene: str = "hard-left", trials: int = 10, seed: int = 0, policy: s
 
 def format_table(r: dict) -> str:
     lines = [f"scene {r['scene']}, {r['trials']} trials (benchmark seeds of run seed {r['seed']}), "
-             f"policy {r['policy']}",
+             f"policy {r['policy']}, best of {r['repeat']} interleaved plays each",
              f"{'':40s}{'steps/s':>10s}{'ratio':>8s}",
              f"{'run_trial (the benchmark loop)':40s}{r['loop_steps_per_s']:>10.0f}{1.0:>8.2f}",
              f"{'env.step, no expert in info':40s}{r['env_steps_per_s']:>10.0f}{r['ratio_env_to_loop']:>8.2f}",
@@ -121,11 +125,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, default=10, help="trials (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="run seed of the benchmark trial seeds (default: 0)")
     ap.add_argument("--policy", default="gcil", help=f"policy (default: gcil; known: {', '.join(METHODS)})")
+    ap.add_argument("--repeat", type=int, default=3, help="plays of each trial per variant, interleaved; "
+                    "the fastest counts (default: 3)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = ap.parse_args(argv)
-    if args.trials < 1:
-        raise ConfigError("--trials must be at least 1")
-    r = measure(args.scene, args.trials, args.seed, args.policy)
+    if args.trials < 1 or args.repeat < 1:
+        raise ConfigError("--trials and --repeat must be at least 1")
+    r = measure(args.scene, args.trials, args.seed, args.policy, args.repeat)
     print(json.dumps(r) if args.json else format_table(r))
     return 0
 

@@ -76,7 +76,7 @@ from sumo_bridge.features import AGENT_FEATURES, EGO_FEATURES, ROUTE_FEATURES, c
 from sumo_bridge.sim import check_gui
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
-from ._fast import STRATEGY_CODES, pack_observation
+from ._fast import STRATEGY_CODES, observe, pack_observation
 from .graphs import ALPHA_M, NEAREST, check_strategy
 
 ENV_ID = "gcil-sumo/Junction-v0"
@@ -111,13 +111,14 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
     """The env's ``Dict`` observation of a bridge :class:`~sumo_bridge.episode.Observation`
     (see the module doc): what :class:`JunctionEnv` returns, and what a policy trained on
     the env sees when :class:`DictPolicy` runs it in the benchmark."""
-    x_ego, x_agents = obs.features()
+    # two compiled calls (the kernels of the learned policies' loop): the features of
+    # sumo_bridge.features, then padding, nearest first, and the graph of gcil.graphs (tested)
+    e, (gx, gy) = obs.ego, obs.goal_xy
+    x_ego, x_agents, pos = observe(np.array((e.x, e.y, e.yaw, e.speed, e.slip, gx, gy, obs.preferred_speed_mps)),
+                                   obs.agent_array())
     if features == "route":
         x_ego = np.concatenate([x_ego, obs.route_features()])
-    # one compiled call (the kernels of the learned policies' loop): padding, nearest
-    # first, and the same graph as gcil.graphs.adjacency (tested)
-    agents, mask, adj = pack_observation(x_agents, obs.positions(), max_agents, STRATEGY_CODES[graph],
-                                         ALPHA_M, NEAREST)
+    agents, mask, adj = pack_observation(x_agents, pos, max_agents, STRATEGY_CODES[graph], ALPHA_M, NEAREST)
     return {"ego": x_ego.astype(np.float32), "agents": agents, "mask": mask, "adjacency": adj,
             "command": COMMANDS.index(obs.command)}
 
@@ -235,7 +236,11 @@ class JunctionEnv(gym.Env):
         if self._loop is None or self._loop.outcome is not None:
             raise ConfigError("step() after the episode ended: call reset() first")
         try:
-            steer, throttle = (float(v) for v in np.ravel(action))
+            if type(action) is tuple or type(action) is list:  # what act() returns: no numpy round trip
+                steer, throttle = action
+                steer, throttle = float(steer), float(throttle)
+            else:
+                steer, throttle = (float(v) for v in np.ravel(action))
         except (TypeError, ValueError):
             steer = throttle = math.nan
         if not (math.isfinite(steer) and math.isfinite(throttle)):

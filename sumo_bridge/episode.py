@@ -68,8 +68,12 @@ class Observation:
     """The ego's :class:`~sumo_bridge.junction.Movement` (``path`` is its path)."""
 
     def agent_array(self) -> np.ndarray:
-        """(N, 4) ``[x, y, yaw, speed]`` of the agents."""
-        return np.array([(a.x, a.y, a.yaw, a.speed) for a in self.agents], dtype=float).reshape(-1, 4)
+        """(N, 4) ``[x, y, yaw, speed]`` of the agents (made once per observation; read-only)."""
+        cached = self.__dict__.get("_agent_array")
+        if cached is None:
+            cached = self.__dict__["_agent_array"] = np.array(
+                [(a.x, a.y, a.yaw, a.speed) for a in self.agents], dtype=float).reshape(-1, 4)
+        return cached
 
     def features(self) -> tuple[np.ndarray, np.ndarray]:
         """``(x_ego (6,), x_agents (N, 6))`` as in :mod:`sumo_bridge.features`.
