@@ -251,6 +251,26 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
     plt.close(fig)
 
 
+def _graph_hparams(args, kind: str) -> dict:
+    """The gcil recipe options (--alpha-m, --aggregation, --node-encoder) as model hparams."""
+    hparams: dict = {}
+    given = [o for o, v in (("--alpha-m", args.alpha_m), ("--aggregation", args.aggregation),
+                            ("--node-encoder", args.node_encoder)) if v is not None]
+    if given and kind != "gcil":
+        raise ConfigError(f"{given[0]} applies to gcil only; {kind} builds no graph")
+    if args.alpha_m is not None:
+        if not (0 < args.alpha_m < 1e6):
+            raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
+        hparams["alpha_m"] = float(args.alpha_m)
+    if args.aggregation is not None:
+        hparams["aggregation"] = args.aggregation
+    if args.node_encoder is not None:
+        if min(args.node_encoder) < 1:
+            raise ConfigError("--node-encoder takes positive widths")
+        hparams["node_encoder"] = list(args.node_encoder)
+    return hparams
+
+
 @guarded
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -286,21 +306,7 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
     else:
         graph = None
-    hparams = {}
-    if args.alpha_m is not None:
-        if kind != "gcil":
-            raise ConfigError(f"--alpha-m applies to gcil only; {kind} builds no graph")
-        if not (args.alpha_m > 0 and args.alpha_m < 1e6):
-            raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
-        hparams["alpha_m"] = float(args.alpha_m)
-    if args.aggregation is not None:
-        if kind != "gcil":
-            raise ConfigError(f"--aggregation applies to gcil only; {kind} builds no graph")
-        hparams["aggregation"] = args.aggregation
-    if args.node_encoder is not None:
-        if kind != "gcil" or min(args.node_encoder) < 1:
-            raise ConfigError("--node-encoder applies to gcil and takes positive widths")
-        hparams["node_encoder"] = list(args.node_encoder)
+    hparams = _graph_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, seed=args.seed)
