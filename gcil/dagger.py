@@ -150,12 +150,35 @@ def _done_rows(path: Path) -> list[dict]:
         return [r for r in csv.DictReader(fh) if r.get("wall_s")]
 
 
+RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out")
+"""Options a resumed DAgger run may change: more iterations, progress display, and the
+folder itself (a run may be moved or copied and continued)."""
+
+
+def _check_same_run(out: Path, args) -> None:
+    """A resumed run must be the run in ``out``: same data, junctions, model, seeds and
+    budgets (only the iteration count may grow), or its rows would mix two recipes."""
+    try:
+        before = json.loads((out / "run.json").read_text())["args"]
+    except (OSError, ValueError, KeyError, TypeError):
+        raise ConfigError(f"--resume: {out}/run.json is missing or unreadable, so the run cannot be matched; "
+                          "start it in another --out") from None
+    now = {k: v for k, v in vars(args).items() if k != "resume"}
+    diff = [k for k in sorted(set(before) | set(now)) if k not in RESUMABLE_CHANGES and before.get(k) != now.get(k)]
+    if diff:
+        k = diff[0]
+        raise ConfigError(f"--resume: {out} was run with --{k.replace('_', '-')} {before.get(k)!r}, this command "
+                          f"gives {now.get(k)!r}; repeat the run's options (only --iterations may change)")
+
+
 def run(args, argv: list[str]) -> list[dict]:
     out = Path(args.out)
     log = out / "dagger.csv"
     rows = _done_rows(log)
     if rows and not args.resume:
         raise ConfigError(f"{out} already holds a DAgger run; add --resume to continue it or choose another --out")
+    if rows:
+        _check_same_run(out, args)
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps({"made_by": "python -m gcil.dagger " + " ".join(argv),
                                               "args": {k: v for k, v in vars(args).items() if k != "resume"}},

@@ -56,6 +56,8 @@ def test_one_iteration_adds_expert_labelled_on_policy_states_and_resumes(demos, 
         assert (out / name).is_file()
     again = dagger(demos, out, "--iterations", "1")
     assert again.returncode == 2 and "--resume" in again.stderr
+    other = dagger(demos, out, "--iterations", "2", "--resume", "--beta", "0.3")
+    assert other.returncode == 2 and "--beta 0.5" in other.stderr and len(other.stderr.strip().splitlines()) == 1
     more = dagger(demos, out, "--iterations", "2", "--resume")
     assert more.returncode == 0, more.stderr
     with open(out / "dagger.csv", newline="") as fh:
