@@ -251,8 +251,15 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def _graph_hparams(args, kind: str) -> dict:
-    """The gcil recipe options (--alpha-m, --aggregation, --node-encoder) as model hparams."""
+def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
+    """(graph strategy, model hparams) from --graph and the gcil recipe options
+    (--alpha-m, --aggregation, --node-encoder)."""
+    if kind == "gcil":
+        graph = check_strategy(args.graph or "n-close")
+    elif args.graph is not None:
+        raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
+    else:
+        graph = None
     hparams: dict = {}
     given = [o for o, v in (("--alpha-m", args.alpha_m), ("--aggregation", args.aggregation),
                             ("--node-encoder", args.node_encoder)) if v is not None]
@@ -268,7 +275,7 @@ def _graph_hparams(args, kind: str) -> dict:
         if min(args.node_encoder) < 1:
             raise ConfigError("--node-encoder takes positive widths")
         hparams["node_encoder"] = list(args.node_encoder)
-    return hparams
+    return graph, hparams
 
 
 @guarded
@@ -297,16 +304,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--eval-every", type=int, default=d.eval_every, help=f"default: {d.eval_every}")
     ap.add_argument("--only-success", action="store_true", help="drop failed expert episodes")
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
+    ap.add_argument("--threads", type=int, default=None,
+                    help="torch threads (default: torch's, the cores); give 1 when trainings run side by side")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     kind = check_kind(args.model)
-    if kind == "gcil":
-        graph = check_strategy(args.graph or "n-close")
-    elif args.graph is not None:
-        raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
-    else:
-        graph = None
-    hparams = _graph_hparams(args, kind)
+    if args.threads is not None:
+        if args.threads < 1:
+            raise ConfigError("--threads must be at least 1")
+        torch.set_num_threads(args.threads)
+    graph, hparams = _graph_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, seed=args.seed)
