@@ -19,6 +19,21 @@ STRATEGY_CODES = {"n-close": 0, "fully-connected": 1, "star": 2, "unweighted": 3
 
 @njit(cache=True)
 def adjacency(pos, code, alpha_m, nearest):
+    """The row-normalised graph of :func:`gcil.graphs.adjacency` (tested equal)."""
+    a = adjacency_raw(pos, code, alpha_m, nearest)
+    n = pos.shape[0]
+    for i in range(n):
+        s = 0.0
+        for j in range(n):
+            s += a[i, j]
+        for j in range(n):
+            a[i, j] /= s
+    return a
+
+
+@njit(cache=True)
+def adjacency_raw(pos, code, alpha_m, nearest):
+    """The graph's edge weights before row normalisation (self weight 1): sum aggregation."""
     n = pos.shape[0]
     a = np.zeros((n, n))
     inv = -1.0 / (alpha_m * alpha_m)
@@ -26,7 +41,7 @@ def adjacency(pos, code, alpha_m, nearest):
     if code == 1:
         for i in range(n):
             for j in range(n):
-                a[i, j] = 1.0 / n
+                a[i, j] = 1.0
         return a
     d2 = np.empty((n, n))
     for i in range(n):
@@ -54,11 +69,6 @@ def adjacency(pos, code, alpha_m, nearest):
                 a[i, bj] = math.exp(best * inv) if weighted else 1.0
     for i in range(n):
         a[i, i] = 1.0
-        s = 0.0
-        for j in range(n):
-            s += a[i, j]
-        for j in range(n):
-            a[i, j] /= s
     return a
 
 
@@ -107,13 +117,37 @@ def _matmul(a, b):
 
 
 @njit(cache=True)
-def gcil_perception(xe, xa, adj, g1, g2, g3):
+def node_matrix(xe, xa):
+    """``[x_ego, x_i]`` per node, the ego first: (N + 1, 12)."""
     n = xa.shape[0] + 1
     h = np.zeros((n, 12))
     for i in range(n):
         h[i, :6] = xe
     for i in range(1, n):
         h[i, 6:] = xa[i - 1]
+    return h
+
+
+@njit(cache=True)
+def relu_rows(h, w, b):
+    """ReLU(H @ w + b) row by row: one layer of the optional node encoder."""
+    out = _matmul(h, w)
+    for i in range(out.shape[0]):
+        for j in range(out.shape[1]):
+            v = out[i, j] + b[j]
+            out[i, j] = v if v > 0.0 else 0.0
+    return out
+
+
+@njit(cache=True)
+def gcil_perception(xe, xa, adj, g1, g2, g3):
+    return gcil_perception_h(node_matrix(xe, xa), xe, adj, g1, g2, g3)
+
+
+@njit(cache=True)
+def gcil_perception_h(h, xe, adj, g1, g2, g3):
+    """The GCN over node matrix ``h``: two full layers, the ego's row of the third, then ``x_ego``."""
+    n = h.shape[0]
     for w in (g1, g2):
         h = _matmul(adj, _matmul(h, w))
         for i in range(h.shape[0]):
@@ -292,6 +326,10 @@ class CompiledForward:
         if self.kind == "gcil":
             self.code, self.alpha, self.k = STRATEGY_CODES[graph], float(alpha_m), int(nearest)
             self.gcn = tuple(c(w) for w in ref.gcn)
+            self.encoder = [(c(w), c(b)) for w, b in ref.encoder]
+            self.normalise = ref.normalise
+            self.fused = not self.encoder and self.normalise
+            """The paper's G-CIL: the whole step in one call (:func:`gcil_act_packed`)."""
             self.flat, self.meta = pack_weights([self.es, self.as_, *self.gcn, *self.trunk,
                                                  *(x for br in self.branches for x in br)])
         elif self.kind == "nn-cil":
@@ -303,7 +341,7 @@ class CompiledForward:
     def act_raw(self, ego: np.ndarray, agents: np.ndarray, route: np.ndarray, branch: int) -> np.ndarray:
         """(steer, throttle) from raw state (see :func:`observe`): the closed loop's path,
         features included, in one compiled call for G-CIL."""
-        if self.kind == "gcil":
+        if self.kind == "gcil" and self.fused:
             return gcil_act_packed(ego, agents, route, self.flat, self.meta, self.code, self.alpha, self.k, branch)
         xe, xa, pos = observe(ego, agents)
         if route.shape[0]:
@@ -315,8 +353,15 @@ class CompiledForward:
         xe = xe_all[:6]
         xa = np.ascontiguousarray(x_agents, dtype=np.float64).reshape(-1, 6) / self.as_
         if self.kind == "gcil":
-            adj = adjacency(np.ascontiguousarray(positions, dtype=np.float64), self.code, self.alpha, self.k)
-            p = gcil_perception(xe, xa, adj, *self.gcn)
+            pos = np.ascontiguousarray(positions, dtype=np.float64)
+            adj = (adjacency if self.normalise else adjacency_raw)(pos, self.code, self.alpha, self.k)
+            if self.encoder:
+                h = node_matrix(xe, xa)
+                for w, b in self.encoder:
+                    h = relu_rows(h, w, b)
+                p = gcil_perception_h(h, xe, adj, *self.gcn)
+            else:
+                p = gcil_perception(xe, xa, adj, *self.gcn)
         elif self.kind == "nn-cil":
             p = mlp3(nn_input(xe, xa, self.nearest), *self.mlp)
         else:

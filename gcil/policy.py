@@ -55,6 +55,8 @@ class NumpyForward:
         self.branches = [_dense(b) for b in model.control.branches]
         if self.kind == "gcil":
             self.gcn = [w.detach().double().numpy().copy() for w in model.gcn]
+            self.encoder = _dense(model.encoder) if model.encoder is not None else []
+            self.normalise = model.hparams.get("aggregation", "mean") == "mean"
         elif self.kind == "nn-cil":
             self.mlp = _dense(model.mlp)
             self.nearest = int(model.hparams["nearest"])
@@ -70,6 +72,8 @@ class NumpyForward:
             h = np.zeros((n + 1, 12))
             h[:, :6] = xe
             h[1:, 6:] = xa
+            if self.encoder:
+                h = _relu_stack(h, self.encoder)
             for w in self.gcn:
                 h = adj @ (h @ w)
                 np.maximum(h, 0.0, out=h)
@@ -110,8 +114,7 @@ class LearnedPolicy:
         if self._gcil:
             check_strategy(graph)
         self.normalise = model.hparams.get("aggregation", "mean") == "mean"
-        if backend != "torch" and model.kind == "gcil" and (model.hparams.get("node_encoder") or not self.normalise):
-            backend = self.backend = "torch"  # the compiled and numpy paths have neither option
+        """Mean (the paper's row-normalised graph) or sum aggregation (raw edge weights)."""
         self._np = NumpyForward(model) if backend in ("numpy", "numba") else None
         self._fast = None
         if backend == "numba":

@@ -96,3 +96,24 @@ def test_alpha_is_recorded_and_used_by_every_backend(small_data, tmp_path):
     assert not np.allclose(a10, a25)
     assert main(["--data", str(small_data), "--model", "set-cil", "--alpha-m", "25", "--out", str(tmp_path / "x.pt"),
                  "--quiet"]) == 2
+
+
+def test_node_encoder_and_sum_aggregation_run_on_every_backend_alike(small_data, tmp_path):
+    from gcil._fast import observe
+    from gcil.policy import LearnedPolicy
+    out = tmp_path / "encsum.pt"
+    assert main(["--data", str(small_data), "--model", "gcil", "--node-encoder", "16", "16", "--aggregation", "sum",
+                 "--alpha-m", "25", "--out", str(out), "--iterations", "20", "--eval-every", "10",
+                 "--batch-size", "96", "--seed", "2", "--quiet"]) == 0
+    hp = C.read(out)["hparams"]
+    assert hp["node_encoder"] == [16, 16] and hp["aggregation"] == "sum"
+    pols = {b: LearnedPolicy.from_checkpoint(out, backend=b) for b in ("numba", "numpy", "torch")}
+    assert [p.backend for p in pols.values()] == ["numba", "numpy", "torch"]
+    rng = np.random.default_rng(5)
+    for n in (0, 3, 8):
+        ego = np.array([0.0, -20.0, 1.5, 6.0, 0.0, 5.0, 30.0, 8.0])
+        agents = np.column_stack([rng.uniform(-30, 30, (n, 2)), rng.uniform(-3, 3, n), rng.uniform(0, 10, n)])
+        xe, xa, pos = observe(ego, agents)
+        ref = np.array(pols["numpy"].act_features(xe, xa, pos, "right"))
+        np.testing.assert_allclose(pols["numba"]._fast.act_raw(ego, agents, np.zeros(0), 2), ref, rtol=1e-10, atol=1e-12)
+        np.testing.assert_allclose(pols["torch"].act_features(xe, xa, pos, "right"), ref, atol=1e-4)
