@@ -90,8 +90,12 @@ def seed_summary(rows: list[dict]) -> str:
     for (recipe, method), rs in groups.items():
         cells = []
         for d in dens:
-            avgs = [sum(v for s, v in r["cells"].items() if s[0] == d) / max(1, sum(s[0] == d for s in r["cells"]))
-                    for r in rs]
+            played = [r for r in rs if any(s[0] == d for s in r["cells"])]
+            if not played:  # this recipe's folders have no scene of this density
+                cells.append("-")
+                continue
+            avgs = [sum(v for s, v in r["cells"].items() if s[0] == d) / sum(s[0] == d for s in r["cells"])
+                    for r in played]
             cells.append(f"{sum(avgs) / len(avgs):.1f} [{min(avgs):.0f}-{max(avgs):.0f}]")
         low = min(min(r["cells"].values(), default=float("nan")) for r in rs)
         lines.append(f"| {recipe} | {method} | {len(rs)} | " + " | ".join(cells) + f" | {low:.1f} |")

@@ -71,7 +71,7 @@ WORK2=${WORK2:-data/g2}
 mkdir -p "$WORK2"
 for s in $SEEDS; do
   for spec in "set-cil::set-cil" "nn-cil::nn-cil" "gcil:--alpha-m 25:gcil-a25" "gcil:--aggregation sum:gcil-sum" \
-              "gcil:--node-encoder 32 32:gcil-enc"; do
+              "gcil:--node-encoder 32 32:gcil-enc" "gcil:--node-encoder 64 64 --aggregation sum --alpha-m 25:gcil-encsum"; do
     kind=${spec%%:*}; rest=${spec#*:}; extra=${rest%%:*}; tag=${rest#*:}
     ck="$WORK2/$tag-family-route-s$s.pt"
     # shellcheck disable=SC2086
@@ -81,6 +81,16 @@ for s in $SEEDS; do
     $PY evaluation/benchmark.py --quiet --density all --method $kind --checkpoint "$ck" --no-traces \
         --out "$OUT/family-route-$tag-s$s" > /dev/null
   done
+done
+# the encoder + sum + alpha-25 G-CIL also on the held-out skew junction and on the paper's
+# training scenes (the training junction, which this recipe never saw)
+for s in $SEEDS; do
+  ck="$WORK2/gcil-encsum-family-route-s$s.pt"
+  rm -rf "$OUT/family-route-gcil-encsum-skew-s$s" "$OUT/family-route-gcil-encsum-trainscenes-s$s"
+  $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method gcil --checkpoint "$ck" \
+      --no-traces --out "$OUT/family-route-gcil-encsum-skew-s$s" > /dev/null
+  $PY evaluation/benchmark.py --quiet --density train --method gcil --checkpoint "$ck" --no-traces \
+      --out "$OUT/family-route-gcil-encsum-trainscenes-s$s" > /dev/null
 done
 # DAgger continued to four iterations (expert share 0.5^i) from the seed-0 run above;
 # best.pt is chosen on the validation members, as before
