@@ -92,6 +92,26 @@ for s in $SEEDS; do
   $PY evaluation/benchmark.py --quiet --density train --method gcil --checkpoint "$ck" --no-traces \
       --out "$OUT/family-route-gcil-encsum-trainscenes-s$s" > /dev/null
 done
+# the same recipe on the family plus the training junction (its three scenes and sampled ones)
+[ -f "$WORK2/family-plus-train.npz" ] || $PY -m gcil.collect --out "$WORK2/family-plus-train.npz" --episodes 30 \
+    --net networks/train/train.net.xml $TRAIN_NETS --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
+for s in $SEEDS; do
+  ck="$WORK2/gcil-encsum-plus-s$s.pt"
+  [ -f "$ck" ] || $PY -m gcil.train --data "$WORK2/family-plus-train.npz" --model gcil --features route \
+      --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
+      --out "$ck" --quiet > /dev/null
+  for v in test skew trainscenes; do
+    case $v in
+      test) where="--density all"; tag="" ;;
+      skew) where="--density all --net networks/skew/skew.net.xml"; tag="-skew" ;;
+      trainscenes) where="--density train"; tag="-trainscenes" ;;
+    esac
+    rm -rf "$OUT/familytrain-route-gcil-encsum$tag-s$s"
+    # shellcheck disable=SC2086
+    $PY evaluation/benchmark.py --quiet $where --method gcil --checkpoint "$ck" --no-traces \
+        --out "$OUT/familytrain-route-gcil-encsum$tag-s$s" > /dev/null
+  done
+done
 # DAgger continued to four iterations (expert share 0.5^i) from the seed-0 run above;
 # best.pt is chosen on the validation members, as before
 [ -d "$WORK/dagger4-s0" ] || cp -r "$WORK/dagger-route-s0" "$WORK/dagger4-s0"
