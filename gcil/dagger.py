@@ -132,11 +132,26 @@ def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
     return data.arrays()
 
 
+def _recipe_options(args) -> list[str]:
+    """The gcil.train options of the model recipe, passed on to every iteration's training."""
+    out = []
+    if args.alpha_m is not None:
+        out += ["--alpha-m", repr(args.alpha_m)]
+    if args.aggregation is not None:
+        out += ["--aggregation", args.aggregation]
+    if args.node_encoder is not None:
+        out += ["--node-encoder", *map(str, args.node_encoder)]
+    if args.threads is not None:
+        out += ["--threads", str(args.threads)]
+    return out
+
+
 def _train(args, data_path: Path, ckpt: Path) -> float:
     from . import train as T
     cmd = ["--data", str(data_path), "--model", args.model, "--features", args.features, "--seed", str(args.seed),
            "--iterations", str(args.train_iterations), "--eval-every", str(max(1, args.train_iterations // 12)),
-           "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.model == "gcil" else [])
+           "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.model == "gcil" else []) \
+        + _recipe_options(args)
     if T.main(cmd) != 0:
         raise GcilError(f"training iteration {ckpt.stem} failed")
     from .checkpoint import read
@@ -240,6 +255,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
     ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
     ap.add_argument("--features", default="route", help="paper or route (default: route)")
+    ap.add_argument("--alpha-m", type=float, default=None, help="gcil.train --alpha-m for every training")
+    ap.add_argument("--aggregation", default=None, choices=["mean", "sum"], help="gcil.train --aggregation")
+    ap.add_argument("--node-encoder", type=int, nargs="+", default=None, help="gcil.train --node-encoder")
+    ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
     ap.add_argument("--iterations", type=int, default=3, help="DAgger iterations after the first training (default: 3)")
     ap.add_argument("--beta", type=float, default=0.5, help="expert share at iteration i is beta**i (default: 0.5)")
     ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"])

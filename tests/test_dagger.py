@@ -80,3 +80,13 @@ def test_concat_renumbers_episodes_and_agent_rows():
     np.testing.assert_array_equal(c["episode"], [0, 0, 1, 2, 2])
     np.testing.assert_array_equal(c["agent_offsets"], [0, 1, 3, 3, 5, 7])
     np.testing.assert_array_equal(c["episode_seed"], [5, 6, 7])
+
+
+def test_the_model_recipe_options_reach_every_training(demos, tmp_path):
+    from gcil import checkpoint as C
+    out = tmp_path / "recipe"
+    res = dagger(demos, out, "--iterations", "0", "--node-encoder", "8", "--aggregation", "sum", "--alpha-m", "20",
+                 "--threads", "1")
+    assert res.returncode == 0, res.stderr
+    hp = C.read(out / "iter-0.pt")["hparams"]
+    assert hp["node_encoder"] == [8] and hp["aggregation"] == "sum" and hp["alpha_m"] == 20.0
