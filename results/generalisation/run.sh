@@ -112,6 +112,21 @@ for s in $SEEDS; do
         --out "$OUT/familytrain-route-gcil-encsum$tag-s$s" > /dev/null
   done
 done
+# DAgger (one iteration, expert share 0.5) on the encoder/sum/alpha-25 recipe; best.pt is
+# chosen on the validation members; the iteration-1 checkpoint is measured as well
+for s in $SEEDS; do
+  $PY -m gcil.dagger --data "$WORK/family.npz" --net $TRAIN_NETS --val-net $VAL_NETS --out "$WORK2/dagger-encsum-s$s" \
+      --model gcil --features route --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 \
+      --iterations 1 --beta 0.5 --episodes 10 --random-scenes 30 --train-iterations $ITER --val-trials 10 \
+      --seed $s --quiet --resume > /dev/null
+  cp "$WORK2/dagger-encsum-s$s/dagger.csv" "$OUT/dagger-encsum-s$s.csv"
+  for ck in best iter-1; do
+    tag=$([ $ck = best ] && echo dagger || echo dagger-iter1)
+    rm -rf "$OUT/family-route-gcil-encsum-$tag-s$s"
+    $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$WORK2/dagger-encsum-s$s/$ck.pt" \
+        --no-traces --out "$OUT/family-route-gcil-encsum-$tag-s$s" > /dev/null
+  done
+done
 # DAgger continued to four iterations (expert share 0.5^i) from the seed-0 run above;
 # best.pt is chosen on the validation members, as before
 [ -d "$WORK/dagger4-s0" ] || cp -r "$WORK/dagger-route-s0" "$WORK/dagger4-s0"
