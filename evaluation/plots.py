@@ -27,7 +27,6 @@ from sumo_bridge.cli import guarded  # noqa: E402
 from sumo_bridge.errors import ConfigError  # noqa: E402
 from sumo_bridge.render import draw_net  # noqa: E402
 
-REPO = Path(__file__).resolve().parent.parent
 COLOURS = {"gcil": "C0", "nn-cil": "C1", "set-cil": "C2", "expert": "k", "blind": "C3"}
 
 
@@ -134,8 +133,8 @@ def topdown(traces, trials, out: Path, scene: str | None, trial: int) -> Path | 
     methods = list(dict.fromkeys(zip(sel["method"], sel["graph"])))
     if not methods:
         raise ConfigError(f"trial {trial} of {want[0]}-{want[1]} has no trace; trial 0 of every scene does")
-    net_rel = trials["net"].iloc[0]
-    net_file = Path(net_rel) if Path(net_rel).is_absolute() else REPO / net_rel
+    from evaluation.runner import net_path
+    net_file = net_path(trials["net"].iloc[0])
     ncols = min(3, len(methods))
     nrows = -(-len(methods) // ncols)
     fig, axes = plt.subplots(nrows, ncols, figsize=(4.6 * ncols, 4.6 * nrows + 0.4), squeeze=False)

@@ -32,12 +32,8 @@ def _bare_trial(args) -> tuple[float, float]:
     """(reset + spawn s, stepping s) of one trial played bare in this worker's SUMO."""
     net, junction_id, agent_mode, scene, seed, steps = args
     from evaluation import runner
-    from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import spawn
-    from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import get_scene, make_trial
-    cfg = TrialConfig(agent_mode=agent_mode)
-    spec = make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg)
+    spec, cfg = runner.benchmark_trial(net, junction_id, agent_mode, scene, seed)
     sim = runner._sim(net, cfg)
     t0 = time.perf_counter()
     sim.reset(seed, net)
@@ -54,11 +50,11 @@ def _bare(folders: list[Path], workers: int) -> dict:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    from evaluation.runner import _init_worker
+    from evaluation.runner import _init_worker, net_path
     jobs = []
     for d in folders:
         config = json.loads((d / "run.json").read_text())["config"]
-        net = config["net"] if Path(config["net"]).is_absolute() else str(REPO / config["net"])
+        net = net_path(config["net"])
         with open(d / "trials.csv", newline="") as fh:
             for r in csv.DictReader(fh):
                 if r["outcome"] != "error":

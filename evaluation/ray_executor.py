@@ -43,9 +43,8 @@ def _task(job):
 
 
 def _error_row(job, exc: BaseException) -> tuple[dict, list]:
-    row = {"method": job.method.name, "graph": job.method.graph, "density": job.density, "command": job.command,
-           "trial": job.trial, "seed": job.seed, "net": job.net_label, "scene": f"{job.density}-{job.command}",
-           "outcome": "error", "steps": 0, "wall_s": 0.0, "worker": "",
+    from evaluation.runner import base_row
+    row = {**base_row(job), "outcome": "error", "steps": 0, "wall_s": 0.0, "worker": "",
            "error": f"ray: the trial's worker was lost {RETRIES + 1} times: {type(exc).__name__}"[:300]}
     return row, []
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import os
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 from sumo_bridge.scenes import trial_seed  # noqa: F401 - the benchmark's seeds, re-exported
 
@@ -80,23 +81,41 @@ def _policy(spec: MethodSpec):
     return cache[spec]
 
 
-def run_job(job: Job) -> tuple[dict, list[tuple]]:
-    """One trial: (trial row, trace rows)."""
+REPO = Path(__file__).resolve().parent.parent
+
+
+def net_path(recorded: str) -> str:
+    """A net as results record it (relative to the repository when inside it) as a path."""
+    return recorded if Path(recorded).is_absolute() else str(REPO / recorded)
+
+
+def benchmark_trial(net: str, junction_id: str | None, agent_mode: str, scene: str, seed: int):
+    """(TrialSpec, TrialConfig) of the benchmark's trial of ``scene`` with ``seed`` on ``net``:
+    what every worker plays, and what a replay or a bare re-run must rebuild."""
     from sumo_bridge.config import TrialConfig
-    from sumo_bridge.episode import run_trial
-    from sumo_bridge.errors import GcilError
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TrialConfig(agent_mode=agent_mode)
+    return make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg), cfg
+
+
+def base_row(job: Job) -> dict:
+    """The columns of a trial row that the job alone decides."""
+    return {"method": job.method.name, "graph": job.method.graph, "density": job.density,
+            "command": job.command, "trial": job.trial, "seed": job.seed, "net": job.net_label,
+            "scene": f"{job.density}-{job.command}"}
+
+
+def run_job(job: Job) -> tuple[dict, list[tuple]]:
+    """One trial: (trial row, trace rows)."""
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.errors import GcilError
 
     t0 = time.perf_counter()
-    scene = f"{job.density}-{job.command}"
-    row = {"method": job.method.name, "graph": job.method.graph, "density": job.density,
-           "command": job.command, "trial": job.trial, "seed": job.seed, "net": job.net_label, "scene": scene}
+    row = base_row(job)
     traces: list[tuple] = []
     try:
-        junction = Junction.from_net(job.net, job.junction)
-        cfg = TrialConfig(agent_mode=job.agent_mode)
-        spec = make_trial(get_scene(scene), junction, job.seed, cfg)
+        spec, cfg = benchmark_trial(job.net, job.junction, job.agent_mode, row["scene"], job.seed)
         policy = _policy(job.method)
         full = job.traces and job.trial == 0
         res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full)

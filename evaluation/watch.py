@@ -67,26 +67,20 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
     return MethodSpec(m["method"], m["graph"], ck), row
 
 
-def _net(config: dict) -> str:
-    net = Path(config["net"])
-    return str(net if net.is_absolute() else REPO / net)
-
-
 def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False):
     """Play the trial again; (TrialResult, frames) with one RGB frame per ``every`` steps."""
-    from sumo_bridge.config import TrialConfig
+    from evaluation.runner import benchmark_trial, net_path
     from sumo_bridge.episode import TrialLoop
-    from sumo_bridge.junction import Junction
     from sumo_bridge.render import TopDown
-    from sumo_bridge.scenes import get_scene, make_trial
     from sumo_bridge.sim import Simulation, check_gui
 
     if gui:
         check_gui()
-    net = _net(config)
-    junction = Junction.from_net(net, config.get("junction"))
-    cfg = TrialConfig(agent_mode=config.get("agent_mode", "follow"))
-    trial = make_trial(get_scene(row["scene"]), junction, int(row["seed"]), cfg)
+    net = net_path(config["net"])
+    trial, cfg = benchmark_trial(net, config.get("junction"), config.get("agent_mode", "follow"), row["scene"],
+                                 int(row["seed"]))
+    from sumo_bridge.junction import Junction
+    center = Junction.from_net(net, config.get("junction")).center
     policy = build(spec)
     frames, view = [], None if gui else TopDown(size_px)
     with Simulation(net, cfg, backend="traci" if gui else "libsumo", gui=gui) as sim:
@@ -97,23 +91,11 @@ def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: i
             obs = loop.observation
             while True:
                 if view is not None and (loop.k % every == 0 or obs is None):
-                    frames.append(_draw(view, net, junction, trial, loop, spec))
+                    frames.append(view.trial_frame(loop, center, spec.label))
                 if obs is None:
                     break
                 obs = loop.advance(*policy.act(obs, trial.command))
         return loop.result(), frames
-
-
-def _draw(view, net, junction, trial, loop, spec: MethodSpec):
-    import numpy as np
-    e = loop.ego
-    label = spec.label
-    text = f"{label} {trial.scene}\nt={loop.k * 0.1:4.1f} s  v={e.speed:4.1f} m/s"
-    if loop.outcome:
-        text += f"\n{loop.outcome}" + (f" ({loop.res.collision_kind})" if loop.res.collision_kind else "")
-    from sumo_bridge.scenes import EGO_TYPE
-    return view.frame(net, junction.center, np.asarray(trial.movement.path.points)[:, :2], trial.goal_xy,
-                      (e.x, e.y, e.yaw, EGO_TYPE[1], EGO_TYPE[2]), loop.agents, text)
 
 
 def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500, comment: str = "") -> Path:

@@ -255,41 +255,6 @@ def gcil_act(ego, agents, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
 
 
 @njit(cache=True)
-def _mat(flat, meta, k):
-    o, r, c = meta[k, 0], meta[k, 1], meta[k, 2]
-    return flat[o:o + r * c].reshape((r, c))
-
-
-@njit(cache=True)
-def _vec(flat, meta, k):
-    return flat[meta[k, 0]:meta[k, 0] + meta[k, 1]]
-
-
-@njit(cache=True)
-def gcil_act_packed(ego, agents, route, flat, meta, code, alpha_m, nearest, branch):
-    """:func:`gcil_act` with every weight in one flat array (``meta`` rows: offset, rows,
-    cols; see :func:`pack_weights`): six arrays to type-check per call instead of 20."""
-    b = 13 + 4 * branch
-    return gcil_act(ego, agents, route, _vec(flat, meta, 0), _vec(flat, meta, 1), code, alpha_m, nearest,
-                    _mat(flat, meta, 2), _mat(flat, meta, 3), _mat(flat, meta, 4),
-                    _mat(flat, meta, 5), _vec(flat, meta, 6), _mat(flat, meta, 7), _vec(flat, meta, 8),
-                    _mat(flat, meta, 9), _vec(flat, meta, 10), _mat(flat, meta, 11), _vec(flat, meta, 12),
-                    _mat(flat, meta, b), _vec(flat, meta, b + 1), _mat(flat, meta, b + 2), _vec(flat, meta, b + 3))
-
-
-def pack_weights(arrays) -> tuple[np.ndarray, np.ndarray]:
-    """(flat float64 array, meta (K, 3) int64 of offset, rows, cols) of 1-D and 2-D arrays."""
-    meta, parts, offset = [], [], 0
-    for a in arrays:
-        a = np.ascontiguousarray(a, dtype=np.float64)
-        rows, cols = (a.shape[0], a.shape[1]) if a.ndim == 2 else (a.shape[0], 1)
-        meta.append((offset, rows, cols))
-        parts.append(a.ravel())
-        offset += a.size
-    return np.concatenate(parts), np.array(meta, dtype=np.int64)
-
-
-@njit(cache=True)
 def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     """The padded agent rows (nearest first, stable), their mask and the graph over the
     ego and those rows: the Gymnasium env's observation arrays, in one call."""
@@ -329,9 +294,7 @@ class CompiledForward:
             self.encoder = [(c(w), c(b)) for w, b in ref.encoder]
             self.normalise = ref.normalise
             self.fused = not self.encoder and self.normalise
-            """The paper's G-CIL: the whole step in one call (:func:`gcil_act_packed`)."""
-            self.flat, self.meta = pack_weights([self.es, self.as_, *self.gcn, *self.trunk,
-                                                 *(x for br in self.branches for x in br)])
+            """The paper's G-CIL: the whole step in one call (:func:`gcil_act`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
@@ -342,7 +305,8 @@ class CompiledForward:
         """(steer, throttle) from raw state (see :func:`observe`): the closed loop's path,
         features included, in one compiled call for G-CIL."""
         if self.kind == "gcil" and self.fused:
-            return gcil_act_packed(ego, agents, route, self.flat, self.meta, self.code, self.alpha, self.k, branch)
+            return gcil_act(ego, agents, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
+                            *self.trunk, *self.branches[branch])
         xe, xa, pos = observe(ego, agents)
         if route.shape[0]:
             xe = np.concatenate((xe, route))

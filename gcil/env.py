@@ -113,9 +113,7 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
     the env sees when :class:`DictPolicy` runs it in the benchmark."""
     # two compiled calls (the kernels of the learned policies' loop): the features of
     # sumo_bridge.features, then padding, nearest first, and the graph of gcil.graphs (tested)
-    e, (gx, gy) = obs.ego, obs.goal_xy
-    x_ego, x_agents, pos = observe(np.array((e.x, e.y, e.yaw, e.speed, e.slip, gx, gy, obs.preferred_speed_mps)),
-                                   obs.agent_array())
+    x_ego, x_agents, pos = observe(obs.ego_array(), obs.agent_array())
     if features == "route":
         x_ego = np.concatenate([x_ego, obs.route_features()])
     agents, mask, adj = pack_observation(x_agents, pos, max_agents, STRATEGY_CODES[graph], ALPHA_M, NEAREST)
@@ -311,14 +309,7 @@ class JunctionEnv(gym.Env):
         from sumo_bridge.render import TopDown
         if self._renderer is None:
             self._renderer = TopDown()
-        loop, spec, e = self._loop, self.spec_trial, self._loop.ego
-        path = spec.movement.path
-        text = f"{spec.scene} t={loop.k * self.trial_cfg.step_length_s:4.1f}s v={e.speed:4.1f}m/s"
-        if loop.outcome:
-            text += f"\n{loop.outcome}"
-        return self._renderer.frame(self.net, self.junction.center, np.asarray(path.points)[:, :2],
-                                    spec.goal_xy, (e.x, e.y, e.yaw, self.ego_cfg.length_m, self.ego_cfg.width_m),
-                                    loop.agents, text)
+        return self._renderer.trial_frame(self._loop, self.junction.center)
 
     def close(self):
         if self._private:

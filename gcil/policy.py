@@ -147,10 +147,8 @@ class LearnedPolicy:
 
     def act(self, obs, command: str) -> tuple[float, float]:
         if self._fast is not None:  # features, graph and forward pass compiled, from raw state
-            e, (gx, gy) = obs.ego, obs.goal_xy
-            ego = np.array((e.x, e.y, e.yaw, e.speed, e.slip, gx, gy, obs.preferred_speed_mps))
             route = obs.route_features() if self.route else _NO_ROUTE
-            out = self._fast.act_raw(ego, obs.agent_array(), route, COMMANDS.index(command))
+            out = self._fast.act_raw(obs.ego_array(), obs.agent_array(), route, COMMANDS.index(command))
             return float(out[0]), float(out[1])
         x_ego, x_agents = obs.features()
         if self.route:

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 from contextlib import contextmanager
-from math import cos, radians, sin
+from math import cos, sin
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol, runtime_checkable
 
@@ -74,6 +74,12 @@ class Observation:
             cached = self.__dict__["_agent_array"] = np.array(
                 [(a.x, a.y, a.yaw, a.speed) for a in self.agents], dtype=float).reshape(-1, 4)
         return cached
+
+    def ego_array(self) -> np.ndarray:
+        """(8,) ``[x, y, yaw, speed, slip, goal_x, goal_y, v_pref]``: the raw ego state the
+        compiled feature kernel (``gcil._fast.observe``) takes with :meth:`agent_array`."""
+        e, (gx, gy) = self.ego, self.goal_xy
+        return np.array((e.x, e.y, e.yaw, e.speed, e.slip, gx, gy, self.preferred_speed_mps))
 
     def features(self) -> tuple[np.ndarray, np.ndarray]:
         """``(x_ego (6,), x_agents (N, 6))`` as in :mod:`sumo_bridge.features`.
@@ -362,6 +368,7 @@ class TrialLoop:
                  trial_cfg: TrialConfig | None = None, record: bool = True, record_agents: bool = False) -> None:
         self.sim, self.spec, self.ego_cfg = sim, spec, ego_cfg
         self.cfg = cfg = trial_cfg or sim.cfg
+        self.dt, self.max_steps = cfg.step_length_s, cfg.max_steps
         sim.reset(spec.seed, spec.net_file)
         self.api = api = sim.api
         with self.guard():
@@ -406,7 +413,7 @@ class TrialLoop:
 
     def _observe(self) -> Observation:
         spec, proj = self.spec, self.proj
-        return Observation(self.k * self.cfg.step_length_s, self.k, spec.command, self.ego, self.agents,
+        return Observation(self.k * self.dt, self.k, spec.command, self.ego, self.agents,
                            spec.goal_xy, spec.movement.path, proj.s_m, proj.lateral_m, spec.goal_s_m,
                            self.ego_cfg.preferred_speed_mps, self.plans, spec.movement)
 
@@ -414,7 +421,7 @@ class TrialLoop:
         """Apply one action and step; the next observation, or None when the trial ended."""
         if self.outcome is not None:
             raise SimulationError(f"trial {self.spec.scene} seed {self.spec.seed} has ended ({self.outcome})")
-        ego = self.ego = kin_step(self.ego, steer, throttle, self.ego_cfg, self.cfg.step_length_s)
+        ego = self.ego = kin_step(self.ego, steer, throttle, self.ego_cfg, self.dt)
         half = self.half_len
         self._move(EGO_ID, "", 0, ego.x + half * math.cos(ego.yaw), ego.y + half * math.sin(ego.yaw),
                    yaw_to_sumo_angle(ego.yaw), 2, MOVE_MATCH_THRESHOLD_M)
@@ -422,7 +429,7 @@ class TrialLoop:
         self._vstep()
         self.k = k = self.k + 1
         agents = self.agents = read_agents(self.api, self.sizes, self._getters)
-        t = k * self.cfg.step_length_s
+        t = k * self.dt
         if self.log is not None:
             self.log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))
         if self.agent_log is not None:
@@ -437,7 +444,7 @@ class TrialLoop:
         d_goal = math.hypot(spec.goal_xy[0] - ego.x, spec.goal_xy[1] - ego.y)
         self.min_goal = min(self.min_goal, d_goal)
         outcome = _judge(res, ego, hit, d_goal, proj, t, spec, self.cfg)
-        if outcome is None and k >= self.cfg.max_steps:
+        if outcome is None and k >= self.max_steps:
             outcome = "timeout"
         self.outcome = outcome
         self.last = self._observe()
@@ -449,7 +456,7 @@ class TrialLoop:
         res = self.res
         res.outcome = self.outcome or "timeout"
         res.loop_wall_s = loop_wall_s
-        res.steps, res.sim_time_s = self.k, self.k * self.cfg.step_length_s
+        res.steps, res.sim_time_s = self.k, self.k * self.dt
         res.min_goal_distance_m = self.min_goal
         if self.log is not None:
             res.log = np.array(self.log, dtype=float).reshape(-1, 7)

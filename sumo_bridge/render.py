@@ -100,3 +100,14 @@ class TopDown:
                                          bbox={"fc": "white", "ec": "0.6", "alpha": 0.85}))
         self.canvas.draw()
         return np.asarray(self.canvas.buffer_rgba())[..., :3].copy()
+
+    def trial_frame(self, loop, center, label: str = "") -> np.ndarray:
+        """The frame of a :class:`~sumo_bridge.episode.TrialLoop` now: the ego, its agents,
+        its path and goal, and a caption (``label``, scene, time, speed, the outcome)."""
+        spec, e = loop.spec, loop.ego
+        text = f"{label} {spec.scene}".strip() + f"\nt={loop.k * loop.dt:4.1f} s  v={e.speed:4.1f} m/s"
+        if loop.outcome:
+            kind = loop.res.collision_kind
+            text += f"\n{loop.outcome}" + (f" ({kind})" if kind else "")
+        return self.frame(spec.net_file, center, spec.movement.path.points, spec.goal_xy,
+                          (e.x, e.y, e.yaw, loop.ego_cfg.length_m, loop.ego_cfg.width_m), loop.agents, text)
