@@ -1,4 +1,5 @@
-"""The compiled per-step paths compute what the Python references compute, exactly:
+"""The compiled per-step paths compute what the Python references compute (to rounding:
+another CPU may fuse multiply-adds):
 polyline projection, the expert's merge simulation, the learned policy's fused step."""
 import math
 
@@ -12,30 +13,38 @@ from sumo_bridge.junction import Junction
 
 
 def _stays_ahead_reference(v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay, min_gap, ego_accel):
-    dt, t = 0.2, 0.0
+    """(answer, closeness): closeness is how near any comparison came to flipping, so
+    cases that another CPU's rounding (fused multiply-add) could decide otherwise are
+    told apart from real disagreements."""
+    dt, t, close = 0.2, 0.0, math.inf
     while u_e < u_goal and t < 20.0:
+        close = min(close, abs(u_goal - u_e), abs(u_a + half_sum), abs(u_e - u_a - half_sum - min_gap), abs(t - delay))
         if u_a > -half_sum and u_e - u_a - half_sum < min_gap:
-            return False
+            return False, close
         t += dt
         v_e = min(v_pref, v_e + ego_accel * dt)
         u_e += v_e * dt
         if t > delay:
             v_a = min(v_top, v_a + accel_a * dt)
             u_a += v_a * dt
-    return True
+    return True, close
 
 
 def test_merge_simulation_equals_the_python_reference():
     rng = np.random.default_rng(0)
-    outcomes = set()
+    outcomes, compared = set(), 0
     for _ in range(5000):
         args = (rng.uniform(0, 10), rng.uniform(1, 10), rng.uniform(-30, 5), rng.uniform(0, 12), rng.uniform(5, 15),
                 rng.uniform(0.5, 3), rng.uniform(-60, 0), rng.uniform(3, 6), rng.uniform(5, 40), rng.uniform(0, 2),
                 3.0, 3.0)
+        want, close = _stays_ahead_reference(*args)
+        if close < 1e-9:
+            continue  # a near tie: rounding may legitimately decide it either way
         got = _stays_ahead_sim(*args)
-        assert got == _stays_ahead_reference(*args)
+        assert got == want
         outcomes.add(got)
-    assert outcomes == {True, False}  # both answers were exercised
+        compared += 1
+    assert outcomes == {True, False} and compared > 4900  # both answers, nearly every case compared
 
 
 def test_compiled_projection_equals_the_python_reference():
@@ -45,8 +54,10 @@ def test_compiled_projection_equals_the_python_reference():
             for _ in range(500):
                 x, y = rng.uniform(-90, 90, 2)
                 hint = int(rng.integers(0, len(m.path.s) - 1))
-                assert m.path.project(x, y) == m.path.project_reference(x, y)
-                assert m.path.project(x, y, hint) == m.path.project_reference(x, y, hint)
+                for h in (None, hint):
+                    got, ref = m.path.project(x, y, h), m.path.project_reference(x, y, h)
+                    assert got.index == ref.index  # the same segment (a tie would need exactly equal distances)
+                    np.testing.assert_allclose(got[:3], ref[:3], rtol=1e-12, atol=1e-9)
 
 
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
