@@ -3,10 +3,13 @@
     python evaluation/benchmark.py --density hard
     python evaluation/benchmark.py --density all --method gcil nn-cil set-cil expert blind
     python evaluation/benchmark.py --ablation
+    python evaluation/benchmark.py --density all --checkpoint-set paper --agent-mode paper
     python evaluation/benchmark.py --density hard --out results/my-run --resume
 
 Trial ``i`` of a (density, command) cell uses a seed derived from ``--seed`` alone, so
-every method meets the same traffic. Trials run in ``--workers`` processes (one SUMO
+every method meets the same traffic. Learned methods use the shipped checkpoints of
+``--checkpoint-set`` (``family`` or ``paper``, see :mod:`gcil.shipped`)
+unless ``--checkpoint`` gives files. Trials run in ``--workers`` processes (one SUMO
 each). Written as it goes in ``--out``: ``trials.csv`` (a row per finished trial),
 ``traces.part.csv``; at the end ``trials.csv`` is put in canonical order and
 ``summary.csv``, ``traces.csv.gz`` and ``run.json`` are written, and the table printed.
@@ -29,6 +32,7 @@ from pathlib import Path
 if __package__ in (None, ""):  # run as a script: make the repository importable
     sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
+from gcil.shipped import DEFAULT_SET  # noqa: E402
 from evaluation import methods as M  # noqa: E402
 from evaluation import report as R  # noqa: E402
 from evaluation.metrics import summarise  # noqa: E402
@@ -82,6 +86,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--junction", help="junction id in --net when it has several candidates")
     ap.add_argument("--checkpoint", nargs="+", default=None,
                     help="checkpoint files replacing the shipped ones of their model kind (and graph)")
+    ap.add_argument("--checkpoint-set", default=None,
+                    help="shipped checkpoints to use: family (route features, trained on a junction family) or paper "
+                         f"(the paper's recipe: the faithful reproduction); default: {DEFAULT_SET}")
     ap.add_argument("--workers", type=int, default=None, help=f"processes (default: {os.cpu_count()}, the cores; "
                     "with --executor ray and --address: trials at a time, default 2 x the cores)")
     ap.add_argument("--executor", default="process", help="process (default: local worker processes) or ray "
@@ -225,7 +232,7 @@ def plan(args) -> RunPlan:
     junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
     commands = _playable_commands(junction, net, commands)
     _refuse_unplayable(junction, net, densities, commands)
-    specs = M.resolve(names, args.checkpoint, graphs)
+    specs = M.resolve(names, args.checkpoint, graphs, args.checkpoint_set)
     if args.out:
         out = Path(args.out)
     else:

@@ -110,9 +110,10 @@ def check_methods(names: list[str]) -> list[str]:
     return list(dict.fromkeys(names))
 
 
-def make_policy(name: str, checkpoint=None, **kwargs):
-    """Build a method by name: a learned one from ``checkpoint`` (default: the shipped
-    checkpoint of its kind), a rule-based one with its config ``kwargs``."""
+def make_policy(name: str, checkpoint=None, checkpoint_set: str | None = None, **kwargs):
+    """Build a method by name: a learned one from ``checkpoint`` (default: the checkpoint
+    of its kind in the shipped ``checkpoint_set``, by default ``family``), a rule-based one
+    with its config ``kwargs``."""
     if is_user_method(name):
         if checkpoint is not None:
             raise ConfigError(f"{name} is your own policy and takes no --checkpoint")
@@ -120,8 +121,9 @@ def make_policy(name: str, checkpoint=None, **kwargs):
     check_methods([name])
     if name in LEARNED:
         from gcil.policy import LearnedPolicy
-        from gcil.shipped import shipped_checkpoint
-        return LearnedPolicy.from_checkpoint(checkpoint or shipped_checkpoint(name), kind=name, **kwargs)
+        from gcil.shipped import DEFAULT_SET, shipped_checkpoint
+        path = checkpoint or shipped_checkpoint(name, checkpoint_set or DEFAULT_SET)
+        return LearnedPolicy.from_checkpoint(path, kind=name, **kwargs)
     if checkpoint is not None:
         raise ConfigError(f"{name} is rule-based and takes no checkpoint")
     return RULE_BASED[name](**kwargs)
@@ -155,13 +157,15 @@ def _chosen_checkpoints(overrides: list[str] | None) -> dict[tuple[str, str], st
 
 
 def resolve(names: list[str], overrides: list[str] | None = None,
-            graphs: tuple[str, ...] | None = None) -> list[MethodSpec]:
-    """Method specs with their checkpoints: shipped unless ``overrides`` holds one of that
-    kind (and, for gcil, graph). ``graphs``: run gcil once per strategy (the ablation)."""
+            graphs: tuple[str, ...] | None = None, checkpoint_set: str | None = None) -> list[MethodSpec]:
+    """Method specs with their checkpoints: from the shipped ``checkpoint_set`` (default
+    ``family``) unless ``overrides`` holds one of that kind (and, for gcil, graph).
+    ``graphs``: run gcil once per strategy (the ablation)."""
     from gcil.checkpoint import read
     from gcil.graphs import STRATEGIES
-    from gcil.shipped import graph_checkpoint, shipped_checkpoint
+    from gcil.shipped import DEFAULT_SET, check_set, graph_checkpoint, shipped_checkpoint
 
+    cset = check_set(checkpoint_set or DEFAULT_SET)
     chosen = _chosen_checkpoints(overrides)
     specs = []
     for n in check_methods(names):
@@ -169,9 +173,9 @@ def resolve(names: list[str], overrides: list[str] | None = None,
             specs.append(MethodSpec(n))
         elif n == "gcil":
             wanted = graphs or tuple(g for g in STRATEGIES if ("gcil", g) in chosen) or ("n-close",)
-            specs += [MethodSpec("gcil", g, chosen.get(("gcil", g)) or str(graph_checkpoint(g))) for g in wanted]
+            specs += [MethodSpec("gcil", g, chosen.get(("gcil", g)) or str(graph_checkpoint(g, cset))) for g in wanted]
         else:
-            specs.append(MethodSpec(n, "", chosen.get((n, "")) or str(shipped_checkpoint(n))))
+            specs.append(MethodSpec(n, "", chosen.get((n, "")) or str(shipped_checkpoint(n, cset))))
     for (k, g) in chosen:
         if k not in names:
             raise ConfigError(f"--checkpoint holds a {k} model but --method does not include {k}")

@@ -40,6 +40,7 @@ from sumo_bridge.errors import ConfigError, GcilError
 from . import dataset as D
 from .collect import Recorder
 from .policy import LearnedPolicy
+from .validate import check_held_out, validate
 
 FIELDS = ("iteration", "beta", "steps", "new_steps", "val_success", "val_collision", "val_trials",
           "train_val_loss", "wall_s")
@@ -75,42 +76,6 @@ def concat(datasets: list[dict]) -> dict:
         ep0 += len(arrays["episode_seed"])
         row0 += len(arrays["agent_features"])
     return {k: np.concatenate(v) for k, v in out.items()}
-
-
-def _check_held_out(nets: list[str]) -> None:
-    from sumo_bridge import NETWORKS_DIR
-    held = {(NETWORKS_DIR / "test" / "test.net.xml").resolve(), (NETWORKS_DIR / "skew" / "skew.net.xml").resolve()}
-    for net in nets:
-        if Path(net).resolve() in held:
-            raise ConfigError(f"{net} is held out for evaluation; train and validate on other junctions "
-                              "(e.g. networks/family.py)")
-
-
-def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
-    """Closed-loop success and collision rates (%) of ``checkpoint`` on the test scenes that
-    fit each validation net, ``trials`` seeds each."""
-    from sumo_bridge.config import TrialConfig
-    from sumo_bridge.episode import run_trial
-    from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
-    from sumo_bridge.sim import Simulation
-
-    policy = LearnedPolicy.from_checkpoint(checkpoint)
-    cfg = TrialConfig()
-    outcomes = []
-    with Simulation(nets[0], cfg) as sim:
-        for net in nets:
-            j = Junction.from_net(net)
-            for name in TEST_SCENES:
-                preset = get_scene(name)
-                if scene_fit(preset, j).reason:
-                    continue
-                for t in range(trials):
-                    spec = make_trial(preset, j, seed + 10_000 + t, cfg)
-                    outcomes.append(run_trial(sim, spec, policy, trial_cfg=cfg, record=False).outcome)
-    n = max(len(outcomes), 1)
-    return {"val_success": 100.0 * outcomes.count("success") / n,
-            "val_collision": 100.0 * outcomes.count("collision") / n, "val_trials": len(outcomes)}
 
 
 def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
@@ -214,7 +179,7 @@ def run(args, argv: list[str]) -> list[dict]:
             loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
             val = validate(out / f"iter-{i}.pt", args.val_net, args.val_trials, args.seed)
             row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
-                   "new_steps": len(fresh.get("command", [])), **{k: round(v, 2) for k, v in val.items()},
+                   "new_steps": len(fresh.get("command", [])), **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
                    "train_val_loss": round(loss, 5), "wall_s": round(time.perf_counter() - t0, 1)}
             w.writerow(row)
             fh.flush()
@@ -281,7 +246,7 @@ def main(argv: list[str] | None = None) -> int:
             or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta within [0, 1], "
                           "--train-iterations and --val-trials >= 1")
-    _check_held_out(args.net + args.val_net)
+    check_held_out(args.net + args.val_net)
     for s in args.scenes:
         get_scene(s)
     for net in args.net + args.val_net:

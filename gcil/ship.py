@@ -1,92 +1,239 @@
-"""Reproduce the shipped checkpoints: collect the expert data, train every model, record provenance.
+"""Reproduce a shipped checkpoint set: junctions, expert data, training, choice, provenance.
 
-    python -m gcil.ship [--out gcil/checkpoints] [--data data/expert-noisy.npz] [--only gcil nn-cil]
+    python -m gcil.ship --set family [--work data/ship-family] [--jobs 2] [--only gcil nn-cil]
+    python -m gcil.ship --set paper [--data data/expert-noisy.npz] [--only gcil]
 
-Runs exactly the commands listed in ``<out>/PROVENANCE.json`` (which it rewrites):
-``python -m gcil.collect`` for the dataset (skipped when ``--data`` already exists), then
-``python -m gcil.train`` once per checkpoint in :data:`gcil.shipped.SHIPPED`, every one
-with the same data and seed. Collection and training are deterministic on one machine,
-so a rerun gives the same dataset hash; the weights match to the last bit only under
-the same torch build and thread count (both recorded).
+Runs exactly the commands listed in ``<out>/PROVENANCE.json`` (which it rewrites; ``out``
+defaults to the set's folder, ``gcil/checkpoints/<set>``):
+
+- ``paper``: ``python -m gcil.collect`` on the training junction's three scenes (skipped
+  when ``--data`` exists), then one ``python -m gcil.train`` per checkpoint of
+  :data:`gcil.shipped.SHIPPED`, the paper's features, all with seed 0.
+- ``family``: ``networks/family.py`` (training and validation members, seed 0), one
+  ``python -m gcil.collect`` over the training members (their three training scenes and
+  sampled traffic), then per checkpoint ``python -m gcil.train`` with the route features
+  for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
+  validation members (never the test junction or ``networks/skew``) and the best one is
+  shipped. All candidates, their scores and the wall time of every stage are recorded.
+  Finished trainings and scores stay in ``--work``, so a killed run continues where it
+  stopped; ``--jobs`` trainings run at a time (each on one torch thread).
+
+Collection and training are deterministic on one machine, so a rerun gives the same
+dataset hash; the weights match to the last bit only under the same torch build and
+thread count (both recorded).
 """
 from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
 from pathlib import Path
 
 from sumo_bridge.cli import guarded
-from sumo_bridge.errors import ConfigError
+from sumo_bridge.errors import ConfigError, GcilError
 
 from . import collect, train
 from . import dataset as D
-from .shipped import CHECKPOINT_DIR, SHIPPED
+from .shipped import CHECKPOINT_SETS, SHIPPED, check_set, set_dir
 
-COLLECT_ARGS = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3", "--agent-mode", "paper"]
-TRAIN_ARGS = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
+PAPER_COLLECT = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3", "--agent-mode", "paper"]
+PAPER_TRAIN = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
+
+FAMILY_SEED = 0
+FAMILY_TRAIN = tuple(range(9))
+"""Family members (of seed :data:`FAMILY_SEED`) whose demonstrations train the models."""
+FAMILY_VAL = (9, 10, 11, 36, 37, 38, 39, 40, 41)
+"""Family members that choose the seed; never trained on."""
+FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
+                  "--seed", "0"]
+FAMILY_TRAIN_ARGS = ["--features", "route", "--iterations", "6000", "--eval-every", "500", "--threads", "1"]
+FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
+                     "nn-cil": [], "set-cil": []}
+"""Per model kind: the recipe's model options (G-CIL: a per-node encoder, sum aggregation)."""
+FAMILY_SEEDS = (0, 1, 2)
+VAL_TRIALS = 8
 
 
 def _relative(path: Path) -> str:
     """``path`` relative to the working directory when inside it, so recorded commands stay portable."""
     try:
-        return str(path.relative_to(Path.cwd()))
+        return str(Path(path).resolve().relative_to(Path.cwd()))
     except ValueError:
         return str(path)
 
 
-def train_args(name: str, data: Path, out: Path, iterations: int | None) -> list[str]:
+def train_args(name: str, data: Path, out: Path, iterations: int | None, seed: int | None = None) -> list[str]:
+    """The ``gcil.train`` command of checkpoint ``name``: the paper recipe when ``seed`` is
+    None, else the family recipe with that seed."""
     kind, graph = SHIPPED[name]
     args = ["--data", str(data), "--model", kind] + (["--graph", graph] if graph else [])
-    args += ["--out", str(out / f"{name}.pt")] + TRAIN_ARGS
+    if seed is None:
+        args += ["--out", str(out / f"{name}.pt")] + PAPER_TRAIN
+    else:
+        args += ["--out", str(out / f"{name}-s{seed}.pt")] + FAMILY_TRAIN_ARGS + FAMILY_MODEL_ARGS[kind] \
+            + ["--seed", str(seed)]
     if iterations is not None:
         args[args.index("--iterations") + 1] = str(iterations)
     return args + ["--quiet"]
 
 
-@guarded
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m gcil.ship", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", default=_relative(CHECKPOINT_DIR), help="checkpoint folder (default: gcil/checkpoints)")
-    ap.add_argument("--data", default="data/expert-noisy.npz",
-                    help="dataset; collected with the shipped recipe when missing (default: data/expert-noisy.npz)")
-    ap.add_argument("--only", nargs="+", help=f"train these only (known: {', '.join(SHIPPED)})")
-    ap.add_argument("--iterations", type=int, help="override the recipe's iterations (quick trials only)")
-    args = ap.parse_args(argv)
-    out, data = Path(args.out), Path(args.data)
-    names = args.only or list(SHIPPED)
-    for n in names:
-        if n not in SHIPPED:
-            raise ConfigError(f"unknown checkpoint {n!r}; known: {', '.join(SHIPPED)}")
-    out.mkdir(parents=True, exist_ok=True)
-    prov_path = out / "PROVENANCE.json"
-    prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
-    collect_cmd = ["--out", str(data)] + COLLECT_ARGS + ["--quiet"]
+def _member_nets(work: Path, members) -> list[str]:
+    return [str(work / "family" / f"family-{FAMILY_SEED}-{k:03d}" / f"family-{FAMILY_SEED}-{k:03d}.net.xml")
+            for k in members]
+
+
+def _dataset(data: Path, collect_cmd: list[str]) -> dict:
+    """Collect ``data`` when missing; its provenance (the command that made it, hash, steps,
+    wall time of the collection when it ran here)."""
+    wall = None
     if not data.exists():
         data.parent.mkdir(parents=True, exist_ok=True)
         print("collecting: python -m gcil.collect " + " ".join(collect_cmd), flush=True)
+        t0 = time.perf_counter()
         if collect.main(collect_cmd) != 0:
-            return 2
-    digest = D.file_hash(data)
-    prov["dataset"] = {"command": "python -m gcil.collect " + " ".join(collect_cmd), "sha256": digest,
-                       "steps": D.load(data).num_steps}
+            raise GcilError(f"collection into {data} failed")
+        wall = round(time.perf_counter() - t0, 1)
+    ds = D.load(data)
+    return {"command": ds.meta.get("made_by", "python -m gcil.collect " + " ".join(collect_cmd)),
+            "sha256": D.file_hash(data), "steps": ds.num_steps, "collect_wall_s": wall}
+
+
+def _record(ckpt: Path, cmd: list[str]) -> dict:
+    from .checkpoint import read
+    blob = read(ckpt)
+    m = blob["meta"]
+    return {"kind": blob["kind"], "graph": blob["graph"], "command": "python -m gcil.train " + " ".join(cmd),
+            "seed": m["train_config"]["seed"], "dataset_sha256": m["dataset"]["sha256"],
+            "best_val_loss": m["metrics"]["best"]["val_loss"], "best_iteration": m["metrics"]["best"]["iteration"],
+            "train_wall_s": round(m["metrics"]["train_wall_s"], 1), "torch": m["versions"]["torch"],
+            "torch_threads": m["torch_threads"]}
+
+
+def _copy_checkpoint(src: Path, dst: Path) -> None:
+    for suffix in ("", ".curve.csv", ".curve.png"):
+        s = src.with_name(src.name + suffix)
+        if s.exists():
+            shutil.copyfile(s, dst.with_name(dst.name + suffix))
+
+
+def ship_paper(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
+    data = Path(args.data or "data/expert-noisy.npz")
+    prov["dataset"] = _dataset(data, ["--out", str(data)] + PAPER_COLLECT + ["--quiet"])
     for n in names:
         cmd = train_args(n, data, out, args.iterations)
         print("training: python -m gcil.train " + " ".join(cmd), flush=True)
         if train.main(cmd) != 0:
-            return 2
-        from .checkpoint import read
-        blob = read(out / f"{n}.pt")
-        m = blob["meta"]
-        prov["checkpoints"][n] = {"kind": blob["kind"], "graph": blob["graph"],
-                                  "command": "python -m gcil.train " + " ".join(cmd),
-                                  "seed": m["train_config"]["seed"], "dataset_sha256": m["dataset"]["sha256"],
-                                  "best_val_loss": m["metrics"]["best"]["val_loss"],
-                                  "best_iteration": m["metrics"]["best"]["iteration"],
-                                  "train_wall_s": round(m["metrics"]["train_wall_s"], 1),
-                                  "torch": m["versions"]["torch"], "torch_threads": m["torch_threads"]}
-        prov["made_by"] = "python -m gcil.ship " + " ".join(argv if argv is not None else sys.argv[1:])
-        prov_path.write_text(json.dumps(prov, indent=2, sort_keys=True) + "\n")
+            raise GcilError(f"training {n} failed")
+        prov["checkpoints"][n] = _record(out / f"{n}.pt", cmd)
+        prov["made_by"] = made_by
+        _write(out, prov)
+
+
+def _made_by(ckpt: Path) -> str:
+    from .checkpoint import read
+    return read(ckpt)["meta"].get("made_by", "") if ckpt.exists() else ""
+
+
+def _candidate(job: tuple) -> dict:
+    """Train and score one (checkpoint, seed) of the family set, reusing a finished training
+    or score of the same command; runs in a worker process (its own SUMO)."""
+    cmd, val_nets, val_trials = job
+    from .validate import validate
+    ckpt = Path(cmd[cmd.index("--out") + 1])
+    command = "python -m gcil.train " + " ".join(cmd)
+    done = ckpt.with_name(ckpt.name + ".val.json")
+    if done.exists() and _made_by(ckpt) == command:
+        row = json.loads(done.read_text())
+        if row.get("command") == command and row.get("val_trials") == val_trials:
+            return row
+    if _made_by(ckpt) != command and train.main(cmd) != 0:
+        raise GcilError(f"training {ckpt} failed")
+    t0 = time.perf_counter()
+    val = validate(ckpt, val_nets, val_trials, 0)
+    row = {**_record(ckpt, cmd), "validation": val, "val_wall_s": round(time.perf_counter() - t0, 1),
+           "val_trials": val_trials, "file": _relative(ckpt)}
+    done.write_text(json.dumps(row, indent=2, sort_keys=True) + "\n")
+    return row
+
+
+def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
+    """The training and validation members (built when missing) and the command that builds them."""
+    from networks.family import member
+    members = sorted(set(FAMILY_TRAIN) | set(FAMILY_VAL))
+    fam_cmd = (f"python networks/family.py --count {max(members) + 1} --seed {FAMILY_SEED} "
+               f"--out {_relative(work / 'family')}")
+    for k, net in zip(members, _member_nets(work, members)):
+        if not Path(net).exists():
+            member(FAMILY_SEED, k, work / "family", fam_cmd)
+    return _member_nets(work, FAMILY_TRAIN), _member_nets(work, FAMILY_VAL), fam_cmd
+
+
+def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
+    work = Path(args.work)
+    train_nets, val_nets, fam_cmd = _family_nets(work)
+    data = Path(args.data) if args.data else work / "family.npz"
+    prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL)}
+    prov["dataset"] = _dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT + ["--quiet"])
+    prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
+                          + f" --trials {args.val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
+    keys = [(n, s) for n in names for s in FAMILY_SEEDS]
+    jobs = [(train_args(n, data, work, args.iterations, s), val_nets, args.val_trials) for n, s in keys]
+    print(f"training and scoring {len(jobs)} candidates ({args.jobs} at a time)", flush=True)
+    with ProcessPoolExecutor(args.jobs, mp_context=get_context("spawn")) as pool:
+        rows = list(pool.map(_candidate, jobs))
+    for n in names:
+        cands = [r for (name, _), r in zip(keys, rows) if name == n]
+        best = max(cands, key=lambda r: (r["validation"]["val_success"], -r["seed"]))
+        _copy_checkpoint(Path(best["file"]), out / f"{n}.pt")
+        cost = sum(r["train_wall_s"] + r["val_wall_s"] for r in cands)
+        share = (prov["dataset"]["collect_wall_s"] or 0.0) / len(SHIPPED)
+        prov["checkpoints"][n] = {**{k: v for k, v in best.items() if k != "file"},
+                                  "chosen_seed": best["seed"], "candidates": cands,
+                                  "cost_s": round(cost + share, 1)}
+        print(f"{n}: seed {best['seed']} chosen, validation {best['validation']['val_success']} % "
+              f"(seeds: {', '.join(str(r['validation']['val_success']) for r in cands)})", flush=True)
+    prov["made_by"] = made_by
+    _write(out, prov)
+
+
+def _write(out: Path, prov: dict) -> None:
+    (out / "PROVENANCE.json").write_text(json.dumps(prov, indent=2, sort_keys=True) + "\n")
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.ship", description=__doc__.splitlines()[0])
+    ap.add_argument("--set", default="family", help=f"checkpoint set to rebuild: {', '.join(CHECKPOINT_SETS)}")
+    ap.add_argument("--out", help="checkpoint folder (default: gcil/checkpoints/<set>)")
+    ap.add_argument("--data", help="dataset; collected with the set's recipe when missing "
+                    "(default: paper data/expert-noisy.npz, family <work>/family.npz)")
+    ap.add_argument("--work", default="data/ship-family", help="family: junctions, dataset, candidates "
+                    "(default: data/ship-family)")
+    ap.add_argument("--jobs", type=int, default=1, help="family: trainings at a time (default: 1)")
+    ap.add_argument("--val-trials", type=int, default=VAL_TRIALS,
+                    help=f"family: seeds per validation scene and junction (default: {VAL_TRIALS})")
+    ap.add_argument("--only", nargs="+", help=f"train these only (known: {', '.join(SHIPPED)})")
+    ap.add_argument("--iterations", type=int, help="override the recipe's iterations (quick trials only)")
+    args = ap.parse_args(argv)
+    check_set(args.set)
+    out = Path(args.out) if args.out else Path(_relative(set_dir(args.set)))
+    names = args.only or list(SHIPPED)
+    for n in names:
+        if n not in SHIPPED:
+            raise ConfigError(f"unknown checkpoint {n!r}; known: {', '.join(SHIPPED)}")
+    if args.jobs < 1 or args.val_trials < 1 or (args.iterations is not None and args.iterations < 1):
+        raise ConfigError("--jobs, --val-trials and --iterations must be at least 1")
+    out.mkdir(parents=True, exist_ok=True)
+    prov_path = out / "PROVENANCE.json"
+    prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
+    prov["set"] = args.set
+    made_by = "python -m gcil.ship " + " ".join(argv)
+    (ship_paper if args.set == "paper" else ship_family)(args, out, names, prov, made_by)
     return 0
 
 

@@ -1,6 +1,16 @@
 """The shipped checkpoints: names, what they hold, where they are.
 
-``python -m gcil.ship`` (:mod:`gcil.ship`) reproduces every file in ``gcil/checkpoints/``.
+Two sets of the same six models (G-CIL with the paper's n-close graph, NN-CIL, Set-CIL
+and G-CIL with the three ablation graphs), each in its folder under ``gcil/checkpoints/``
+with a ``PROVENANCE.json`` (every command that made it):
+
+- ``family`` (the default): route-aware ego features, demonstrations on a family of
+  sampled junctions (``networks/family.py``) with sampled traffic, three training seeds per
+  model and the seed chosen by closed-loop success on validation members of the family.
+- ``paper``: the paper's recipe, the paper's ego features, demonstrations on the
+  training junction only. The faithful reproduction (``--checkpoint-set paper``).
+
+``python -m gcil.ship --set NAME`` (:mod:`gcil.ship`) reproduces every file of a set.
 """
 from __future__ import annotations
 
@@ -9,6 +19,14 @@ from pathlib import Path
 from sumo_bridge.errors import ConfigError
 
 CHECKPOINT_DIR = Path(__file__).resolve().parent / "checkpoints"
+
+CHECKPOINT_SETS: dict[str, str] = {
+    "family": "route features, a junction family and sampled traffic; seed chosen on validation junctions",
+    "paper": "the paper's recipe: paper features, the training junction and its three scenes",
+}
+"""set name -> what it is."""
+
+DEFAULT_SET = "paper"  # becomes "family" once that set is shipped
 
 SHIPPED: dict[str, tuple[str, str | None]] = {
     "gcil": ("gcil", "n-close"),
@@ -21,15 +39,26 @@ SHIPPED: dict[str, tuple[str, str | None]] = {
 """checkpoint name -> (model kind, graph strategy)."""
 
 
-def shipped_checkpoint(name: str, folder: Path | None = None) -> Path:
+def check_set(checkpoint_set: str) -> str:
+    if checkpoint_set not in CHECKPOINT_SETS:
+        raise ConfigError(f"unknown checkpoint set {checkpoint_set!r}; known: {', '.join(CHECKPOINT_SETS)}")
+    return checkpoint_set
+
+
+def set_dir(checkpoint_set: str = DEFAULT_SET) -> Path:
+    """The folder of a shipped checkpoint set."""
+    return CHECKPOINT_DIR / check_set(checkpoint_set)
+
+
+def shipped_checkpoint(name: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None) -> Path:
     if name not in SHIPPED:
         raise ConfigError(f"unknown shipped checkpoint {name!r}; known: {', '.join(SHIPPED)}")
-    return (folder or CHECKPOINT_DIR) / f"{name}.pt"
+    return (folder or set_dir(checkpoint_set)) / f"{name}.pt"
 
 
-def graph_checkpoint(graph: str, folder: Path | None = None) -> Path:
+def graph_checkpoint(graph: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None) -> Path:
     """The shipped G-CIL checkpoint trained with ``graph``."""
     for name, (kind, g) in SHIPPED.items():
         if kind == "gcil" and g == graph:
-            return shipped_checkpoint(name, folder)
+            return shipped_checkpoint(name, checkpoint_set, folder)
     raise ConfigError(f"no shipped gcil checkpoint for graph {graph!r}")

@@ -131,7 +131,7 @@ def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
     """Time to travel ``d`` metres from speed v0 accelerating at ``accel`` up to ``vmax``."""
     if d <= 0.0:
         return 0.0
-    v0 = min(v0, vmax)
+    v0 = vmax if vmax < v0 else v0  # min(v0, vmax), without the call (hot)
     if accel <= 0.0:
         return d / v0 if v0 > 1e-6 else math.inf
     d_acc = (vmax * vmax - v0 * v0) / (2.0 * accel)
@@ -148,6 +148,18 @@ class ExpertPolicy:
     def __init__(self, ego_cfg: EgoConfig = EgoConfig(), cfg: ExpertConfig = ExpertConfig(),
                  pursuit: PursuitConfig = PursuitConfig()) -> None:
         self.ego_cfg, self.cfg, self.pursuit = ego_cfg, cfg, pursuit
+        self._zones: dict = {}
+        """(id of the ego's movement, id of the agent's, agent width) -> (zones, the two
+        movements): :func:`conflict_zones` by identity, which costs no Movement hashing
+        per step (the movements are kept, so their ids stay theirs)."""
+
+    def _zones_of(self, ego_move, move, width: float) -> tuple:
+        key = (id(ego_move), id(move), width)
+        hit = self._zones.get(key)
+        if hit is None:
+            zones = conflict_zones(ego_move, move, self.ego_cfg.width_m, width, self.cfg.zone_margin_m)
+            hit = self._zones[key] = (zones, ego_move, move)
+        return hit[0]
 
     # -- the decision -----------------------------------------------------------
     def target_speed(self, obs) -> tuple[float, float, bool]:
@@ -172,20 +184,25 @@ class ExpertPolicy:
         target = obs.preferred_speed_mps
         followers_close = False
         crossing = []
-        for a in obs.agents:
+        # where each agent is relative to the ego's path (one compiled call for all)
+        projections = obs.path.project_all(obs.agent_array()) if obs.agents else ()
+        for a, pe in zip(obs.agents, projections):
             plan = obs.plans.get(a.id)
             if plan is None:
                 continue
-            # where the agent is relative to the ego's path
-            pe = obs.path.project(a.x, a.y)
             aligned = math.cos(a.yaw - pe.heading) > 0.7
             on_path = abs(pe.lateral_m) < 0.5 * (ego_cfg.width_m + a.width) + 0.3 and aligned
             if on_path and pe.s_m > s_e:
                 # leader: keep a gap and a headway
                 gap = pe.s_m - s_e - half_e - 0.5 * a.length - cfg.min_gap_m
-                v_follow = a.speed + (gap - cfg.headway_s * e.speed) / max(cfg.headway_s, 1e-3)
-                v_safe = math.sqrt(max(0.0, 2.0 * cfg.comfort_brake_mps2 * max(gap, 0.0)) + a.speed * a.speed)
-                target = min(target, max(0.0, min(v_follow, v_safe)))
+                # min/max written out (each exactly the builtin's choice): this runs per agent and step
+                headway = 1e-3 if 1e-3 > cfg.headway_s else cfg.headway_s
+                v_follow = a.speed + (gap - cfg.headway_s * e.speed) / headway
+                room = 2.0 * cfg.comfort_brake_mps2 * (0.0 if 0.0 > gap else gap)
+                v_safe = math.sqrt((room if room > 0.0 else 0.0) + a.speed * a.speed)
+                v = v_safe if v_safe < v_follow else v_follow
+                v = v if v > 0.0 else 0.0
+                target = v if v < target else target
             elif on_path:
                 # follower on our stretch: would it reach a stopped ego soon?
                 gap = s_e - pe.s_m - half_e - 0.5 * a.length
@@ -213,9 +230,7 @@ class ExpertPolicy:
                     moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]
             else:
                 moves = [(plan.movement, plan.movement.path.project(a.x, a.y))]
-            out += [_Crossing(a, p.s_m, top, accel,
-                              conflict_zones(ego_move, m, self.ego_cfg.width_m, a.width, cfg.zone_margin_m))
-                    for m, p in moves]
+            out += [_Crossing(a, p.s_m, top, accel, self._zones_of(ego_move, m, a.width)) for m, p in moves]
         return out
 
     def _go_speed(self, obs, target: float, crossing) -> float:
@@ -228,7 +243,7 @@ class ExpertPolicy:
             for z in zones:
                 if self._is_merge(z) and z.e0 < goal_s \
                         and z.a0 + 0.5 * a.length >= s_a and z.e0 + half_e > s_e:
-                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, max(top, a.speed), accel,
+                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, a.speed if a.speed > top else top, accel,
                                              s_a - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
                                              cfg.startup_delay_s if a.speed < cfg.stopped_mps else 0.0):
                         v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
@@ -254,7 +269,7 @@ class ExpertPolicy:
         half_a = 0.5 * a.length
         stopped = a.speed < cfg.stopped_mps
         e0 = z.e0
-        e1 = min(z.e1, goal_s)
+        e1 = goal_s if goal_s < z.e1 else z.e1  # min/max written out here: per zone and step
         if e0 > goal_s:
             return False
         d_in = e0 - half_e - s_e
@@ -264,10 +279,12 @@ class ExpertPolicy:
         a_in = z.a0 - half_a - s_a
         # the agent has cleared a zone once its rear is past it, or, where the
         # paths merge into one lane, past the merge point (then it leads the ego)
-        a_out = min(z.a1, z.a0 + cfg.merge_clear_m) + half_a - s_a
+        a_clear = z.a0 + cfg.merge_clear_m
+        a_out = (a_clear if a_clear < z.a1 else z.a1) + half_a - s_a
         if a_out <= 0.0:
             return False  # the agent is past this zone
-        t_a_in = _time_to_cover(a_in, a.speed, c.accel_mps2, max(top, a.speed))
+        top = a.speed if a.speed > top else top
+        t_a_in = _time_to_cover(a_in, a.speed, c.accel_mps2, top)
         if stopped and a_in > 0.0:
             t_a_in += cfg.startup_delay_s
         t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
@@ -280,7 +297,7 @@ class ExpertPolicy:
         if self._is_merge(z):
             # a shared lane from here on: going first is fine if the agent, which
             # ignores the ego, never closes in on it before the ego's goal
-            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, max(top, a.speed), c.accel_mps2,
+            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, top, c.accel_mps2,
                                  s_a - z.a0, half_e + half_a, goal_s - e0,
                                  cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
                 return False

@@ -108,6 +108,13 @@ class Polyline:
             s_m, lat, i = _scan(self._pts, self._s, x, y, lo if lo > 0 else 0, hi if hi < n else n)
         return _new(Projection, (s_m, lat, self._hd[i], i))
 
+    def project_all(self, xy: np.ndarray) -> list[Projection]:
+        """:meth:`project` (no hint) of every row ``(x, y, ...)`` of ``xy`` (float64, C order),
+        in one compiled call: the same scan, point by point, so the same results."""
+        s, lat, idx = _scan_all(self._pts, self._s, xy)
+        hd, new = self._hd, _new
+        return [new(Projection, (si, li, hd[i], i)) for si, li, i in zip(s.tolist(), lat.tolist(), idx.tolist())]
+
     def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
         """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""
         pts, sl = self._xy, self._sl
@@ -195,3 +202,14 @@ def _scan(pts, sl, x, y, lo, hi):
             seg = math.sqrt(seg2)
             best_d2, best_s, best_lat, best_i = d2, sl[i] + u * seg, (ex * (y - y0) - ey * (x - x0)) / seg, i
     return best_s, best_lat, best_i
+
+
+@njit(cache=True)
+def _scan_all(pts, sl, xy):
+    """:func:`_scan` over all segments for every row of ``xy``: (arc lengths, lateral
+    offsets, segments)."""
+    n, m = xy.shape[0], pts.shape[0] - 1
+    s, lat, idx = np.empty(n), np.empty(n), np.empty(n, np.int64)
+    for k in range(n):
+        s[k], lat[k], idx[k] = _scan(pts, sl, xy[k, 0], xy[k, 1], 0, m)
+    return s, lat, idx

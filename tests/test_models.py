@@ -167,18 +167,24 @@ def test_checkpoint_errors_are_one_line(tmp_path):
         C.load(tmp_path / "other.pt")
 
 
-def test_shipped_checkpoints_load_and_match_their_provenance():
+@pytest.mark.parametrize("checkpoint_set", ["paper"])
+def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
     import json
 
-    from gcil.shipped import CHECKPOINT_DIR, SHIPPED, shipped_checkpoint
-    prov = json.loads((CHECKPOINT_DIR / "PROVENANCE.json").read_text())
+    from gcil.shipped import SHIPPED, set_dir, shipped_checkpoint
+    prov = json.loads((set_dir(checkpoint_set) / "PROVENANCE.json").read_text())
     for name, (kind, graph) in SHIPPED.items():
-        model, blob = C.load(shipped_checkpoint(name), kind)
+        model, blob = C.load(shipped_checkpoint(name, checkpoint_set), kind)
         assert blob["graph"] == graph
+        assert model.feature_set == ("route" if checkpoint_set == "family" else "paper")
         p = prov["checkpoints"][name]
         assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
         assert p["command"] == blob["meta"]["made_by"]
         assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
+        if checkpoint_set == "family":  # the shipped seed is the best of its candidates on validation
+            scores = [c["validation"]["val_success"] for c in p["candidates"]]
+            assert len(scores) == 3 and p["validation"]["val_success"] == max(scores)
+            assert p["seed"] == p["chosen_seed"] == p["candidates"][scores.index(max(scores))]["seed"]
 
 
 def test_route_models_take_the_route_features_and_paper_models_do_not():

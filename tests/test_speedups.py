@@ -60,6 +60,15 @@ def test_compiled_projection_equals_the_python_reference():
                     np.testing.assert_allclose(got[:3], ref[:3], rtol=1e-12, atol=1e-9)
 
 
+def test_projecting_all_points_at_once_equals_one_by_one():
+    rng = np.random.default_rng(2)
+    for approach in Junction.from_net(TEST_NET).approaches:
+        for m in approach.movements.values():
+            pts = np.ascontiguousarray(rng.uniform(-90, 90, (50, 4)))
+            assert m.path.project_all(pts) == [m.path.project(x, y) for x, y in pts[:, :2]]  # exactly
+            assert m.path.project_all(np.zeros((0, 4))) == []
+
+
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
 def test_fused_step_equals_features_then_forward(kind):
     from gcil._fast import observe

@@ -1,0 +1,169 @@
+"""Score checkpoints in closed loop on validation junctions, to choose among them.
+
+    python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv]
+    python -m gcil.validate --summary out.csv... [--out table.md]
+
+Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
+left / right) that fits a validation junction, ``--trials`` seeds each (seeds
+``seed + 10000 + t``, the same for every checkpoint, so the comparison is paired). The
+test junction and ``networks/skew`` are refused: they are held out for evaluation, and
+choosing a checkpoint or a recipe on them would leak it. Prints one row per checkpoint
+(success per density and overall, collisions) and writes them to ``--csv`` as each
+finishes; the row with the best overall success is named. ``--summary`` groups the rows
+of such CSVs by recipe (the file name without ``-s<seed>``) into a Markdown table: mean
+and [min-max] over seeds, best first.
+
+This is what ``gcil.dagger`` scores after each iteration and what ``gcil.ship`` uses to
+pick the shipped seed of each model.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import os
+import re
+import sys
+from pathlib import Path
+
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.vocabulary import TEST_DENSITIES
+
+FIELDS = ("checkpoint", *(f"val_{d}" for d in TEST_DENSITIES), "val_success", "val_collision", "val_trials")
+
+
+def check_held_out(nets: list[str]) -> None:
+    """Refuse the held-out junctions (the test junction and ``networks/skew``)."""
+    from sumo_bridge import NETWORKS_DIR
+    held = {(NETWORKS_DIR / "test" / "test.net.xml").resolve(), (NETWORKS_DIR / "skew" / "skew.net.xml").resolve()}
+    for net in nets:
+        if Path(net).resolve() in held:
+            raise ConfigError(f"{net} is held out for evaluation; train and validate on other junctions "
+                              "(e.g. networks/family.py)")
+        if not Path(net).is_file():
+            raise ConfigError(f"validation net {net} not found; give .net.xml files (e.g. from networks/family.py)")
+
+
+def outcomes(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[tuple[str, str]]:
+    """(density, outcome) of every validation trial of ``checkpoint``."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
+    from sumo_bridge.sim import Simulation
+
+    from .policy import LearnedPolicy
+    policy = LearnedPolicy.from_checkpoint(checkpoint)
+    cfg = TrialConfig()
+    out = []
+    with Simulation(nets[0], cfg) as sim:
+        for net in nets:
+            j = Junction.from_net(net)
+            for name in TEST_SCENES:
+                preset = get_scene(name)
+                if scene_fit(preset, j).reason:
+                    continue
+                for t in range(trials):
+                    spec = make_trial(preset, j, seed + 10_000 + t, cfg)
+                    out.append((preset.density, run_trial(sim, spec, policy, trial_cfg=cfg, record=False).outcome))
+    return out
+
+
+def score(results: list[tuple[str, str]]) -> dict:
+    """Success (%) per density and overall, collision (%) and trial count of ``results``."""
+    def rate(rows, what):
+        return round(100.0 * sum(o == what for _, o in rows) / max(len(rows), 1), 2)
+    row = {f"val_{d}": rate([r for r in results if r[0] == d], "success") for d in TEST_DENSITIES}
+    return {**row, "val_success": rate(results, "success"), "val_collision": rate(results, "collision"),
+            "val_trials": len(results)}
+
+
+def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
+    """Closed-loop score of ``checkpoint`` on the validation nets (see :func:`score`)."""
+    return score(outcomes(checkpoint, nets, trials, seed))
+
+
+def recipe_of(checkpoint: str) -> str:
+    """The recipe a checkpoint stands for: its file name without ``.pt`` and a ``-s<seed>`` tail."""
+    return re.sub(r"-s\d+$", "", Path(checkpoint).name.removesuffix(".pt"))
+
+
+def summary_table(paths: list[str]) -> str:
+    """Markdown: per recipe (checkpoints grouped by :func:`recipe_of`), the validation
+    success per density and overall as mean [min-max] over its seeds, best mean first."""
+    groups: dict[str, list[dict]] = {}
+    for path in paths:
+        try:
+            with open(path, newline="") as fh:
+                rows = list(csv.DictReader(fh))
+        except OSError as exc:
+            raise ConfigError(f"cannot read {path}: {exc.strerror}; give CSV files written by --csv") from None
+        if not rows or set(FIELDS) - set(rows[0]):
+            raise ConfigError(f"{path} is not a gcil.validate CSV (columns {', '.join(FIELDS)})")
+        for r in rows:
+            groups.setdefault(recipe_of(r["checkpoint"]), []).append(r)
+    cols = [f"val_{d}" for d in TEST_DENSITIES] + ["val_success", "val_collision"]
+
+    def cell(rows, k):
+        v = [float(r[k]) for r in rows]
+        return f"{sum(v) / len(v):.1f} [{min(v):.0f}-{max(v):.0f}]"
+    order = sorted(groups, key=lambda g: -sum(float(r["val_success"]) for r in groups[g]) / len(groups[g]))
+    head = ["recipe", "seeds", *TEST_DENSITIES, "all", "collision", "trials per seed"]
+    lines = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
+    for g in order:
+        rows = groups[g]
+        lines.append(f"| {g} | {len(rows)} | " + " | ".join(cell(rows, k) for k in cols) + f" | {rows[0]['val_trials']} |")
+    return "\n".join(lines) + "\n"
+
+
+def _score_all(args) -> int:
+    if args.trials < 1:
+        raise ConfigError("--trials must be at least 1")
+    if not args.checkpoint or not args.val_net:
+        raise ConfigError("give checkpoints and --val-net (or --summary CSV...)")
+    check_held_out(args.val_net)
+    from .checkpoint import read
+    for c in args.checkpoint:
+        read(c)  # every checkpoint readable before the first trial
+    rows = []
+    print("  ".join(FIELDS), flush=True)
+    with open(args.csv or os.devnull, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=FIELDS)
+        writer.writeheader()
+        for c in args.checkpoint:
+            row = {"checkpoint": c, **validate(Path(c), args.val_net, args.trials, args.seed)}
+            rows.append(row)
+            print("  ".join(str(row[k]) for k in FIELDS), flush=True)
+            writer.writerow(row)
+            fh.flush()
+    best = max(rows, key=lambda r: r["val_success"])
+    print(f"best on validation: {best['checkpoint']} ({best['val_success']} %)")
+    return 0
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.validate", description=__doc__.splitlines()[0])
+    ap.add_argument("checkpoint", nargs="*", help="checkpoints to score")
+    ap.add_argument("--val-net", nargs="+", help="validation junctions (never the test junction or skew)")
+    ap.add_argument("--trials", type=int, default=10, help="seeds per scene and junction (default: 10)")
+    ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
+    ap.add_argument("--csv", help="write the rows here as they finish")
+    ap.add_argument("--summary", nargs="+", metavar="CSV", help="instead: tabulate --csv files per recipe "
+                    "(mean [min-max] over seeds) as Markdown")
+    ap.add_argument("--out", help="with --summary: write the table here instead of printing it")
+    args = ap.parse_args(argv)
+    if not args.summary:
+        return _score_all(args)
+    table = summary_table(args.summary)
+    if args.out:
+        made_by = "python -m gcil.validate " + " ".join(argv)
+        Path(args.out).write_text(f"<!-- made by: {made_by} -->\n\n" + table)
+    else:
+        print(table, end="")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Third round: rank the recipes on validation junctions (never the test junction or skew),
+# and a larger junction family. Run after run.sh (it reuses its checkpoints in $WORK/$WORK2).
+# Validation: family members 9-11 and 36-41 (seed 0), never trained on; 8 seeds per scene.
+set -euo pipefail
+PY=${PY:-python}
+WORK=${WORK:-data/generalisation}
+WORK2=${WORK2:-data/g2}
+WORK3=${WORK3:-data/g3}
+OUT=results/generalisation
+SEEDS=${SEEDS:-"0 1 2"}
+ITER=${ITER:-6000}
+mkdir -p "$WORK3"
+fam() { for k in "$@"; do printf '%s/family/family-0-%03d/family-0-%03d.net.xml ' "$WORK" "$k" "$k"; done; }
+[ -d "$WORK/family/family-0-041" ] || $PY networks/family.py --first 12 --count 30 --seed 0 --out "$WORK/family" > /dev/null
+VAL=$(fam 9 10 11 36 37 38 39 40 41)
+TRAIN_BIG=$(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35))
+
+# (a) every round-1/2 recipe trained on the family, three seeds, scored on the validation members
+ranked() {
+  cks=""
+  for s in $SEEDS; do
+    cks+=" $WORK/gcil-family-paper-s$s.pt $WORK/gcil-family-route-s$s.pt"
+    for tag in gcil-a25 gcil-sum gcil-enc gcil-encsum nn-cil set-cil; do cks+=" $WORK2/$tag-family-route-s$s.pt"; done
+    cks+=" $WORK2/gcil-encsum-plus-s$s.pt"
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-round12.csv" > /dev/null
+}
+# (b) the encoder/sum/alpha-25 recipe on 33 family members (9 before), three seeds
+bigger() {
+  # shellcheck disable=SC2086
+  [ -f "$WORK3/family33.npz" ] || $PY -m gcil.collect --out "$WORK3/family33.npz" --episodes 15 --net $TRAIN_BIG \
+      --random-scenes 40 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
+  cks=""
+  for s in $SEEDS; do
+    ck="$WORK3/gcil-encsum-family33-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family33.npz" --model gcil --features route --node-encoder 64 64 \
+        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 --out "$ck" --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-family33.csv" > /dev/null
+}
+# (c) (b) with twice the optimiser steps (more data may carry a longer training)
+long() {
+  cks=""
+  for s in $SEEDS; do
+    ck="$WORK3/gcil-encsum-family33-12k-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family33.npz" --model gcil --features route --node-encoder 64 64 \
+        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations 12000 --eval-every 500 --out "$ck" \
+        --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-family33-12k.csv" > /dev/null
+}
+# (d) a wider per-node encoder (128 128) on the 9 members
+wide() {
+  cks=""
+  for s in $SEEDS; do
+    ck="$WORK3/gcil-encsum128-family-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/family.npz" --model gcil --features route --node-encoder 128 128 \
+        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 --out "$ck" \
+        --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-encsum128.csv" > /dev/null
+}
+# (e) the 9 members with more sampled traffic per junction (200 scenes, 20 episodes of each
+# training scene; 60 and 30 before): the failures on validation are collisions with agents
+# the training scenes never hold (bicycles from the right, oncoming cars on a left turn)
+traffic() {
+  TRAIN_NETS=$(fam 0 1 2 3 4 5 6 7 8)
+  # shellcheck disable=SC2086
+  [ -f "$WORK3/family-traffic.npz" ] || $PY -m gcil.collect --out "$WORK3/family-traffic.npz" --episodes 20 \
+      --net $TRAIN_NETS --random-scenes 200 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
+  cks=""
+  for s in $SEEDS; do
+    ck="$WORK3/gcil-encsum-traffic-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family-traffic.npz" --model gcil --features route \
+        --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
+        --out "$ck" --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-traffic.csv" > /dev/null
+}
+# stages given as arguments run side by side (default: the first two)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger)
+pids=()
+for stage in "${stages[@]}"; do "$stage" & pids+=($!); done
+for p in "${pids[@]}"; do wait "$p"; done

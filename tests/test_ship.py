@@ -1,0 +1,147 @@
+"""The checkpoint sets, gcil.validate (choosing on validation junctions) and gcil.ship's
+family recipe on a tiny family (real SUMO, real training)."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from evaluation import methods as M
+from gcil import ship
+from gcil.shipped import CHECKPOINT_SETS, DEFAULT_SET, set_dir, shipped_checkpoint
+from sumo_bridge.errors import ConfigError
+
+REPO = Path(__file__).resolve().parent.parent
+TEE = str(REPO / "networks" / "tee" / "tee.net.xml")
+FIVE = str(REPO / "networks" / "five" / "five.net.xml")
+
+
+def run(*args):
+    return subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, timeout=600, cwd=REPO)
+
+
+def test_the_default_set_is_family_and_paper_is_one_option_away():
+    assert DEFAULT_SET == "family" and set(CHECKPOINT_SETS) == {"family", "paper"}
+    default = M.resolve(["gcil", "nn-cil"])
+    paper = M.resolve(["gcil", "nn-cil"], checkpoint_set="paper")
+    assert [Path(s.checkpoint) for s in default] == [shipped_checkpoint("gcil"), shipped_checkpoint("nn-cil")]
+    assert [Path(s.checkpoint).parent for s in paper] == [set_dir("paper")] * 2
+    ablation = M.resolve(["gcil"], graphs=("star", "unweighted"), checkpoint_set="paper")
+    assert [Path(s.checkpoint).name for s in ablation] == ["gcil-star.pt", "gcil-unweighted.pt"]
+    with pytest.raises(ConfigError, match="unknown checkpoint set 'best'; known: family, paper"):
+        M.resolve(["gcil"], checkpoint_set="best")
+
+
+def test_benchmark_refuses_an_unknown_set_in_one_line(tmp_path):
+    res = subprocess.run([sys.executable, "evaluation/benchmark.py", "--density", "hard", "--checkpoint-set", "nope",
+                          "--out", str(tmp_path / "x")], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and "checkpoint set" in res.stderr
+    assert not (tmp_path / "x").exists()
+
+
+@pytest.fixture(scope="module")
+def tiny_ship(tmp_path_factory):
+    """gcil.ship --set family with a two-member family, a tiny dataset and short trainings."""
+    root = tmp_path_factory.mktemp("ship")
+    patch = pytest.MonkeyPatch()
+    patch.setattr(ship, "FAMILY_TRAIN", (0,))
+    patch.setattr(ship, "FAMILY_VAL", (1,))
+    patch.setattr(ship, "FAMILY_COLLECT", ["--episodes", "2", "--random-scenes", "1", "--seed", "0"])
+    args = ["--set", "family", "--work", str(root / "work"), "--out", str(root / "out"), "--only", "nn-cil",
+            "--iterations", "20", "--val-trials", "1", "--jobs", "2"]
+    assert ship.main(args) == 0
+    yield root, args
+    patch.undo()
+
+
+def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_ship):
+    root, _ = tiny_ship
+    prov = json.loads((root / "out" / "PROVENANCE.json").read_text())
+    p = prov["checkpoints"]["nn-cil"]
+    scores = [c["validation"]["val_success"] for c in p["candidates"]]
+    assert [c["seed"] for c in p["candidates"]] == [0, 1, 2]
+    assert p["chosen_seed"] == [0, 1, 2][scores.index(max(scores))]
+    chosen = root / "work" / f"nn-cil-s{p['chosen_seed']}.pt"
+    assert (root / "out" / "nn-cil.pt").read_bytes() == chosen.read_bytes()
+    # every candidate met the same validation trials: the member that was never trained on
+    assert {c["validation"]["val_trials"] for c in p["candidates"]} == {p["validation"]["val_trials"]} and scores
+    assert "family-0-001" in prov["validation"]["command"] and prov["junctions"]["validation_members"] == [1]
+    assert "family-0-000" in prov["dataset"]["command"] and "family-0-001" not in prov["dataset"]["command"]
+    assert prov["dataset"]["collect_wall_s"] > 0 and p["cost_s"] >= sum(c["train_wall_s"] for c in p["candidates"])
+    assert "--features route" in p["command"] and p["torch_threads"] == 1
+
+
+def test_ship_family_reuses_finished_candidates_and_retrains_a_changed_recipe(tiny_ship):
+    root, args = tiny_ship
+    cands = sorted((root / "work").glob("nn-cil-s?.pt"))
+    stamps = [c.stat().st_mtime_ns for c in cands]
+    patch = pytest.MonkeyPatch()
+    patch.setattr(ship, "FAMILY_TRAIN", (0,))
+    patch.setattr(ship, "FAMILY_VAL", (1,))
+    patch.setattr(ship, "FAMILY_COLLECT", ["--episodes", "2", "--random-scenes", "1", "--seed", "0"])
+    try:
+        assert ship.main(args) == 0
+        assert [c.stat().st_mtime_ns for c in cands] == stamps
+        longer = list(args)
+        longer[longer.index("--iterations") + 1] = "25"
+        assert ship.main(longer) == 0
+    finally:
+        patch.undo()
+    assert all(c.stat().st_mtime_ns != s for c, s in zip(cands, stamps))
+    prov = json.loads((root / "out" / "PROVENANCE.json").read_text())
+    assert "--iterations 25" in prov["checkpoints"]["nn-cil"]["command"]
+
+
+def test_validate_scores_checkpoints_on_the_same_trials(tiny_ship, tmp_path):
+    root, _ = tiny_ship
+    ck = str(root / "out" / "nn-cil.pt")
+    res = run("gcil.validate", ck, ck, "--val-net", TEE, FIVE, "--trials", "1", "--csv", str(tmp_path / "v.csv"))
+    assert res.returncode == 0, res.stderr
+    rows = (tmp_path / "v.csv").read_text().splitlines()
+    assert rows[0].startswith("checkpoint,val_easy,val_middle,val_hard,val_success")
+    assert len(rows) == 3 and rows[1] == rows[2]  # paired: the same trials, the same outcomes
+    assert int(rows[1].split(",")[-1]) > 9  # the test scenes that fit two junctions, one seed each
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--val-net", str(REPO / "networks" / "test" / "test.net.xml")], "held out"),
+    (["--val-net", str(REPO / "networks" / "skew" / "skew.net.xml")], "held out"),
+    (["--val-net", "nowhere.net.xml"], "not found"),
+    (["--val-net", TEE, "--trials", "0"], "--trials"),
+])
+def test_validate_bad_input_is_one_line(args, message):
+    ck = str(shipped_checkpoint("nn-cil", "paper"))
+    res = run("gcil.validate", ck, *args)
+    assert res.returncode == 2 and message in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--set", "best"], "unknown checkpoint set"),
+    (["--only", "gcil-huge"], "unknown checkpoint"),
+    (["--jobs", "0"], "--jobs"),
+])
+def test_ship_bad_input_is_one_line(args, message, tmp_path):
+    res = run("gcil.ship", "--out", str(tmp_path / "o"), *args)
+    assert res.returncode == 2 and message in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_validate_summary_groups_seeds_into_recipes(tmp_path):
+    from gcil.validate import FIELDS
+    rows = [("runs/a-s0.pt", 60, 40), ("runs/a-s1.pt", 80, 20), ("other/b-s0.pt", 90, 10)]
+    with open(tmp_path / "v.csv", "w") as fh:
+        fh.write(",".join(FIELDS) + "\n")
+        for ck, ok, col in rows:
+            fh.write(f"{ck},{ok},{ok},{ok},{ok},{col},100\n")
+    res = run("gcil.validate", "--summary", str(tmp_path / "v.csv"), "--out", str(tmp_path / "t.md"))
+    assert res.returncode == 0, res.stderr
+    table = (tmp_path / "t.md").read_text().splitlines()
+    assert table[0].startswith("<!-- made by: python -m gcil.validate --summary")
+    body = [line for line in table if line.startswith("| b") or line.startswith("| a")]
+    assert body == ["| b | 1 | 90.0 [90-90] | 90.0 [90-90] | 90.0 [90-90] | 90.0 [90-90] | 10.0 [10-10] | 100 |",
+                    "| a | 2 | 70.0 [60-80] | 70.0 [60-80] | 70.0 [60-80] | 70.0 [60-80] | 30.0 [20-40] | 100 |"]
+    (tmp_path / "bad.csv").write_text("x,y\n1,2\n")
+    bad = run("gcil.validate", "--summary", str(tmp_path / "bad.csv"))
+    assert bad.returncode == 2 and "not a gcil.validate CSV" in bad.stderr and len(bad.stderr.splitlines()) == 1
+    none = run("gcil.validate", "--trials", "2")
+    assert none.returncode == 2 and "--val-net" in none.stderr
