@@ -83,8 +83,13 @@ traffic() {
   # shellcheck disable=SC2086
   OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-traffic.csv" > /dev/null
 }
-# stages given as arguments run side by side (default: the first two)
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger)
+# every recipe's validation scores in one table (mean [min-max] over seeds)
+summary() {
+  $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
+}
+# stages given as arguments run side by side (default: all five, then the summary)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic)
 pids=()
 for stage in "${stages[@]}"; do "$stage" & pids+=($!); done
 for p in "${pids[@]}"; do wait "$p"; done
+[ "${stages[*]}" = summary ] || summary
