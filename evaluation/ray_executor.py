@@ -17,20 +17,9 @@ the project installed (same commit) and the nets and checkpoints at the same pat
 """
 from __future__ import annotations
 
-from sumo_bridge.errors import ConfigError
+from gcil.parallel import RETRIES, import_ray, start_ray
 
-RETRIES = 3
-"""Retries of a trial whose worker process died (Ray's ``max_retries``)."""
-
-
-def import_ray():
-    """The ``ray`` module, or a one-line error saying how to install it."""
-    try:
-        import ray
-    except ImportError:
-        raise ConfigError("--executor ray needs Ray, which is not installed; pip install -e \".[ray]\" "
-                          "(or use the default --executor process)") from None
-    return ray
+__all__ = ["RETRIES", "import_ray", "run_ray"]
 
 
 def _task(job):
@@ -53,18 +42,7 @@ def run_ray(pending, record, workers: int, address: str | None = None) -> bool:
     """Run ``pending`` jobs as Ray tasks, at most ``workers`` at a time; ``record(row,
     traces)`` for each as it finishes. Returns True (a lost trial becomes an error row)."""
     ray = import_ray()
-    started_here = not ray.is_initialized()
-    if started_here:
-        opts = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR",
-                    configure_logging=False)
-        try:
-            if address:
-                ray.init(address=address, **opts)
-            else:
-                ray.init(num_cpus=workers, **opts)
-        except Exception as exc:  # noqa: BLE001 - Ray's many start-up failures, one line each
-            raise ConfigError(f"--executor ray: Ray did not start ({type(exc).__name__}: "
-                              f"{str(exc).strip().splitlines()[0] if str(exc).strip() else ''})") from None
+    started_here = start_ray(workers, address)
     task = ray.remote(num_cpus=1, max_retries=RETRIES)(_task)
     try:
         queue = list(pending)

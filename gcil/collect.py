@@ -2,7 +2,7 @@
 
     python -m gcil.collect --out data/expert.npz [--episodes 100] [--seed 0]
                            [--scenes train-forward train-left train-right] [--net NET]
-                           [--noise-prob 0.1] [--noise-max 0.3]
+                           [--noise-prob 0.1] [--noise-max 0.3] [--workers 2] [--executor ray]
 
 Runs the privileged expert on each scene for ``--episodes`` trial seeds
 (``seed, seed + 1, ...``) and records, per step, the node features, agent positions,
@@ -10,7 +10,9 @@ command, the expert's action (the label) and what was executed. Successful and f
 episodes are both kept with their outcome. With noise (CIL-style), the executed
 steering and throttle are perturbed over short stretches (a triangular pulse of
 0.5-1.5 s, peak up to ``--noise-max``) while the label stays the expert's action at the
-visited state, so the data holds recovery states. Deterministic for a seed.
+visited state, so the data holds recovery states. Deterministic for a seed: every
+episode seeds its own noise, so ``--workers`` (processes) and ``--executor ray`` give the
+same arrays as one process.
 """
 from __future__ import annotations
 
@@ -171,66 +173,124 @@ def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_
                 yield n, net, sample_scene(rng, junction, f"random-{i}"), seed + i, i
 
 
-def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc: str = "collect"):
-    """Play every episode of ``plan`` (see :func:`_episodes`) with the :class:`Recorder`
-    that ``make_recorder(net index, preset, episode index)`` returns; (columns, steps).
-    An episode SUMO cannot play (a :class:`SimulationError`, e.g. a refused insertion)
-    is left out with a warning; the rest are kept."""
-    from sumo_bridge.errors import SimulationError
-    from tqdm import tqdm
+class NoiseFactory:
+    """The recorder of each collection episode: the expert with CIL-style noise, its noise
+    stream keyed by (run seed, scene, episode[, net]), so it does not depend on which
+    worker plays the episode or in what order. Picklable (sent to workers)."""
 
+    def __init__(self, seed: int, prob: float, peak: float, dt: float, ego_cfg, expert_cfg) -> None:
+        self.seed, self.prob, self.peak, self.dt = seed, prob, peak, dt
+        self.ego_cfg, self.expert_cfg = ego_cfg, expert_cfg
+        self._expert = None
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "_expert": None}  # each process builds its own expert
+
+    def __call__(self, n: int, preset, i: int) -> NoisyExpert:
+        if self._expert is None:
+            from sumo_bridge.expert import ExpertPolicy
+            self._expert = ExpertPolicy(self.ego_cfg, self.expert_cfg)
+        key = [self.seed, COMMANDS.index(preset.command), i, sum(map(ord, preset.name))] + ([n] if n else [])
+        return NoisyExpert(self._expert, np.random.default_rng(key), self.prob, self.peak, self.dt)
+
+
+def _play(entries, make_recorder, ego_cfg, trial_cfg, sim) -> list:
+    """Play ``entries`` of a plan in ``sim``: per episode (rows, outcome) or (None, the
+    SUMO error) for one SUMO cannot play."""
     from sumo_bridge.episode import run_trial
+    from sumo_bridge.errors import SimulationError
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import make_trial
+
+    out = []
+    for n, net, preset, trial_seed, i in entries:
+        spec = make_trial(preset, Junction.from_net(net), trial_seed, trial_cfg)
+        recorder = make_recorder(n, preset, i)
+        try:
+            res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
+        except SimulationError as exc:
+            out.append((None, str(exc)))
+            continue
+        out.append((recorder.rows, res.outcome))
+    return out
+
+
+def _play_piece(piece) -> list:
+    """A worker's share of a plan, in the SUMO this process keeps (see :mod:`gcil.parallel`)."""
     from sumo_bridge.sim import Simulation
 
-    data = _Columns()
-    total_steps = 0
+    from .parallel import worker_state
+    entries, make_recorder, ego_cfg, trial_cfg = piece
+    state = worker_state()
+    if state.get("collect_cfg") != trial_cfg:
+        if state.get("collect_sim") is not None:
+            state["collect_sim"].close()
+        state["collect_sim"], state["collect_cfg"] = Simulation(entries[0][1], trial_cfg), trial_cfg
+    return _play(entries, make_recorder, ego_cfg, trial_cfg, state["collect_sim"])
+
+
+def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc: str = "collect",
+           workers: int = 1, executor: str = "process", address: str | None = None):
+    """Play every episode of ``plan`` (see :func:`_episodes`) with the :class:`Recorder`
+    that ``make_recorder(net index, preset, episode index)`` returns; (columns, steps).
+    With ``workers > 1`` or ``executor="ray"`` the episodes run in pieces on worker
+    processes (``make_recorder`` must pickle; see :mod:`gcil.parallel`); the columns are
+    assembled in plan order, so they equal a one-process run's. An episode SUMO cannot
+    play (e.g. a refused insertion) is left out with a warning; the rest are kept."""
+    from tqdm import tqdm
+
+    from sumo_bridge.sim import Simulation
+
+    from .parallel import map_ordered
     bar = tqdm(total=len(plan), unit="episode", disable=not progress, desc=desc)
-    sim = Simulation(plan[0][1], trial_cfg)
     try:
-        for n, net, preset, trial_seed, i in plan:
-            spec = make_trial(preset, Junction.from_net(net), trial_seed, trial_cfg)
-            recorder = make_recorder(n, preset, i)
+        if workers == 1 and executor == "process":
+            results = []
+            sim = Simulation(plan[0][1], trial_cfg)
             try:
-                res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
-            except SimulationError as exc:
-                print(f"warning: left out {preset.name} seed {trial_seed} on {net}: {exc}", file=sys.stderr)
-                continue
-            data.add_episode(recorder.rows, COMMANDS.index(preset.command), preset.name, res.outcome, trial_seed,
-                             _relative_net(net))
-            total_steps += len(recorder.rows)
-            bar.update()
-            bar.set_postfix(steps=total_steps)
+                for entry in plan:
+                    results += _play([entry], make_recorder, ego_cfg, trial_cfg, sim)
+                    bar.update()
+            finally:
+                sim.close()
+        else:
+            size = max(1, -(-len(plan) // (6 * workers)))
+            pieces = [(plan[k:k + size], make_recorder, ego_cfg, trial_cfg) for k in range(0, len(plan), size)]
+            done = map_ordered(_play_piece, pieces, workers, executor, address, done=lambda r: bar.update(len(r)))
+            results = [r for piece in done for r in piece]
     finally:
-        sim.close()
         bar.close()
+    data, total_steps = _Columns(), 0
+    for (n, net, preset, trial_seed, i), (rows, outcome) in zip(plan, results):
+        if rows is None:
+            print(f"warning: left out {preset.name} seed {trial_seed} on {net}: {outcome}", file=sys.stderr)
+            continue
+        data.add_episode(rows, COMMANDS.index(preset.command), preset.name, outcome, trial_seed, _relative_net(net))
+        total_steps += len(rows)
     return data, total_steps
 
 
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[str] | None,
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
-            agent_mode: str = "follow", random_scenes: int = 0) -> dict:
+            agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
+            address: str | None = None) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
     from sumo_bridge.config import EgoConfig, TrialConfig
-    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+    from sumo_bridge.expert import ExpertConfig
     from sumo_bridge.scenes import get_scene
 
     presets = [get_scene(s) for s in scenes]
     ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig()
-    expert = ExpertPolicy(ego_cfg, expert_cfg)
     plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0))
     if not plan:
         raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
 
-    def noisy(n, preset, i):
-        # noise stream per (run seed, scene, episode[, net]): independent of the order
-        key = [seed, COMMANDS.index(preset.command), i, sum(map(ord, preset.name))] + ([n] if n else [])
-        return NoisyExpert(expert, np.random.default_rng(key), noise_prob, noise_max, trial_cfg.step_length_s)
+    noisy = NoiseFactory(seed, noise_prob, noise_max, trial_cfg.step_length_s, ego_cfg, expert_cfg)
     t0 = time.perf_counter()
-    data, total_steps = record(plan, noisy, ego_cfg, trial_cfg, progress)
+    data, total_steps = record(plan, noisy, ego_cfg, trial_cfg, progress, workers=workers, executor=executor,
+                               address=address)
     wall = time.perf_counter() - t0
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
@@ -272,9 +332,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
     ap.add_argument("--agent-mode", default="follow",
                     help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
+    ap.add_argument("--workers", type=int, default=1, help="processes playing episodes (default: 1); the "
+                    "dataset is the same for any count")
+    ap.add_argument("--executor", default="process", help="process (local workers, default) or ray "
+                    "(episodes as Ray tasks; pip install -e \".[ray]\")")
+    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     from sumo_bridge.config import check_agent_mode
+
+    from .parallel import check_executor
+    check_executor(args.executor, args.workers)
     from sumo_bridge.scenes import get_scene
     check_agent_mode(args.agent_mode)
     if args.episodes < 1:
@@ -299,7 +367,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
-                          random_scenes=args.random_scenes)
+                          random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
+                          address=args.address)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

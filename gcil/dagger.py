@@ -3,7 +3,7 @@
     python -m gcil.dagger --data data/family.npz --net NET... --val-net NET... --out runs/dagger
                           [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
                           [--episodes 10] [--random-scenes 30] [--train-iterations 6000]
-                          [--val-trials 10] [--seed 0] [--resume]
+                          [--val-trials 10] [--seed 0] [--resume] [--workers 2] [--executor ray]
 
 Iteration 0 trains on ``--data`` (expert demonstrations). Iteration ``i >= 1`` drives
 every training episode with the mixture ``pi_i``: at each step the expert with
@@ -78,22 +78,40 @@ def concat(datasets: list[dict]) -> dict:
     return {k: np.concatenate(v) for k, v in out.items()}
 
 
+class MixtureFactory:
+    """The recorder of each DAgger episode: the beta-mixture of the expert and the
+    learner at ``checkpoint``, its draws keyed by (seed, iteration, net, episode), so they
+    do not depend on which worker plays the episode. Picklable (sent to workers); each
+    process loads the learner once."""
+
+    def __init__(self, checkpoint: str, beta: float, seed: int, iteration: int, ego_cfg) -> None:
+        self.checkpoint, self.beta, self.seed, self.iteration, self.ego_cfg = checkpoint, beta, seed, iteration, ego_cfg
+
+    def __call__(self, n: int, preset, k: int) -> MixtureRecorder:
+        from sumo_bridge.expert import ExpertPolicy
+
+        from .parallel import worker_state
+        state = worker_state()
+        key = ("dagger", self.checkpoint)
+        if key not in state:
+            state[key] = (ExpertPolicy(self.ego_cfg), LearnedPolicy.from_checkpoint(self.checkpoint))
+        expert, learner = state[key]
+        return MixtureRecorder(expert, learner, self.beta, np.random.default_rng([self.seed, self.iteration, n, k, 11]))
+
+
 def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
     """Arrays of iteration ``i``'s on-policy episodes, labelled by the expert."""
     from sumo_bridge.config import EgoConfig, TrialConfig
-    from sumo_bridge.expert import ExpertPolicy
     from sumo_bridge.scenes import get_scene
 
     from .collect import _episodes, record
-    learner = LearnedPolicy.from_checkpoint(prev_ckpt)
-    expert, ego_cfg, trial_cfg = ExpertPolicy(), EgoConfig(), TrialConfig()
+    ego_cfg, trial_cfg = EgoConfig(), TrialConfig()
     presets = [get_scene(s) for s in args.scenes]
     # trial seeds of iteration i: disjoint blocks, so every iteration meets new traffic
     plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes))
-
-    def mixture(n, preset, k):
-        return MixtureRecorder(expert, learner, beta, np.random.default_rng([args.seed, i, n, k, 11]))
-    data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}")
+    mixture = MixtureFactory(str(prev_ckpt), beta, args.seed, i, ego_cfg)
+    data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}",
+                     workers=args.workers, executor=args.executor, address=args.address)
     return data.arrays()
 
 
@@ -130,9 +148,10 @@ def _done_rows(path: Path) -> list[dict]:
         return [r for r in csv.DictReader(fh) if r.get("wall_s")]
 
 
-RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out")
-"""Options a resumed DAgger run may change: more iterations, progress display, and the
-folder itself (a run may be moved or copied and continued)."""
+RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out", "workers", "executor", "address")
+"""Options a resumed DAgger run may change: more iterations, progress display, the
+folder itself (a run may be moved or copied and continued) and where the rollouts run
+(which does not change what they record)."""
 
 
 def _check_same_run(out: Path, args) -> None:
@@ -233,6 +252,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--val-trials", type=int, default=10, help="validation seeds per scene and net (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="seeds training, mixture draws and trial seeds (default: 0)")
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
+    ap.add_argument("--workers", type=int, default=1, help="processes playing the rollouts (default: 1; the "
+                    "aggregate is the same for any count)")
+    ap.add_argument("--executor", default="process", help="process (default) or ray: the rollouts as Ray tasks")
+    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     args = ap.parse_args(argv)
     from sumo_bridge.features import check_feature_set
@@ -247,6 +270,8 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta within [0, 1], "
                           "--train-iterations and --val-trials >= 1")
     check_held_out(args.net + args.val_net)
+    from .parallel import check_executor
+    check_executor(args.executor, args.workers)
     for s in args.scenes:
         get_scene(s)
     for net in args.net + args.val_net:

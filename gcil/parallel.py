@@ -1,0 +1,121 @@
+"""Run independent pieces of work in parallel, results in their given order: local
+processes or Ray (a local Ray or an existing cluster).
+
+Used by ``gcil.collect`` and ``gcil.dagger`` for their episodes (each episode seeds its
+own random streams, so where it runs does not change what it records) and by the
+benchmark's Ray executor (:mod:`evaluation.ray_executor`) to start Ray.
+
+``fn`` and every item must pickle (module-level functions and plain data). Each worker
+process keeps its state between items (e.g. its SUMO, see :func:`worker_state`). A Ray
+task whose worker dies is retried :data:`RETRIES` times (the work is deterministic, so a
+retry gives what the lost attempt would have); past that the run stops with a one-line
+error rather than return a result with a hole in it.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
+
+from sumo_bridge.errors import ConfigError, GcilError
+
+EXECUTORS = ("process", "ray")
+RETRIES = 3
+"""Retries of a Ray task whose worker process died (Ray's ``max_retries``)."""
+
+_STATE: dict = {}
+
+
+def worker_state() -> dict:
+    """A dict that lives as long as the worker process (one per process, also inline)."""
+    return _STATE
+
+
+def import_ray():
+    """The ``ray`` module, or a one-line error saying how to install it."""
+    try:
+        import ray
+    except ImportError:
+        raise ConfigError("--executor ray needs Ray, which is not installed; pip install -e \".[ray]\" "
+                          "(or use the default --executor process)") from None
+    return ray
+
+
+def start_ray(workers: int, address: str | None = None) -> bool:
+    """Start a local Ray with ``workers`` CPUs, or join ``address``; True if started here
+    (then the caller shuts it down). A Ray that will not start is a one-line error."""
+    ray = import_ray()
+    if ray.is_initialized():
+        return False
+    opts = dict(include_dashboard=False, log_to_driver=False, logging_level="ERROR", configure_logging=False)
+    try:
+        if address:
+            ray.init(address=address, **opts)
+        else:
+            ray.init(num_cpus=workers, **opts)
+    except Exception as exc:  # noqa: BLE001 - Ray's many start-up failures, one line each
+        raise ConfigError(f"--executor ray: Ray did not start ({type(exc).__name__}: "
+                          f"{str(exc).strip().splitlines()[0] if str(exc).strip() else ''})") from None
+    return True
+
+
+def check_executor(executor: str, workers: int) -> None:
+    if executor not in EXECUTORS:
+        raise ConfigError(f"unknown --executor {executor!r}; known: {', '.join(EXECUTORS)}")
+    if workers < 1:
+        raise ConfigError("--workers must be at least 1")
+    if executor == "ray":
+        import_ray()
+
+
+def map_ordered(fn: Callable, items: Iterable, workers: int = 1, executor: str = "process",
+                address: str | None = None, done: Callable | None = None) -> list:
+    """``[fn(item) for item in items]``, computed by ``workers`` processes (inline for one
+    worker and the process executor) or as Ray tasks; ``done(result)`` is called as each
+    finishes (in completion order), the list is in item order."""
+    items = list(items)
+    check_executor(executor, workers)
+    if executor == "process" and (workers == 1 or len(items) <= 1):
+        out = []
+        for item in items:
+            out.append(fn(item))
+            if done:
+                done(out[-1])
+        return out
+    if executor == "ray":
+        return _map_ray(fn, items, workers, address, done)
+    out: list = [None] * len(items)
+    with ProcessPoolExecutor(min(workers, len(items)), mp_context=get_context("spawn")) as pool:
+        futures = {pool.submit(fn, item): k for k, item in enumerate(items)}
+        for fut in as_completed(futures):
+            out[futures[fut]] = fut.result()
+            if done:
+                done(out[futures[fut]])
+    return out
+
+
+def _map_ray(fn, items, workers, address, done) -> list:
+    ray = import_ray()
+    started_here = start_ray(workers, address)
+    task = ray.remote(num_cpus=1, max_retries=RETRIES)(fn)
+    out: list = [None] * len(items)
+    try:
+        queue, inflight = list(enumerate(items)), {}
+        while queue or inflight:
+            while queue and len(inflight) < workers:
+                k, item = queue.pop(0)
+                inflight[task.remote(item)] = k
+            ready, _ = ray.wait(list(inflight), num_returns=1, timeout=1.0)
+            for ref in ready:
+                k = inflight.pop(ref)
+                try:
+                    out[k] = ray.get(ref)
+                except ray.exceptions.RayError as exc:
+                    raise GcilError(f"ray: a worker was lost {RETRIES + 1} times on piece {k} "
+                                    f"({type(exc).__name__}); nothing was written") from None
+                if done:
+                    done(out[k])
+    finally:
+        if started_here:
+            ray.shutdown()
+    return out
