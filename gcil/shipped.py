@@ -26,7 +26,7 @@ CHECKPOINT_SETS: dict[str, str] = {
 }
 """set name -> what it is."""
 
-DEFAULT_SET = "paper"  # becomes "family" once that set is shipped
+DEFAULT_SET = "family"
 
 SHIPPED: dict[str, tuple[str, str | None]] = {
     "gcil": ("gcil", "n-close"),

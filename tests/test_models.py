@@ -167,7 +167,7 @@ def test_checkpoint_errors_are_one_line(tmp_path):
         C.load(tmp_path / "other.pt")
 
 
-@pytest.mark.parametrize("checkpoint_set", ["paper"])
+@pytest.mark.parametrize("checkpoint_set", ["family", "paper"])
 def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
     import json
 
