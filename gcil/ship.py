@@ -160,16 +160,35 @@ def _candidate(job: tuple) -> dict:
     return row
 
 
+def _runs(members) -> list[tuple[int, int]]:
+    """``members`` as (first, count) runs of consecutive indices."""
+    runs: list[list[int]] = []
+    for k in sorted(set(members)):
+        if runs and k == runs[-1][0] + runs[-1][1]:
+            runs[-1][1] += 1
+        else:
+            runs.append([k, 1])
+    return [(first, count) for first, count in runs]
+
+
 def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
-    """The training and validation members (built when missing) and the command that builds them."""
-    from networks.family import member
-    members = sorted(set(FAMILY_TRAIN) | set(FAMILY_VAL))
-    fam_cmd = (f"python networks/family.py --count {max(members) + 1} --seed {FAMILY_SEED} "
-               f"--out {_relative(work / 'family')}")
-    for k, net in zip(members, _member_nets(work, members)):
-        if not Path(net).exists():
-            member(FAMILY_SEED, k, work / "family", fam_cmd)
-    return _member_nets(work, FAMILY_TRAIN), _member_nets(work, FAMILY_VAL), fam_cmd
+    """The training and validation members (built by ``networks/family.py`` when missing)
+    and the commands that build them."""
+    import subprocess
+    script = Path(__file__).resolve().parent.parent / "networks" / "family.py"
+    members = set(FAMILY_TRAIN) | set(FAMILY_VAL)
+    cmds = [["--first", str(first), "--count", str(count), "--seed", str(FAMILY_SEED), "--out", _relative(work / "family")]
+            for first, count in _runs(members)]
+    if not all(Path(n).exists() for n in _member_nets(work, members)):
+        for cmd in cmds:
+            print("junctions: python networks/family.py " + " ".join(cmd), flush=True)
+            res = subprocess.run([sys.executable, str(script), *cmd], check=False, stdout=subprocess.DEVNULL,
+                                 stderr=subprocess.PIPE, text=True)
+            if res.returncode != 0:
+                last = (res.stderr.strip().splitlines() or ["no message"])[-1]
+                raise GcilError(f"networks/family.py {' '.join(cmd)} failed: {last}")
+    return (_member_nets(work, FAMILY_TRAIN), _member_nets(work, FAMILY_VAL),
+            "; ".join("python networks/family.py " + " ".join(c) for c in cmds))
 
 
 def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
