@@ -29,7 +29,8 @@ SCENES = [(d, c) for d in DENSITIES for c in COMMANDS]
 
 
 def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
-    """One dict per method of a finished benchmark folder."""
+    """One dict per method of a finished benchmark folder (G-CIL once per graph strategy,
+    labelled ``gcil[<graph>]`` unless it is the paper's n-close)."""
     run_path, trials_path = folder / "run.json", folder / "trials.csv"
     if not run_path.exists() or not trials_path.exists():
         raise ConfigError(f"{folder} is not a finished benchmark folder (needs run.json and trials.csv)")
@@ -39,10 +40,10 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
         raise ConfigError(f"{run_path} is not a benchmark run.json") from None
     trials = R.read_trials(trials_path)
     out = []
-    for m in dict.fromkeys(r["method"] for r in trials):
+    for m, g in dict.fromkeys((r["method"], r.get("graph") or "") for r in trials):
         if methods and m not in methods:
             continue
-        rows = [r for r in trials if r["method"] == m]
+        rows = [r for r in trials if r["method"] == m and (r.get("graph") or "") == g]
         cells = {}
         for d, c in SCENES:
             played = [r for r in rows if r["density"] == d and r["command"] == c and r["outcome"] != "error"]
@@ -50,7 +51,7 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
                 cells[(d, c)] = 100.0 * sum(r["outcome"] == "success" for r in played) / len(played)
         out.append({"folder": folder.resolve().name, "net": config.get("net", "?"),
                     "mode": config.get("agent_mode", config.get("trial_config", {}).get("agent_mode", "paper")),
-                    "method": m, "cells": cells, "n": len(rows) // max(len(cells), 1),
+                    "method": m if g in ("", "n-close") else f"{m}[{g}]", "cells": cells, "n": len(rows) // max(len(cells), 1),
                     "errors": sum(r["outcome"] == "error" for r in rows),
                     "rear_end_by_agent": sum(r["collision_kind"] == "rear_end_by_agent" for r in rows)})
     return out

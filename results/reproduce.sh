@@ -1,35 +1,45 @@
 #!/usr/bin/env bash
 # Regenerates every reference folder under results/ from the shipped checkpoints
-# (gcil/checkpoints/, themselves reproduced by `python -m gcil.ship`). Run from the
-# repository root with the project installed; about 10 minutes on 2 cores.
+# (gcil/checkpoints/family, the default, and gcil/checkpoints/paper, the paper's recipe;
+# both reproduced by `python -m gcil.ship --set family|paper`). Run from the repository
+# root with the project installed; about 15 minutes on 2 cores.
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
-# agents ignore the ego everywhere, as in the paper). Each run.json records its mode.
+# agents ignore the ego everywhere, as in the paper). Checkpoints: the default set
+# (`family`) unless the name holds "paper" (`--checkpoint-set paper`). Each run.json
+# records its mode and checkpoint files.
 set -euo pipefail
 PY=${PY:-python}
 B="$PY evaluation/benchmark.py --quiet"
 fresh() { rm -rf "results/$1"; }
 ALL="--method gcil nn-cil set-cil expert blind"
+P="--checkpoint-set paper"
 
 # the protocol (docs/method.md, section 6): 9 test scenes x 70 trials x 5 methods, and the ablation
-fresh benchmark;        $B --density all $ALL --out results/benchmark
-fresh benchmark_paper;  $B --density all $ALL --agent-mode paper --out results/benchmark_paper
-fresh ablation;         $B --ablation --out results/ablation
-fresh ablation_paper;   $B --ablation --agent-mode paper --out results/ablation_paper
+fresh benchmark;           $B --density all $ALL --out results/benchmark
+fresh benchmark_paperset;  $B --density all $ALL $P --out results/benchmark_paperset
+# the faithful reproduction: the paper's checkpoints and agent mode
+fresh benchmark_paper;     $B --density all $ALL $P --agent-mode paper --out results/benchmark_paper
+fresh ablation;            $B --ablation --out results/ablation
+fresh ablation_paper;      $B --ablation $P --agent-mode paper --out results/ablation_paper
 # the ablation at 200 trials per graph, so that the four strategies' 95 % intervals separate
-fresh ablation_200;     $B --ablation --trials 200 --out results/ablation_200
-# closed loop on the training scenes (unseen seeds), every shipped checkpoint
-fresh train_scenes
-$B --density train $ALL --out results/train_scenes \
-   --checkpoint gcil/checkpoints/gcil.pt gcil/checkpoints/gcil-fully-connected.pt gcil/checkpoints/gcil-star.pt \
-                gcil/checkpoints/gcil-unweighted.pt gcil/checkpoints/nn-cil.pt gcil/checkpoints/set-cil.pt
+fresh ablation_200;        $B --ablation --trials 200 --out results/ablation_200
+fresh ablation_200_paperset; $B --ablation --trials 200 $P --out results/ablation_200_paperset
+# closed loop on the training scenes (unseen seeds), every shipped checkpoint of both sets
+for set in family paper; do
+  dir=train_scenes$([ $set = paper ] && echo _paperset || true); fresh "$dir"
+  C=gcil/checkpoints/$set
+  $B --density train $ALL --out "results/$dir" \
+     --checkpoint $C/gcil.pt $C/gcil-fully-connected.pt $C/gcil-star.pt $C/gcil-unweighted.pt $C/nn-cil.pt $C/set-cil.pt
+done
 # an authored, held-out junction (networks/skew, made by networks/author.py; see its params.json)
 fresh skew;  $B --density all --net networks/skew/skew.net.xml $ALL --out results/skew
-# diagnosis: swap scenes and junctions
+fresh skew_paperset;  $B --density all --net networks/skew/skew.net.xml $ALL $P --out results/skew_paperset
+# diagnosis of the paper recipe's failure to generalise: swap scenes and junctions
 fresh diagnosis_test_scenes_on_train_junction
-$B --density easy middle hard --net networks/train/train.net.xml --out results/diagnosis_test_scenes_on_train_junction
+$B --density easy middle hard --net networks/train/train.net.xml $P --out results/diagnosis_test_scenes_on_train_junction
 fresh diagnosis_train_scenes_on_test_junction
-$B --density train --net networks/test/test.net.xml --out results/diagnosis_train_scenes_on_test_junction
+$B --density train --net networks/test/test.net.xml $P --out results/diagnosis_train_scenes_on_test_junction
 # the rule-based rows on every scene of the shipped junctions
 fresh rule_based; mkdir -p results/rule_based
 $PY -m evaluation.survey --policy expert blind --seeds 70 --csv results/rule_based/trials.csv \
@@ -45,12 +55,17 @@ done
 $PY evaluation/tables.py results/expert_junctions/*-follow results/expert_junctions/*-paper \
     --out results/expert_junctions/README.md
 
-for d in benchmark benchmark_paper ablation ablation_paper ablation_200 train_scenes skew \
+for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
+         train_scenes train_scenes_paperset skew skew_paperset \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null
 done
 $PY evaluation/compare.py results/benchmark --ablation results/ablation --out results/paper_comparison.md
 $PY evaluation/compare.py results/benchmark_paper --ablation results/ablation_paper --out results/paper_comparison_paper.md
+# both checkpoint sets side by side (test junction, skew, training scenes)
+$PY evaluation/tables.py results/benchmark results/benchmark_paperset results/skew results/skew_paperset \
+    results/train_scenes results/train_scenes_paperset --method gcil nn-cil set-cil expert blind \
+    --out results/checkpoint_sets.md
 # animations of one hard trial (replayed from its seed; checked against trials.csv)
 mkdir -p results/animations
 for m in gcil expert; do
