@@ -255,6 +255,29 @@ def gcil_act(ego, agents, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
 
 
 @njit(cache=True)
+def gcil_act_encoded(ego, agents, route, es, as_, code, alpha_m, nearest, normalise, n_enc, e1, f1, e2, f2,
+                     g1, g2, g3, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+    """:func:`gcil_act` for G-CIL with the recipe options: a node encoder of ``n_enc`` (0-2)
+    layers ``(e1, f1)``, ``(e2, f2)`` before the GCN, and mean (``normalise``) or sum
+    aggregation. The arithmetic of :meth:`CompiledForward.__call__`, in one call."""
+    xe, xa, pos = observe(ego, agents)
+    xe = xe / es[:6]
+    for i in range(xa.shape[0]):
+        for j in range(6):
+            xa[i, j] /= as_[j]
+    adj = adjacency(pos, code, alpha_m, nearest) if normalise else adjacency_raw(pos, code, alpha_m, nearest)
+    h = node_matrix(xe, xa)
+    if n_enc >= 1:
+        h = relu_rows(h, e1, f1)
+    if n_enc >= 2:
+        h = relu_rows(h, e2, f2)
+    p = gcil_perception_h(h, xe, adj, g1, g2, g3)
+    if route.shape[0]:
+        p = np.concatenate((p, route / es[6:]))
+    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+
+
+@njit(cache=True)
 def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     """The padded agent rows (nearest first, stable), their mask and the graph over the
     ego and those rows: the Gymnasium env's observation arrays, in one call."""
@@ -295,6 +318,10 @@ class CompiledForward:
             self.normalise = ref.normalise
             self.fused = not self.encoder and self.normalise
             """The paper's G-CIL: the whole step in one call (:func:`gcil_act`)."""
+            empty = (np.zeros((1, 1)), np.zeros(1))
+            self.encoded = None if len(self.encoder) > 2 else \
+                (self.normalise, len(self.encoder), *(self.encoder + [empty, empty])[0], *(self.encoder + [empty, empty])[1])
+            """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
@@ -307,6 +334,9 @@ class CompiledForward:
         if self.kind == "gcil" and self.fused:
             return gcil_act(ego, agents, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
                             *self.trunk, *self.branches[branch])
+        if self.kind == "gcil" and self.encoded is not None:
+            return gcil_act_encoded(ego, agents, route, self.es, self.as_, self.code, self.alpha, self.k,
+                                    *self.encoded, *self.gcn, *self.trunk, *self.branches[branch])
         xe, xa, pos = observe(ego, agents)
         if route.shape[0]:
             xe = np.concatenate((xe, route))

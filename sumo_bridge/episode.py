@@ -99,12 +99,19 @@ class Observation:
         (computed once per observation, like :meth:`features`)."""
         cached = self.__dict__.get("_route")
         if cached is None:
-            e, path, s = self.ego, self.path, self.path_s_m
-            ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
-            move = self.movement
-            cached = self.__dict__["_route"] = F.route_features(
-                e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead, move.entry_s_m - s, move.exit_s_m - s)
+            e, path, s, move = self.ego, self.path, self.path_s_m, self.movement
+            cached = self.__dict__["_route"] = F.route_features_path(
+                path._pts, path._s, s, e.x, e.y, e.yaw, self.lateral_m, move.entry_s_m - s, move.exit_s_m - s,
+                F.LOOKAHEAD_ARRAY, F.ROUTE_CLIP_M)
         return cached
+
+    def route_features_reference(self) -> np.ndarray:
+        """:meth:`route_features` through :meth:`Polyline.point_at` and
+        :func:`sumo_bridge.features.route_features` (the plain-Python reference)."""
+        e, path, s, move = self.ego, self.path, self.path_s_m, self.movement
+        ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
+        return F.route_features(e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead, move.entry_s_m - s,
+                                move.exit_s_m - s)
 
     def node_features(self) -> np.ndarray:
         return F.node_features(*self.features())

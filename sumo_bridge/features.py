@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .errors import ConfigError
 
@@ -107,3 +108,37 @@ def route_features(x: float, y: float, yaw: float, lateral_m: float, path_headin
     out[-2] = min(max(to_entry_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
     out[-1] = min(max(to_exit_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
     return out
+
+
+@njit(cache=True)
+def route_features_path(pts, sl, s_m, x, y, yaw, lateral_m, to_entry_m, to_exit_m, ahead_m, clip_m):
+    """:func:`route_features` with the path given as its points ``pts`` (n, 2) and arc
+    lengths ``sl`` (n,), the look-ahead points found as ``Polyline.point_at`` finds them
+    (the same arithmetic, compiled: the closed loop computes this every step; tested
+    equal to the Python path)."""
+    n = sl.shape[0]
+    m = ahead_m.shape[0]
+    out = np.empty(2 * m + 4)
+    c, s = math.cos(yaw), math.sin(yaw)
+    heading = 0.0
+    for k in range(m + 1):  # k = 0: the projection itself (its heading); then ``ahead_m``
+        q = s_m if k == 0 else s_m + ahead_m[k - 1]
+        q = min(max(q, 0.0), sl[n - 1])
+        i = np.searchsorted(sl, q, side="right") - 1
+        i = min(max(i, 0), n - 2)
+        x0, y0, x1, y1 = pts[i, 0], pts[i, 1], pts[i + 1, 0], pts[i + 1, 1]
+        u = (q - sl[i]) / (sl[i + 1] - sl[i])
+        if k == 0:
+            heading = math.atan2(y1 - y0, x1 - x0)
+            continue
+        dx, dy = x0 + u * (x1 - x0) - x, y0 + u * (y1 - y0) - y
+        out[2 * k] = c * dx + s * dy
+        out[2 * k + 1] = -s * dx + c * dy
+    out[0] = lateral_m
+    out[1] = math.atan2(math.sin(yaw - heading), math.cos(yaw - heading))
+    out[2 * m + 2] = min(max(to_entry_m, -clip_m), clip_m)
+    out[2 * m + 3] = min(max(to_exit_m, -clip_m), clip_m)
+    return out
+
+
+LOOKAHEAD_ARRAY = np.array(LOOKAHEAD_M)

@@ -69,25 +69,58 @@ def test_projecting_all_points_at_once_equals_one_by_one():
             assert m.path.project_all(np.zeros((0, 4))) == []
 
 
+@pytest.mark.parametrize("checkpoint_set", ["family", "paper"])
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
-def test_fused_step_equals_features_then_forward(kind):
+def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
+    """Both sets: the paper's G-CIL (fused gcil_act), the family's with a node encoder,
+    sum aggregation and route features (gcil_act_encoded), NN-CIL and Set-CIL."""
     from gcil._fast import observe
-    pol = make_policy(kind)
+    pol = make_policy(kind, checkpoint_set=checkpoint_set)
+    assert pol.route == (checkpoint_set == "family")
+    if kind == "gcil":
+        assert (pol._fast.encoded is not None and not pol._fast.fused) == (checkpoint_set == "family")
     rng = np.random.default_rng(2)
     for n in (0, 1, 5, 9):
         ego = np.array([rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-math.pi, math.pi), rng.uniform(0, 9),
                         rng.uniform(-0.2, 0.2), rng.uniform(-40, 40), rng.uniform(-40, 40), 8.0])
         agents = np.column_stack([rng.uniform(-40, 40, (n, 2)), rng.uniform(-math.pi, math.pi, n), rng.uniform(0, 12, n)])
+        route = rng.uniform(-20, 20, 10) if pol.route else np.zeros(0)
         xe, xa, pos = observe(ego, agents)
         np.testing.assert_allclose(xe, F.ego_features(*ego[:5], tuple(ego[5:7]), ego[7]), rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(xa, F.agent_features(*ego[:5], agents), rtol=1e-12, atol=1e-12)
         for branch, command in enumerate(("forward", "left", "right")):
-            fused = pol._fast.act_raw(ego, agents, np.zeros(0), branch)
-            ref = pol._np(*pol_inputs(pol, xe, xa, pos), branch)
+            fused = pol._fast.act_raw(ego, agents, route, branch)
+            ref = pol._np(*pol_inputs(pol, np.concatenate([xe, route]), xa, pos), branch)
             np.testing.assert_allclose(fused, ref, rtol=1e-10, atol=1e-12)
 
 
 def pol_inputs(pol, xe, xa, pos):
     from gcil.graphs import adjacency
-    adj = adjacency(pos, strategy=pol.graph) if pol._gcil else None
+    adj = adjacency(pos, strategy=pol.graph, alpha_m=pol.alpha_m, normalise=pol.normalise) if pol._gcil else None
     return xe, xa, adj
+
+
+def test_compiled_route_features_equal_the_python_path(sim, test_junction):
+    """Every state of an expert-driven trial per test scene: the compiled look-ahead and
+    the reference (Polyline.point_at, features.route_features) agree exactly."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial
+    expert, cfg, states = ExpertPolicy(), TrialConfig(), 0
+    for scene in TEST_SCENES[::2]:
+        loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 3, cfg), record=False)
+        obs = loop.observation
+        while obs is not None:
+            np.testing.assert_array_equal(obs.route_features(), obs.route_features_reference())
+            states += 1
+            obs = loop.advance(*expert.act(obs, loop.spec.command))
+    assert states > 500
+    # past both ends of the path the look-ahead clamps as point_at does
+    path = test_junction.ego_approach().movements["left"].path
+    for s_m in (-5.0, 0.0, path.length - 1.0, path.length + 30.0):
+        got = F.route_features_path(path._pts, path._s, s_m, 1.0, 2.0, 0.3, 0.5, 70.0, -70.0, F.LOOKAHEAD_ARRAY,
+                                    F.ROUTE_CLIP_M)
+        ahead = [path.point_at(s_m + d)[:2] for d in F.LOOKAHEAD_M]
+        np.testing.assert_array_equal(got, F.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
+                                                            70.0, -70.0))
