@@ -291,6 +291,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     t0 = time.perf_counter()
     data, total_steps = record(plan, noisy, ego_cfg, trial_cfg, progress, workers=workers, executor=executor,
                                address=address)
+    if not data.episodes["seed"]:
+        raise GcilError(f"none of the {len(plan)} episodes could be played (see the warnings); nothing written")
     wall = time.perf_counter() - t0
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),

@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import subprocess
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -36,7 +37,7 @@ from pathlib import Path
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError, GcilError
 
-from . import collect, train
+from . import train
 from . import dataset as D
 from .shipped import CHECKPOINT_SETS, SHIPPED, check_set, set_dir
 
@@ -94,8 +95,12 @@ def _dataset(data: Path, collect_cmd: list[str]) -> dict:
         data.parent.mkdir(parents=True, exist_ok=True)
         print("collecting: python -m gcil.collect " + " ".join(collect_cmd), flush=True)
         t0 = time.perf_counter()
-        if collect.main(collect_cmd) != 0:
-            raise GcilError(f"collection into {data} failed")
+        # its own process: libsumo holds one simulation per process, and the caller may have one
+        res = subprocess.run([sys.executable, "-m", "gcil.collect", *collect_cmd], check=False,
+                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if res.returncode != 0:
+            last = (res.stderr.strip().splitlines() or ["no message"])[-1]
+            raise GcilError(f"collection into {data} failed: {last}")
         wall = round(time.perf_counter() - t0, 1)
     ds = D.load(data)
     return {"command": ds.meta.get("made_by", "python -m gcil.collect " + " ".join(collect_cmd)),
@@ -174,7 +179,6 @@ def _runs(members) -> list[tuple[int, int]]:
 def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
     """The training and validation members (built by ``networks/family.py`` when missing)
     and the commands that build them."""
-    import subprocess
     script = Path(__file__).resolve().parent.parent / "networks" / "family.py"
     members = set(FAMILY_TRAIN) | set(FAMILY_VAL)
     cmds = [["--first", str(first), "--count", str(count), "--seed", str(FAMILY_SEED), "--out", _relative(work / "family")]

@@ -109,3 +109,13 @@ def test_collect_with_ray_missing_is_one_line(tmp_path):
     res = collect(tmp_path / "x.npz", "--executor", "ray", env=env)
     assert res.returncode == 2 and "--executor ray needs Ray" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_collect_writes_nothing_when_no_episode_could_be_played(sim, tmp_path, capsys):
+    """Here libsumo's one simulation is taken (the session's), so every episode fails: the
+    command says so in one line and writes no empty dataset."""
+    from gcil import collect as C
+    sim.reset(0)  # started: this process's one libsumo simulation is in use
+    assert C.main(["--out", str(tmp_path / "x.npz"), "--episodes", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].startswith("error: none of the 3 episodes could be played") and not (tmp_path / "x.npz").exists()
