@@ -273,7 +273,7 @@ def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc:
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[str] | None,
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
-            address: str | None = None) -> dict:
+            address: str | None = None, expert_intent: str = "known") -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -282,7 +282,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     from sumo_bridge.scenes import get_scene
 
     presets = [get_scene(s) for s in scenes]
-    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig()
+    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig(intent=expert_intent)
     plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0))
     if not plan:
         raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
@@ -334,6 +334,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
     ap.add_argument("--agent-mode", default="follow",
                     help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
+    ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
+                    "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
     ap.add_argument("--workers", type=int, default=1, help="processes playing episodes (default: 1); the "
                     "dataset is the same for any count")
     ap.add_argument("--executor", default="process", help="process (local workers, default) or ray "
@@ -345,6 +347,8 @@ def main(argv: list[str] | None = None) -> int:
 
     from .parallel import check_executor
     check_executor(args.executor, args.workers)
+    from sumo_bridge.expert import ExpertConfig
+    ExpertConfig(intent=args.expert_intent)  # an unknown intent: one line before anything runs
     from sumo_bridge.scenes import get_scene
     check_agent_mode(args.agent_mode)
     if args.episodes < 1:
@@ -370,7 +374,7 @@ def main(argv: list[str] | None = None) -> int:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
                           random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
-                          address=args.address)
+                          address=args.address, expert_intent=args.expert_intent)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

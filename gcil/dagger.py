@@ -84,17 +84,18 @@ class MixtureFactory:
     do not depend on which worker plays the episode. Picklable (sent to workers); each
     process loads the learner once."""
 
-    def __init__(self, checkpoint: str, beta: float, seed: int, iteration: int, ego_cfg) -> None:
+    def __init__(self, checkpoint: str, beta: float, seed: int, iteration: int, ego_cfg, expert_cfg) -> None:
         self.checkpoint, self.beta, self.seed, self.iteration, self.ego_cfg = checkpoint, beta, seed, iteration, ego_cfg
+        self.expert_cfg = expert_cfg
 
     def __call__(self, n: int, preset, k: int) -> MixtureRecorder:
         from sumo_bridge.expert import ExpertPolicy
 
         from .parallel import worker_state
         state = worker_state()
-        key = ("dagger", self.checkpoint)
+        key = ("dagger", self.checkpoint, self.expert_cfg)
         if key not in state:
-            state[key] = (ExpertPolicy(self.ego_cfg), LearnedPolicy.from_checkpoint(self.checkpoint))
+            state[key] = (ExpertPolicy(self.ego_cfg, self.expert_cfg), LearnedPolicy.from_checkpoint(self.checkpoint))
         expert, learner = state[key]
         return MixtureRecorder(expert, learner, self.beta, np.random.default_rng([self.seed, self.iteration, n, k, 11]))
 
@@ -109,7 +110,8 @@ def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
     presets = [get_scene(s) for s in args.scenes]
     # trial seeds of iteration i: disjoint blocks, so every iteration meets new traffic
     plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes))
-    mixture = MixtureFactory(str(prev_ckpt), beta, args.seed, i, ego_cfg)
+    from sumo_bridge.expert import ExpertConfig
+    mixture = MixtureFactory(str(prev_ckpt), beta, args.seed, i, ego_cfg, ExpertConfig(intent=args.expert_intent))
     data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}",
                      workers=args.workers, executor=args.executor, address=args.address)
     return data.arrays()
@@ -162,6 +164,7 @@ def _check_same_run(out: Path, args) -> None:
     except (OSError, ValueError, KeyError, TypeError):
         raise ConfigError(f"--resume: {out}/run.json is missing or unreadable, so the run cannot be matched; "
                           "start it in another --out") from None
+    before.setdefault("expert_intent", "known")  # runs from before the option labelled with the known intent
     now = {k: v for k, v in vars(args).items() if k != "resume"}
     diff = [k for k in sorted(set(before) | set(now)) if k not in RESUMABLE_CHANGES and before.get(k) != now.get(k)]
     if diff:
@@ -252,6 +255,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--val-trials", type=int, default=10, help="validation seeds per scene and net (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="seeds training, mixture draws and trial seeds (default: 0)")
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
+    ap.add_argument("--expert-intent", default="known", help="the labeller: known (default) or any "
+                    "(see gcil.collect --expert-intent)")
     ap.add_argument("--workers", type=int, default=1, help="processes playing the rollouts (default: 1; the "
                     "aggregate is the same for any count)")
     ap.add_argument("--executor", default="process", help="process (default) or ray: the rollouts as Ray tasks")
@@ -272,6 +277,8 @@ def main(argv: list[str] | None = None) -> int:
     check_held_out(args.net + args.val_net)
     from .parallel import check_executor
     check_executor(args.executor, args.workers)
+    from sumo_bridge.expert import ExpertConfig
+    ExpertConfig(intent=args.expert_intent)
     for s in args.scenes:
         get_scene(s)
     for net in args.net + args.val_net:

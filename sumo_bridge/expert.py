@@ -35,6 +35,7 @@ import numpy as np
 from numba import njit
 
 from .config import EgoConfig
+from .errors import ConfigError
 from .kinematics import clip_unit
 from .pursuit import PursuitConfig, pursuit_steer
 
@@ -82,6 +83,19 @@ class ExpertConfig:
     lane_match_m: float = 2.0
     """On a multi-lane road, an agent within this distance of a lane's path may be on
     that lane (changing into it or out of it) (m)."""
+    intent: str = "known"
+    """``known``: each agent's planned movement is known (privileged; the upper bound the
+    benchmark's expert is). ``any``: an agent may take any movement from its approach
+    until its position tells them apart (inside the junction, as for lane changes: the
+    nearest path and any within ``lane_match_m``) - what a driver who cannot read
+    intentions, such as a learned policy, must allow for; a labeller it can imitate."""
+
+    def __post_init__(self) -> None:
+        if self.intent not in INTENTS:
+            raise ConfigError(f"unknown expert intent {self.intent!r}; known: {', '.join(INTENTS)}")
+
+
+INTENTS = ("known", "any")
 
 
 class _Crossing(NamedTuple):
@@ -217,14 +231,16 @@ class ExpertPolicy:
         path, top speed, acceleration, zones). On a multi-lane road the agent may be on
         another lane than planned: SUMO changes lanes from one step to the next, so before
         its junction entry every lane-level movement between its edges counts; inside the
-        junction the nearest one and any within ``lane_match_m``."""
+        junction the nearest one and any within ``lane_match_m``. With ``intent="any"`` the
+        movements to the agent's other exits count the same way."""
         cfg, ego_move = self.cfg, obs.movement
         out = []
         for a, plan in crossing:
             top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
             accel = cfg.agent_accel_mps2
-            if plan.alternatives:
-                moves = [(m, m.path.project(a.x, a.y)) for m in (plan.movement,) + plan.alternatives]
+            cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
+            if len(cands) > 1:
+                moves = [(m, m.path.project(a.x, a.y)) for m in cands]
                 m0, p0 = min(moves, key=lambda mp: abs(mp[1].lateral_m))
                 if p0.s_m > m0.entry_s_m:
                     moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]

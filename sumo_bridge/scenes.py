@@ -211,6 +211,10 @@ class AgentPlan:
     alternatives: tuple = ()
     """The other lane-level movements between the same edges (multi-lane roads): SUMO's
     lane changing may take the agent through any of them."""
+    possible: tuple = ()
+    """The movements to the agent's other exits from its approach (each with its lane-level
+    alternatives): what an expert that does not know intentions allows for
+    (``ExpertConfig.intent="any"``)."""
 
     @property
     def length_m(self) -> float:
@@ -390,8 +394,10 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
+        others = [m for c, m in roles[spec.role].movements.items() if c != spec.command]
+        possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
         agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
-                                junction.alternatives(am)))
+                                junction.alternatives(am), possible))
     agents = _separate(agents, move.approach_lane, ego_pos)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))

@@ -108,3 +108,43 @@ def test_collector_bad_input_is_one_line_exit_2(tmp_path, args, needle):
     assert res.returncode == 2
     assert needle in res.stderr and len(res.stderr.strip().splitlines()) == 1
     assert "Traceback" not in res.stderr
+
+
+def test_an_intent_blind_expert_is_never_faster_and_waits_where_the_plan_would_not(sim, test_junction):
+    """``intent="any"`` allows for every movement from an agent's approach: on every state
+    of these trials its target speed is at most the known-intent expert's, and lower on
+    some (an agent that will turn away may still cross, for all it knows)."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertConfig
+    from sumo_bridge.scenes import get_scene
+    known, blind_to_intent, cfg = ExpertPolicy(), ExpertPolicy(cfg=ExpertConfig(intent="any")), TrialConfig()
+    lower = states = 0
+    for scene in ("easy-forward", "easy-right", "middle-left", "hard-right"):
+        loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 1, cfg), record=False)
+        assert all(len(p.possible) >= 1 for p in loop.spec.agents if p.movement.from_edge != loop.spec.movement.from_edge)
+        obs = loop.observation
+        while obs is not None:
+            t_known, t_any = known.target_speed(obs)[0], blind_to_intent.target_speed(obs)[0]
+            assert t_any <= t_known + 1e-9
+            lower += t_any < t_known - 1e-9
+            states += 1
+            obs = loop.advance(*blind_to_intent.act(obs, loop.spec.command))
+    assert states > 300 and lower > 10
+
+
+def test_expert_intent_is_recorded_and_checked(tmp_path):
+    from gcil import dataset as D
+    from sumo_bridge.errors import ConfigError
+    from sumo_bridge.expert import ExpertConfig
+    with pytest.raises(ConfigError, match="unknown expert intent 'psychic'; known: known, any"):
+        ExpertConfig(intent="psychic")
+    out = tmp_path / "any.npz"
+    res = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(out), "--episodes", "2", "--quiet",
+                          "--expert-intent", "any"], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "'intent': 'any'" in str(D.load(out).meta["expert_config"]) or \
+        D.load(out).meta["expert_config"].get("intent") == "any"
+    bad = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(tmp_path / "b.npz"), "--expert-intent",
+                          "psychic"], capture_output=True, text=True, cwd=ROOT, timeout=120)
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1 and "expert intent" in bad.stderr
