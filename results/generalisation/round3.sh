@@ -83,12 +83,45 @@ traffic() {
   # shellcheck disable=SC2086
   OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-traffic.csv" > /dev/null
 }
+# (f) DAgger on the shipped recipe with a larger expert share (0.8 instead of 0.5): the
+# mixture stays nearer the expert's states, whose labels the learner fits best
+dagger08() {
+  TRAIN_NETS=$(fam 0 1 2 3 4 5 6 7 8)
+  for s in $SEEDS; do
+    # shellcheck disable=SC2086
+    $PY -m gcil.dagger --data "$WORK/family.npz" --net $TRAIN_NETS --val-net $VAL --out "$WORK3/dagger08-s$s" \
+        --model gcil --features route --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 \
+        --iterations 1 --beta 0.8 --episodes 10 --random-scenes 30 --train-iterations $ITER --val-trials 8 \
+        --seed $s --quiet --resume > /dev/null &
+    [ "$s" = 1 ] && wait
+  done
+  wait
+  for s in $SEEDS; do cp "$WORK3/dagger08-s$s/dagger.csv" "$OUT/dagger08-s$s.csv"; done
+}
+# (g) the shipped recipe with an intent-blind labeller (gcil.collect --expert-intent any): the
+# expert allows for any movement of an agent, as the learner, which cannot see intentions, must
+intent() {
+  TRAIN_NETS=$(fam 0 1 2 3 4 5 6 7 8)
+  # shellcheck disable=SC2086
+  [ -f "$WORK3/family-intent.npz" ] || $PY -m gcil.collect --out "$WORK3/family-intent.npz" --episodes 30 \
+      --net $TRAIN_NETS --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 --expert-intent any --workers 2 \
+      --quiet > /dev/null
+  cks=""
+  for s in $SEEDS; do
+    ck="$WORK3/gcil-encsum-intent-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family-intent.npz" --model gcil --features route \
+        --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
+        --out "$ck" --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-intent.csv" > /dev/null
+}
 # every recipe's validation scores in one table (mean [min-max] over seeds)
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
-# stages given as arguments run side by side (default: all five, then the summary)
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic)
+# stages given as arguments run side by side (default: all, then the summary)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic dagger08 intent)
 pids=()
 for stage in "${stages[@]}"; do "$stage" & pids+=($!); done
 for p in "${pids[@]}"; do wait "$p"; done
