@@ -16,6 +16,22 @@ fam() { for k in "$@"; do printf '%s/family/family-0-%03d/family-0-%03d.net.xml 
 VAL=$(fam 9 10 11 36 37 38 39 40 41)
 TRAIN_BIG=$(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35))
 
+# G-CIL with the shipped recipe's options (route features, sum aggregation, alpha 25 m, one
+# torch thread) on DATA, seeds $SEEDS, into $WORK3/TAG-s<seed>.pt; then the three scored on
+# the validation members into $OUT/CSV.   encsum DATA TAG CSV ITERATIONS ENCODER_WIDTHS...
+encsum() {
+  local data=$1 tag=$2 csv=$3 iters=$4 cks="" ck s
+  shift 4
+  for s in $SEEDS; do
+    ck="$WORK3/$tag-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$data" --model gcil --features route --node-encoder "$@" \
+        --aggregation sum --alpha-m 25 --threads 1 --seed "$s" --iterations "$iters" --eval-every 500 --out "$ck" \
+        --quiet > /dev/null
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/$csv" > /dev/null
+}
+
 # (a) every round-1/2 recipe trained on the family, three seeds, scored on the validation members
 ranked() {
   cks=""
@@ -32,38 +48,15 @@ bigger() {
   # shellcheck disable=SC2086
   [ -f "$WORK3/family33.npz" ] || $PY -m gcil.collect --out "$WORK3/family33.npz" --episodes 15 --net $TRAIN_BIG \
       --random-scenes 40 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
-  cks=""
-  for s in $SEEDS; do
-    ck="$WORK3/gcil-encsum-family33-s$s.pt"; cks+=" $ck"
-    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family33.npz" --model gcil --features route --node-encoder 64 64 \
-        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 --out "$ck" --quiet > /dev/null
-  done
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-family33.csv" > /dev/null
+  encsum "$WORK3/family33.npz" gcil-encsum-family33 validation-family33.csv "$ITER" 64 64
 }
 # (c) (b) with twice the optimiser steps (more data may carry a longer training)
 long() {
-  cks=""
-  for s in $SEEDS; do
-    ck="$WORK3/gcil-encsum-family33-12k-s$s.pt"; cks+=" $ck"
-    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family33.npz" --model gcil --features route --node-encoder 64 64 \
-        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations 12000 --eval-every 500 --out "$ck" \
-        --quiet > /dev/null
-  done
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-family33-12k.csv" > /dev/null
+  encsum "$WORK3/family33.npz" gcil-encsum-family33-12k validation-family33-12k.csv 12000 64 64
 }
 # (d) a wider per-node encoder (128 128) on the 9 members
 wide() {
-  cks=""
-  for s in $SEEDS; do
-    ck="$WORK3/gcil-encsum128-family-s$s.pt"; cks+=" $ck"
-    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/family.npz" --model gcil --features route --node-encoder 128 128 \
-        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 --out "$ck" \
-        --quiet > /dev/null
-  done
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-encsum128.csv" > /dev/null
+  encsum "$WORK/family.npz" gcil-encsum128-family validation-encsum128.csv "$ITER" 128 128
 }
 # (e) the 9 members with more sampled traffic per junction (200 scenes, 20 episodes of each
 # training scene; 60 and 30 before): the failures on validation are collisions with agents
@@ -73,15 +66,7 @@ traffic() {
   # shellcheck disable=SC2086
   [ -f "$WORK3/family-traffic.npz" ] || $PY -m gcil.collect --out "$WORK3/family-traffic.npz" --episodes 20 \
       --net $TRAIN_NETS --random-scenes 200 --noise-prob 0.3 --noise-max 0.3 --quiet > /dev/null
-  cks=""
-  for s in $SEEDS; do
-    ck="$WORK3/gcil-encsum-traffic-s$s.pt"; cks+=" $ck"
-    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family-traffic.npz" --model gcil --features route \
-        --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
-        --out "$ck" --quiet > /dev/null
-  done
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-traffic.csv" > /dev/null
+  encsum "$WORK3/family-traffic.npz" gcil-encsum-traffic validation-traffic.csv "$ITER" 64 64
 }
 # (f) DAgger on the shipped recipe with a larger expert share (0.8 instead of 0.5): the
 # mixture stays nearer the expert's states, whose labels the learner fits best
@@ -106,15 +91,7 @@ intent() {
   [ -f "$WORK3/family-intent.npz" ] || $PY -m gcil.collect --out "$WORK3/family-intent.npz" --episodes 30 \
       --net $TRAIN_NETS --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 --expert-intent any --workers 2 \
       --quiet > /dev/null
-  cks=""
-  for s in $SEEDS; do
-    ck="$WORK3/gcil-encsum-intent-s$s.pt"; cks+=" $ck"
-    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family-intent.npz" --model gcil --features route \
-        --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
-        --out "$ck" --quiet > /dev/null
-  done
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-intent.csv" > /dev/null
+  encsum "$WORK3/family-intent.npz" gcil-encsum-intent validation-intent.csv "$ITER" 64 64
 }
 # every recipe's validation scores in one table (mean [min-max] over seeds)
 summary() {
