@@ -316,33 +316,8 @@ def _relative_net(net: str) -> str:
         return str(Path(net).resolve())
 
 
-@guarded
-def main(argv: list[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    ap = argparse.ArgumentParser(prog="python -m gcil.collect", description=__doc__.splitlines()[0])
-    ap.add_argument("--out", required=True, help="dataset file to write (.npz)")
-    ap.add_argument("--episodes", type=int, default=100, help="episodes per scene (default: 100)")
-    ap.add_argument("--seed", type=int, default=0, help="first trial seed; also seeds the noise (default: 0)")
-    ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"],
-                    help="scene presets (default: the three training scenes)")
-    ap.add_argument("--net", nargs="+", help="play the scenes on these .net.xml files instead of their shipped nets "
-                    "(several: every scene on every net)")
-    ap.add_argument("--random-scenes", type=int, default=0,
-                    help="with --net: also this many sampled scenes per net (sumo_bridge.scenes.sample_scene)")
-    ap.add_argument("--noise-prob", type=float, default=0.0,
-                    help="rate of noise stretches per simulated second (default: 0, no noise)")
-    ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
-    ap.add_argument("--agent-mode", default="follow",
-                    help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
-    ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
-                    "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
-    ap.add_argument("--workers", type=int, default=1, help="processes playing episodes (default: 1); the "
-                    "dataset is the same for any count")
-    ap.add_argument("--executor", default="process", help="process (local workers, default) or ray "
-                    "(episodes as Ray tasks; pip install -e \".[ray]\")")
-    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
-    ap.add_argument("--quiet", action="store_true", help="no progress bar")
-    args = ap.parse_args(argv)
+def _checked(args) -> Path:
+    """The output path, once every option is valid (each bad one: a one-line error)."""
     from sumo_bridge.config import check_agent_mode
 
     from .parallel import check_executor
@@ -370,6 +345,37 @@ def main(argv: list[str] | None = None) -> int:
         from sumo_bridge.junction import Junction
         for net in args.net:
             Junction.from_net(net)
+    return out
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.collect", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True, help="dataset file to write (.npz)")
+    ap.add_argument("--episodes", type=int, default=100, help="episodes per scene (default: 100)")
+    ap.add_argument("--seed", type=int, default=0, help="first trial seed; also seeds the noise (default: 0)")
+    ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"],
+                    help="scene presets (default: the three training scenes)")
+    ap.add_argument("--net", nargs="+", help="play the scenes on these .net.xml files instead of their shipped nets "
+                    "(several: every scene on every net)")
+    ap.add_argument("--random-scenes", type=int, default=0,
+                    help="with --net: also this many sampled scenes per net (sumo_bridge.scenes.sample_scene)")
+    ap.add_argument("--noise-prob", type=float, default=0.0,
+                    help="rate of noise stretches per simulated second (default: 0, no noise)")
+    ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
+    ap.add_argument("--agent-mode", default="follow",
+                    help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
+    ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
+                    "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
+    ap.add_argument("--workers", type=int, default=1, help="processes playing episodes (default: 1); the "
+                    "dataset is the same for any count")
+    ap.add_argument("--executor", default="process", help="process (local workers, default) or ray "
+                    "(episodes as Ray tasks; pip install -e \".[ray]\")")
+    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = ap.parse_args(argv)
+    out = _checked(args)
     try:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
