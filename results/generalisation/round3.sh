@@ -93,12 +93,26 @@ intent() {
       --quiet > /dev/null
   encsum "$WORK3/family-intent.npz" gcil-encsum-intent validation-intent.csv "$ITER" 64 64
 }
+# (h) (g) and (f) together: the intent-blind labeller for the demonstrations and for DAgger
+intent_dagger() {
+  TRAIN_NETS=$(fam 0 1 2 3 4 5 6 7 8)
+  for s in $SEEDS; do
+    # shellcheck disable=SC2086
+    $PY -m gcil.dagger --data "$WORK3/family-intent.npz" --net $TRAIN_NETS --val-net $VAL \
+        --out "$WORK3/dagger08-intent-s$s" --model gcil --features route --node-encoder 64 64 --aggregation sum \
+        --alpha-m 25 --threads 1 --iterations 1 --beta 0.8 --episodes 10 --random-scenes 30 --expert-intent any \
+        --train-iterations $ITER --val-trials 8 --seed $s --quiet --resume > /dev/null &
+    [ "$s" = 1 ] && wait
+  done
+  wait
+  for s in $SEEDS; do cp "$WORK3/dagger08-intent-s$s/dagger.csv" "$OUT/dagger08-intent-s$s.csv"; done
+}
 # every recipe's validation scores in one table (mean [min-max] over seeds)
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
 # stages given as arguments run side by side (default: all, then the summary)
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic dagger08 intent)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic dagger08 intent intent_dagger)
 pids=()
 for stage in "${stages[@]}"; do "$stage" & pids+=($!); done
 for p in "${pids[@]}"; do wait "$p"; done
