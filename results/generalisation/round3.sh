@@ -107,12 +107,29 @@ intent_dagger() {
   wait
   for s in $SEEDS; do cp "$WORK3/dagger08-intent-s$s/dagger.csv" "$OUT/dagger08-intent-s$s.csv"; done
 }
+# (i) two more seeds (3, 4) of the shipped recipe and of (g), for a five-seed comparison
+more_seeds() {
+  local cks="" ck s
+  for s in 3 4; do
+    ck="$WORK3/gcil-encsum-family-route-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/family.npz" --model gcil --features route --node-encoder 64 64 \
+        --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 --out "$ck" \
+        --quiet > /dev/null &
+    ck="$WORK3/gcil-encsum-intent-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK3/family-intent.npz" --model gcil --features route \
+        --node-encoder 64 64 --aggregation sum --alpha-m 25 --threads 1 --seed $s --iterations $ITER --eval-every 500 \
+        --out "$ck" --quiet > /dev/null &
+    wait
+  done
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-more-seeds.csv" > /dev/null
+}
 # every recipe's validation scores in one table (mean [min-max] over seeds)
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
 # stages given as arguments run side by side (default: all, then the summary)
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic dagger08 intent intent_dagger)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(ranked bigger long wide traffic dagger08 intent intent_dagger more_seeds)
 pids=()
 for stage in "${stages[@]}"; do "$stage" & pids+=($!); done
 for p in "${pids[@]}"; do wait "$p"; done
