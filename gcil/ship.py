@@ -11,7 +11,7 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   :data:`gcil.shipped.SHIPPED`, the paper's features, all with seed 0.
 - ``family``: ``networks/family.py`` (training and validation members, seed 0), one
   ``python -m gcil.collect`` over the training members (their three training scenes and
-  sampled traffic), then per checkpoint ``python -m gcil.train`` with the route features
+  sampled traffic, labelled by the intent-blind expert), then per checkpoint ``python -m gcil.train`` with the route features
   for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
   validation members (never the test junction or ``networks/skew``) and the best one is
   shipped. All candidates, their scores and the wall time of every stage are recorded.
@@ -49,8 +49,11 @@ FAMILY_TRAIN = tuple(range(9))
 """Family members (of seed :data:`FAMILY_SEED`) whose demonstrations train the models."""
 FAMILY_VAL = (9, 10, 11, 36, 37, 38, 39, 40, 41)
 """Family members that choose the seed; never trained on."""
+FAMILY_INTENT = "any"
+"""The labeller: the expert that allows for any movement of an agent (``ExpertConfig.intent``),
+as the learner, which cannot see intentions, must; best on validation over five seeds."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
-                  "--seed", "0"]
+                  "--seed", "0", "--expert-intent", FAMILY_INTENT]
 FAMILY_TRAIN_ARGS = ["--features", "route", "--iterations", "6000", "--eval-every", "500", "--threads", "1"]
 FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
                      "nn-cil": [], "set-cil": []}
@@ -198,7 +201,7 @@ def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
 def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
     work = Path(args.work)
     train_nets, val_nets, fam_cmd = _family_nets(work)
-    data = Path(args.data) if args.data else work / "family.npz"
+    data = Path(args.data) if args.data else work / f"family-{FAMILY_INTENT}.npz"
     prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL)}
     prov["dataset"] = _dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT + ["--quiet"])
     prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)

@@ -5,8 +5,10 @@ and G-CIL with the three ablation graphs), each in its folder under ``gcil/check
 with a ``PROVENANCE.json`` (every command that made it):
 
 - ``family`` (the default): route-aware ego features, demonstrations on a family of
-  sampled junctions (``networks/family.py``) with sampled traffic, three training seeds per
-  model and the seed chosen by closed-loop success on validation members of the family.
+  sampled junctions (``networks/family.py``) with sampled traffic, labelled by the expert
+  that allows for any movement of the other agents (``ExpertConfig(intent="any")``), three
+  training seeds per model and the seed chosen by closed-loop success on validation
+  members of the family.
 - ``paper``: the paper's recipe, the paper's ego features, demonstrations on the
   training junction only. The faithful reproduction (``--checkpoint-set paper``).
 
