@@ -17,7 +17,7 @@ the project installed (same commit) and the nets and checkpoints at the same pat
 """
 from __future__ import annotations
 
-from gcil.parallel import RETRIES, import_ray, start_ray
+from gcil.parallel import RETRIES, import_ray, ray_each
 
 __all__ = ["RETRIES", "import_ray", "run_ray"]
 
@@ -41,25 +41,7 @@ def _error_row(job, exc: BaseException) -> tuple[dict, list]:
 def run_ray(pending, record, workers: int, address: str | None = None) -> bool:
     """Run ``pending`` jobs as Ray tasks, at most ``workers`` at a time; ``record(row,
     traces)`` for each as it finishes. Returns True (a lost trial becomes an error row)."""
-    ray = import_ray()
-    started_here = start_ray(workers, address)
-    task = ray.remote(num_cpus=1, max_retries=RETRIES)(_task)
-    try:
-        queue = list(pending)
-        inflight: dict = {}
-        while queue or inflight:
-            while queue and len(inflight) < workers:
-                job = queue.pop(0)
-                inflight[task.remote(job)] = job
-            ready, _ = ray.wait(list(inflight), num_returns=1, timeout=1.0)
-            for ref in ready:
-                job = inflight.pop(ref)
-                try:
-                    row, traces = ray.get(ref)
-                except ray.exceptions.RayError as exc:  # the worker died RETRIES + 1 times
-                    row, traces = _error_row(job, exc)
-                record(row, traces)
-    finally:
-        if started_here:
-            ray.shutdown()
+    jobs = list(pending)
+    ray_each(_task, jobs, workers, address, lambda k, result: record(*result),
+             lambda k, exc: record(*_error_row(jobs[k], exc)))
     return True

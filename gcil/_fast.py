@@ -318,9 +318,9 @@ class CompiledForward:
             self.normalise = ref.normalise
             self.fused = not self.encoder and self.normalise
             """The paper's G-CIL: the whole step in one call (:func:`gcil_act`)."""
-            empty = (np.zeros((1, 1)), np.zeros(1))
-            self.encoded = None if len(self.encoder) > 2 else \
-                (self.normalise, len(self.encoder), *(self.encoder + [empty, empty])[0], *(self.encoder + [empty, empty])[1])
+            empty = (np.zeros((1, 1)), np.zeros(1))  # an absent layer's placeholder weights
+            (e1, f1), (e2, f2) = (self.encoder + [empty, empty])[:2]
+            self.encoded = None if len(self.encoder) > 2 else (self.normalise, len(self.encoder), e1, f1, e2, f2)
             """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest

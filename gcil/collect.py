@@ -173,6 +173,18 @@ def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_
                 yield n, net, sample_scene(rng, junction, f"random-{i}"), seed + i, i
 
 
+def shared_expert(ego_cfg, expert_cfg):
+    """The process's :class:`~sumo_bridge.expert.ExpertPolicy` for these configurations: one
+    per worker process, so its geometry caches last across episodes and pieces."""
+    from sumo_bridge.expert import ExpertPolicy
+
+    from .parallel import worker_state
+    state, key = worker_state(), ("expert", ego_cfg, expert_cfg)
+    if key not in state:
+        state[key] = ExpertPolicy(ego_cfg, expert_cfg)
+    return state[key]
+
+
 class NoiseFactory:
     """The recorder of each collection episode: the expert with CIL-style noise, its noise
     stream keyed by (run seed, scene, episode[, net]), so it does not depend on which
@@ -181,17 +193,11 @@ class NoiseFactory:
     def __init__(self, seed: int, prob: float, peak: float, dt: float, ego_cfg, expert_cfg) -> None:
         self.seed, self.prob, self.peak, self.dt = seed, prob, peak, dt
         self.ego_cfg, self.expert_cfg = ego_cfg, expert_cfg
-        self._expert = None
-
-    def __getstate__(self) -> dict:
-        return {**self.__dict__, "_expert": None}  # each process builds its own expert
 
     def __call__(self, n: int, preset, i: int) -> NoisyExpert:
-        if self._expert is None:
-            from sumo_bridge.expert import ExpertPolicy
-            self._expert = ExpertPolicy(self.ego_cfg, self.expert_cfg)
         key = [self.seed, COMMANDS.index(preset.command), i, sum(map(ord, preset.name))] + ([n] if n else [])
-        return NoisyExpert(self._expert, np.random.default_rng(key), self.prob, self.peak, self.dt)
+        return NoisyExpert(shared_expert(self.ego_cfg, self.expert_cfg), np.random.default_rng(key), self.prob,
+                           self.peak, self.dt)
 
 
 def _play(entries, make_recorder, ego_cfg, trial_cfg, sim) -> list:

@@ -89,15 +89,13 @@ class MixtureFactory:
         self.expert_cfg = expert_cfg
 
     def __call__(self, n: int, preset, k: int) -> MixtureRecorder:
-        from sumo_bridge.expert import ExpertPolicy
-
+        from .collect import shared_expert
         from .parallel import worker_state
-        state = worker_state()
-        key = ("dagger", self.checkpoint, self.expert_cfg)
+        state, key = worker_state(), ("learner", self.checkpoint)
         if key not in state:
-            state[key] = (ExpertPolicy(self.ego_cfg, self.expert_cfg), LearnedPolicy.from_checkpoint(self.checkpoint))
-        expert, learner = state[key]
-        return MixtureRecorder(expert, learner, self.beta, np.random.default_rng([self.seed, self.iteration, n, k, 11]))
+            state[key] = LearnedPolicy.from_checkpoint(self.checkpoint)
+        return MixtureRecorder(shared_expert(self.ego_cfg, self.expert_cfg), state[key], self.beta,
+                               np.random.default_rng([self.seed, self.iteration, n, k, 11]))
 
 
 def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:

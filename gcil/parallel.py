@@ -94,11 +94,14 @@ def map_ordered(fn: Callable, items: Iterable, workers: int = 1, executor: str =
     return out
 
 
-def _map_ray(fn, items, workers, address, done) -> list:
+def ray_each(fn, items, workers: int, address: str | None, on_result: Callable, on_lost: Callable) -> None:
+    """``fn(item)`` for every item as Ray tasks, at most ``workers`` in flight (Ray started
+    here, or joined at ``address``, and shut down again if started here); as each
+    finishes, ``on_result(k, result)``, or ``on_lost(k, exc)`` once Ray has retried a lost
+    worker :data:`RETRIES` times."""
     ray = import_ray()
     started_here = start_ray(workers, address)
     task = ray.remote(num_cpus=1, max_retries=RETRIES)(fn)
-    out: list = [None] * len(items)
     try:
         queue, inflight = list(enumerate(items)), {}
         while queue or inflight:
@@ -109,13 +112,26 @@ def _map_ray(fn, items, workers, address, done) -> list:
             for ref in ready:
                 k = inflight.pop(ref)
                 try:
-                    out[k] = ray.get(ref)
+                    result = ray.get(ref)
                 except ray.exceptions.RayError as exc:
-                    raise GcilError(f"ray: a worker was lost {RETRIES + 1} times on piece {k} "
-                                    f"({type(exc).__name__}); nothing was written") from None
-                if done:
-                    done(out[k])
+                    on_lost(k, exc)
+                    continue
+                on_result(k, result)
     finally:
         if started_here:
             ray.shutdown()
+
+
+def _map_ray(fn, items, workers, address, done) -> list:
+    out: list = [None] * len(items)
+
+    def keep(k, result):
+        out[k] = result
+        if done:
+            done(result)
+
+    def lost(k, exc):
+        raise GcilError(f"ray: a worker was lost {RETRIES + 1} times on piece {k} ({type(exc).__name__}); "
+                        "nothing was written")
+    ray_each(fn, items, workers, address, keep, lost)
     return out

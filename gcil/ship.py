@@ -11,8 +11,8 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   :data:`gcil.shipped.SHIPPED`, the paper's features, all with seed 0.
 - ``family``: ``networks/family.py`` (training and validation members, seed 0), one
   ``python -m gcil.collect`` over the training members (their three training scenes and
-  sampled traffic, labelled by the intent-blind expert), then per checkpoint ``python -m gcil.train`` with the route features
-  for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
+  sampled traffic, labelled by the intent-blind expert), then per checkpoint
+  ``python -m gcil.train`` with the route features for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
   validation members (never the test junction or ``networks/skew``) and the best one is
   shipped. All candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
@@ -90,6 +90,15 @@ def _member_nets(work: Path, members) -> list[str]:
             for k in members]
 
 
+def _run(args: list[str], what: str) -> None:
+    """``python ARGS`` in its own process; failing, a one-line error with its last message."""
+    res = subprocess.run([sys.executable, *args], check=False, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                         text=True)
+    if res.returncode != 0:
+        last = (res.stderr.strip().splitlines() or ["no message"])[-1]
+        raise GcilError(f"{what} failed: {last}")
+
+
 def _dataset(data: Path, collect_cmd: list[str]) -> dict:
     """Collect ``data`` when missing; its provenance (the command that made it, hash, steps,
     wall time of the collection when it ran here)."""
@@ -99,11 +108,7 @@ def _dataset(data: Path, collect_cmd: list[str]) -> dict:
         print("collecting: python -m gcil.collect " + " ".join(collect_cmd), flush=True)
         t0 = time.perf_counter()
         # its own process: libsumo holds one simulation per process, and the caller may have one
-        res = subprocess.run([sys.executable, "-m", "gcil.collect", *collect_cmd], check=False,
-                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        if res.returncode != 0:
-            last = (res.stderr.strip().splitlines() or ["no message"])[-1]
-            raise GcilError(f"collection into {data} failed: {last}")
+        _run(["-m", "gcil.collect", *collect_cmd], f"collection into {data}")
         wall = round(time.perf_counter() - t0, 1)
     ds = D.load(data)
     return {"command": ds.meta.get("made_by", "python -m gcil.collect " + " ".join(collect_cmd)),
@@ -154,11 +159,12 @@ def _candidate(job: tuple) -> dict:
     ckpt = Path(cmd[cmd.index("--out") + 1])
     command = "python -m gcil.train " + " ".join(cmd)
     done = ckpt.with_name(ckpt.name + ".val.json")
-    if done.exists() and _made_by(ckpt) == command:
+    trained = _made_by(ckpt) == command
+    if trained and done.exists():
         row = json.loads(done.read_text())
         if row.get("command") == command and row.get("val_trials") == val_trials:
             return row
-    if _made_by(ckpt) != command and train.main(cmd) != 0:
+    if not trained and train.main(cmd) != 0:
         raise GcilError(f"training {ckpt} failed")
     t0 = time.perf_counter()
     val = validate(ckpt, val_nets, val_trials, 0)
@@ -189,11 +195,7 @@ def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
     if not all(Path(n).exists() for n in _member_nets(work, members)):
         for cmd in cmds:
             print("junctions: python networks/family.py " + " ".join(cmd), flush=True)
-            res = subprocess.run([sys.executable, str(script), *cmd], check=False, stdout=subprocess.DEVNULL,
-                                 stderr=subprocess.PIPE, text=True)
-            if res.returncode != 0:
-                last = (res.stderr.strip().splitlines() or ["no message"])[-1]
-                raise GcilError(f"networks/family.py {' '.join(cmd)} failed: {last}")
+            _run([str(script), *cmd], "networks/family.py " + " ".join(cmd))
     return (_member_nets(work, FAMILY_TRAIN), _member_nets(work, FAMILY_VAL),
             "; ".join("python networks/family.py " + " ".join(c) for c in cmds))
 
@@ -237,7 +239,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", default="family", help=f"checkpoint set to rebuild: {', '.join(CHECKPOINT_SETS)}")
     ap.add_argument("--out", help="checkpoint folder (default: gcil/checkpoints/<set>)")
     ap.add_argument("--data", help="dataset; collected with the set's recipe when missing "
-                    "(default: paper data/expert-noisy.npz, family <work>/family.npz)")
+                    f"(default: paper data/expert-noisy.npz, family <work>/family-{FAMILY_INTENT}.npz)")
     ap.add_argument("--work", default="data/ship-family", help="family: junctions, dataset, candidates "
                     "(default: data/ship-family)")
     ap.add_argument("--jobs", type=int, default=1, help="family: trainings at a time (default: 1)")
