@@ -65,7 +65,9 @@ def test_projecting_all_points_at_once_equals_one_by_one():
     for approach in Junction.from_net(TEST_NET).approaches:
         for m in approach.movements.values():
             pts = np.ascontiguousarray(rng.uniform(-90, 90, (50, 4)))
-            assert m.path.project_all(pts) == [m.path.project(x, y) for x, y in pts[:, :2]]  # exactly
+            got, ref = m.path.project_all(pts), [m.path.project(x, y) for x, y in pts[:, :2]]
+            assert [p.index for p in got] == [p.index for p in ref]  # the same segments
+            np.testing.assert_allclose([p[:3] for p in got], [p[:3] for p in ref], rtol=1e-12, atol=1e-12)
             assert m.path.project_all(np.zeros((0, 4))) == []
 
 
@@ -102,7 +104,8 @@ def pol_inputs(pol, xe, xa, pos):
 
 def test_compiled_route_features_equal_the_python_path(sim, test_junction):
     """Every state of an expert-driven trial per test scene: the compiled look-ahead and
-    the reference (Polyline.point_at, features.route_features) agree exactly."""
+    the reference (Polyline.point_at, features.route_features) agree (to rounding: they
+    were bit-identical here, but another CPU may fuse multiply-adds)."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.expert import ExpertPolicy
@@ -112,7 +115,7 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
         loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 3, cfg), record=False)
         obs = loop.observation
         while obs is not None:
-            np.testing.assert_array_equal(obs.route_features(), obs.route_features_reference())
+            np.testing.assert_allclose(obs.route_features(), obs.route_features_reference(), rtol=1e-12, atol=1e-12)
             states += 1
             obs = loop.advance(*expert.act(obs, loop.spec.command))
     assert states > 500
@@ -122,5 +125,5 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
         got = F.route_features_path(path._pts, path._s, s_m, 1.0, 2.0, 0.3, 0.5, 70.0, -70.0, F.LOOKAHEAD_ARRAY,
                                     F.ROUTE_CLIP_M)
         ahead = [path.point_at(s_m + d)[:2] for d in F.LOOKAHEAD_M]
-        np.testing.assert_array_equal(got, F.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
-                                                            70.0, -70.0))
+        np.testing.assert_allclose(got, F.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
+                                                           70.0, -70.0), rtol=1e-12, atol=1e-12)
