@@ -5,7 +5,7 @@
 
 Three buffers, one per command; every minibatch (512) is drawn equally from them (the
 remainder of 512 / 3 rotates between commands). Adam; loss ``MSE(steer) + MSE(throttle)``
-on the command's branch only; the label is the expert's action at the visited state.
+(``--loss mse``, the paper's) or the absolute errors (``--loss l1``) on the command's branch only; the label is the expert's action at the visited state.
 Validation holds out whole episodes (``--val-fraction`` of each command's episodes),
 never single steps of a training episode. The checkpoint keeps the weights with the
 lowest validation loss. Beside it: ``<out>.curve.csv`` (one row per evaluation, written
@@ -53,6 +53,11 @@ class TrainConfig:
     """Iterations between validation passes (and curve rows)."""
     only_success: bool = False
     """Train on successful expert episodes only."""
+    loss: str = "mse"
+    """``mse``: squared errors (the paper). ``l1``: absolute errors, whose minimiser is the
+    labels' median: where the expert's labels split between braking and going in like
+    states, the squared error learns their mean (a coasting ego that rolls into a zone it
+    should yield at); the absolute error learns the more frequent of the two."""
     seed: int = 0
 
     def __post_init__(self) -> None:
@@ -68,6 +73,11 @@ class TrainConfig:
             raise ConfigError("--eval-every must be at least 1")
         if self.seed < 0:
             raise ConfigError("--seed must be a non-negative integer")
+        if self.loss not in LOSSES:
+            raise ConfigError(f"unknown --loss {self.loss!r}; known: {', '.join(LOSSES)}")
+
+
+LOSSES = ("mse", "l1")
 
 
 def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
@@ -114,21 +124,22 @@ def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "pap
     return out
 
 
-def _loss(model, data: dict, idx: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-    """(mean loss, per-sample loss) on the command branch."""
+def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse") -> tuple[torch.Tensor, torch.Tensor]:
+    """(mean loss, per-sample loss) on the command branch (``loss``: see :data:`LOSSES`)."""
     out = model(data["x_ego"][idx], data["agents"][idx], data["mask"][idx],
                 data["adj"][idx] if "adj" in data else None)
     pred = out[torch.arange(len(idx)), data["command"][idx]]
-    per = ((pred - data["action"][idx]) ** 2).sum(1)
+    err = pred - data["action"][idx]
+    per = (err.abs() if loss == "l1" else err ** 2).sum(1)
     return per.mean(), per
 
 
-def evaluate(model, data: dict, idx: torch.Tensor) -> dict:
+def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse") -> dict:
     model.eval()
     per_all = []
     with torch.inference_mode():
         for lo in range(0, len(idx), 8192):
-            per_all.append(_loss(model, data, idx[lo:lo + 8192])[1])
+            per_all.append(_loss(model, data, idx[lo:lo + 8192], loss)[1])
     model.train()
     per = torch.cat(per_all)
     cmd = data["command"][idx]
@@ -168,7 +179,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             for c, buf in enumerate(buffers):
                 n = base + (1 if (c - it) % len(COMMANDS) < extra else 0)
                 parts.append(buf[torch.randint(len(buf), (n,), generator=gen)])
-            loss, _ = _loss(model, data, torch.cat(parts))
+            loss, _ = _loss(model, data, torch.cat(parts), cfg.loss)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()
@@ -176,7 +187,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             running += loss.item()
             seen += 1
             if it % cfg.eval_every == 0 or it == cfg.iterations:
-                ev = evaluate(model, data, va)
+                ev = evaluate(model, data, va, cfg.loss)
                 row = {"iteration": it, "train_loss": running / seen, **ev,
                        "lr": opt.param_groups[0]["lr"], "wall_s": time.perf_counter() - t0}
                 writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
@@ -303,6 +314,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--val-fraction", type=float, default=d.val_fraction, help=f"default: {d.val_fraction}")
     ap.add_argument("--eval-every", type=int, default=d.eval_every, help=f"default: {d.eval_every}")
     ap.add_argument("--only-success", action="store_true", help="drop failed expert episodes")
+    ap.add_argument("--loss", default=d.loss, help=f"{' or '.join(LOSSES)}: squared (the paper) or absolute "
+                    f"action errors (default: {d.loss})")
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
     ap.add_argument("--threads", type=int, default=None,
                     help="torch threads (default: torch's, the cores); give 1 when trainings run side by side")
@@ -316,7 +329,7 @@ def main(argv: list[str] | None = None) -> int:
     graph, hparams = _graph_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
-                      only_success=args.only_success, seed=args.seed)
+                      only_success=args.only_success, loss=args.loss, seed=args.seed)
     out = Path(args.out)
     if not out.parent.is_dir():
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")

@@ -1,6 +1,6 @@
 """Score checkpoints in closed loop on validation junctions, to choose among them.
 
-    python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv]
+    python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv] [--by-scene]
     python -m gcil.validate --summary out.csv... [--out table.md]
 
 Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
@@ -44,8 +44,9 @@ def check_held_out(nets: list[str]) -> None:
             raise ConfigError(f"validation net {net} not found; give .net.xml files (e.g. from networks/family.py)")
 
 
-def outcomes(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[tuple[str, str]]:
-    """(density, outcome) of every validation trial of ``checkpoint``."""
+def trials(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[dict]:
+    """Every validation trial of ``checkpoint``: its net, scene, density, outcome and
+    collision kind, in play order."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
@@ -65,8 +66,31 @@ def outcomes(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[
                     continue
                 for t in range(trials):
                     spec = make_trial(preset, j, seed + 10_000 + t, cfg)
-                    out.append((preset.density, run_trial(sim, spec, policy, trial_cfg=cfg, record=False).outcome))
+                    res = run_trial(sim, spec, policy, trial_cfg=cfg, record=False)
+                    out.append({"net": Path(net).name.removesuffix(".net.xml"), "scene": name,
+                                "density": preset.density, "outcome": res.outcome, "kind": res.collision_kind or ""})
     return out
+
+
+def outcomes(checkpoint: Path, nets: list[str], trials_per_scene: int, seed: int) -> list[tuple[str, str]]:
+    """(density, outcome) of every validation trial of ``checkpoint``."""
+    return [(r["density"], r["outcome"]) for r in trials(checkpoint, nets, trials_per_scene, seed)]
+
+
+def by_scene(rows: list[dict]) -> str:
+    """Markdown: per scene, trials, success (%), and the failures by outcome and collision kind."""
+    lines = ["| scene | trials | success | failures |", "| --- | ---: | ---: | --- |"]
+    for name in dict.fromkeys(r["scene"] for r in rows):
+        mine = [r for r in rows if r["scene"] == name]
+        ok = sum(r["outcome"] == "success" for r in mine)
+        fails: dict[str, int] = {}
+        for r in mine:
+            if r["outcome"] != "success":
+                key = r["kind"] or r["outcome"]
+                fails[key] = fails.get(key, 0) + 1
+        text = ", ".join(f"{k} {v}" for k, v in sorted(fails.items(), key=lambda kv: -kv[1]))
+        lines.append(f"| {name} | {len(mine)} | {100.0 * ok / len(mine):.1f} | {text} |")
+    return "\n".join(lines) + "\n"
 
 
 def score(results: list[tuple[str, str]]) -> dict:
@@ -131,7 +155,10 @@ def _score_all(args) -> int:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:
-            row = {"checkpoint": c, **validate(Path(c), args.val_net, args.trials, args.seed)}
+            played = trials(Path(c), args.val_net, args.trials, args.seed)
+            row = {"checkpoint": c, **score([(r["density"], r["outcome"]) for r in played])}
+            if args.by_scene:
+                print(f"{c} per scene:\n" + by_scene(played), flush=True)
             rows.append(row)
             print("  ".join(str(row[k]) for k in FIELDS), flush=True)
             writer.writerow(row)
@@ -150,6 +177,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trials", type=int, default=10, help="seeds per scene and junction (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
     ap.add_argument("--csv", help="write the rows here as they finish")
+    ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "
+                    "failures (by collision kind) per scene")
     ap.add_argument("--summary", nargs="+", metavar="CSV", help="instead: tabulate --csv files per recipe "
                     "(mean [min-max] over seeds) as Markdown")
     ap.add_argument("--out", help="with --summary: write the table here instead of printing it")

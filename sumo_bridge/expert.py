@@ -141,6 +141,7 @@ def conflict_zones(ego_move, agent_move, ego_width: float, agent_width: float,
     return tuple(Zone(r[0][0], r[-1][0], min(a for _, a in r), max(a for _, a in r)) for r in zones)
 
 
+@njit(cache=True)
 def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
     """Time to travel ``d`` metres from speed v0 accelerating at ``accel`` up to ``vmax``."""
     if d <= 0.0:
@@ -166,19 +167,62 @@ class ExpertPolicy:
         """(id of the ego's movement, id of the agent's, agent width) -> (zones, the two
         movements): :func:`conflict_zones` by identity, which costs no Movement hashing
         per step (the movements are kept, so their ids stay theirs)."""
+        self._packed_params = None
 
-    def _zones_of(self, ego_move, move, width: float) -> tuple:
+    def _zones_of(self, ego_move, move, width: float, packed: bool = False):
+        """The conflict zones of the two movements (``packed``: as a (k, 4) array
+        ``e0, e1, a0, a1``)."""
         key = (id(ego_move), id(move), width)
         hit = self._zones.get(key)
         if hit is None:
             zones = conflict_zones(ego_move, move, self.ego_cfg.width_m, width, self.cfg.zone_margin_m)
-            hit = self._zones[key] = (zones, ego_move, move)
-        return hit[0]
+            arr = np.array([(z.e0, z.e1, z.a0, z.a1) for z in zones], dtype=float).reshape(-1, 4)
+            hit = self._zones[key] = (zones, ego_move, move, arr)
+        return hit[3] if packed else hit[0]
+
+    def _params(self) -> np.ndarray:
+        """The configuration the compiled decision (:func:`_decide`) reads, in its order."""
+        if self._packed_params is None:
+            c, e = self.cfg, self.ego_cfg
+            self._packed_params = np.array([
+                c.margin_s, c.pressed_margin_s, c.zone_margin_m, c.stop_buffer_m, c.merge_clear_m,
+                c.startup_delay_s, c.stopped_mps, c.committed_mps, c.min_gap_m, e.max_accel_mps2,
+                e.length_m, c.comfort_brake_mps2], dtype=float)
+        return self._packed_params
 
     # -- the decision -----------------------------------------------------------
     def target_speed(self, obs) -> tuple[float, float, bool]:
         """(target speed m/s, distance the ego centre must stop within m or inf, whether a
-        follower is about to reach the ego)."""
+        follower is about to reach the ego). Compiled (:func:`_leaders`, :func:`_decide`):
+        the same arithmetic as :meth:`target_speed_reference`, tested equal."""
+        cfg, ego_cfg = self.cfg, self.ego_cfg
+        target, followers_close = obs.preferred_speed_mps, False
+        crossing = []
+        if obs.agents:
+            agents, plans = obs.agents, obs.plans
+            s, lat, head = obs.path.scan_all(obs.agent_array())
+            dims = np.array([(a.length, a.width, a.id in plans) for a in agents], dtype=float)
+            target, followers_close, cross = _leaders(
+                s, lat, head, obs.agent_array(), dims, obs.path_s_m, 0.5 * ego_cfg.length_m, ego_cfg.width_m,
+                obs.ego.speed, target, cfg.min_gap_m, cfg.headway_s, cfg.comfort_brake_mps2, cfg.follower_horizon_s)
+            crossing = [(a, plans[a.id]) for a, c in zip(agents, cross) if c]
+        if not crossing:
+            return target, math.inf, followers_close
+        zones, rows = [], []
+        for k, (a, s_a, top, accel, ego_move, move) in enumerate(self._crossing_moves(obs, crossing)):
+            z = self._zones_of(ego_move, move, a.width, packed=True)
+            if len(z):
+                zones.append(z)
+                rows.append((s_a, a.speed, a.length, top, accel, len(z)))
+        if not zones:
+            return target, math.inf, followers_close
+        target, must_stop_at = _decide(np.concatenate(zones), np.array(rows), obs.path_s_m, obs.goal_s_m,
+                                       obs.ego.speed, obs.preferred_speed_mps, target, followers_close,
+                                       self._params())
+        return target, must_stop_at, followers_close
+
+    def target_speed_reference(self, obs) -> tuple[float, float, bool]:
+        """:meth:`target_speed` in plain Python (the reference the compiled path is tested against)."""
         target, followers_close, crossing = self._leaders_and_followers(obs)
         crossing = self._crossing_zones(obs, crossing)
         v_go = self._go_speed(obs, target, crossing)
@@ -226,6 +270,27 @@ class ExpertPolicy:
                 crossing.append((a, plan))
         return target, followers_close, crossing
 
+    def _crossing_moves(self, obs, crossing):
+        """Per crossing agent and movement it may be on (see :meth:`_crossing_zones`):
+        (agent, its progress on that path, top speed, acceleration, ego movement, movement)."""
+        cfg, ego_move = self.cfg, obs.movement
+        for a, plan in crossing:
+            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+            for m, p in self._agent_moves(a, plan):
+                yield a, p.s_m, top, cfg.agent_accel_mps2, ego_move, m
+
+    def _agent_moves(self, a, plan) -> list:
+        """The movements agent ``a`` may be on, each with its projection onto it."""
+        cfg = self.cfg
+        cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
+        if len(cands) == 1:
+            return [(plan.movement, plan.movement.path.project(a.x, a.y))]
+        moves = [(m, m.path.project(a.x, a.y)) for m in cands]
+        m0, p0 = min(moves, key=lambda mp: abs(mp[1].lateral_m))
+        if p0.s_m > m0.entry_s_m:
+            moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]
+        return moves
+
     def _crossing_zones(self, obs, crossing) -> list:
         """Per crossing agent and movement it may be on, once: (agent, its progress on that
         path, top speed, acceleration, zones). On a multi-lane road the agent may be on
@@ -233,21 +298,8 @@ class ExpertPolicy:
         its junction entry every lane-level movement between its edges counts; inside the
         junction the nearest one and any within ``lane_match_m``. With ``intent="any"`` the
         movements to the agent's other exits count the same way."""
-        cfg, ego_move = self.cfg, obs.movement
-        out = []
-        for a, plan in crossing:
-            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
-            accel = cfg.agent_accel_mps2
-            cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
-            if len(cands) > 1:
-                moves = [(m, m.path.project(a.x, a.y)) for m in cands]
-                m0, p0 = min(moves, key=lambda mp: abs(mp[1].lateral_m))
-                if p0.s_m > m0.entry_s_m:
-                    moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]
-            else:
-                moves = [(plan.movement, plan.movement.path.project(a.x, a.y))]
-            out += [_Crossing(a, p.s_m, top, accel, self._zones_of(ego_move, m, a.width)) for m, p in moves]
-        return out
+        return [_Crossing(a, s_a, top, accel, self._zones_of(ego_move, m, a.width))
+                for a, s_a, top, accel, ego_move, m in self._crossing_moves(obs, crossing)]
 
     def _go_speed(self, obs, target: float, crossing) -> float:
         """Going on means at most what the leaders allow: the zones are timed with that
@@ -380,3 +432,141 @@ def _stays_ahead_sim(v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goa
             v_a = min(v_top, v_a + accel_a * dt)
             u_a += v_a * dt
     return True
+
+
+@njit(cache=True)
+def _leaders(s, lat, head, agents, dims, s_e, half_e, ego_w, ego_speed, v_pref, min_gap, headway_s, brake,
+             horizon):
+    """:meth:`ExpertPolicy._leaders_and_followers` over arrays: agents' projections onto the
+    ego path (``s``, ``lat``, ``head``), ``agents`` rows ``x, y, yaw, speed``, ``dims`` rows
+    ``length, width, has a plan``. Returns (speed the leaders allow, a follower is about
+    to reach the ego, which agents cross instead)."""
+    target = v_pref
+    close = False
+    n = s.shape[0]
+    crossing = np.zeros(n, np.bool_)
+    headway = 1e-3 if 1e-3 > headway_s else headway_s
+    for i in range(n):
+        if dims[i, 2] == 0.0:
+            continue
+        speed, length = agents[i, 3], dims[i, 0]
+        aligned = math.cos(agents[i, 2] - head[i]) > 0.7
+        on_path = abs(lat[i]) < 0.5 * (ego_w + dims[i, 1]) + 0.3 and aligned
+        if on_path and s[i] > s_e:
+            gap = s[i] - s_e - half_e - 0.5 * length - min_gap
+            v_follow = speed + (gap - headway_s * ego_speed) / headway
+            room = 2.0 * brake * (0.0 if 0.0 > gap else gap)
+            v_safe = math.sqrt((room if room > 0.0 else 0.0) + speed * speed)
+            v = v_safe if v_safe < v_follow else v_follow
+            v = v if v > 0.0 else 0.0
+            target = v if v < target else target
+        elif on_path:
+            if s_e - s[i] - half_e - 0.5 * length < horizon * speed:
+                close = True
+        else:
+            crossing[i] = True
+    return target, close, crossing
+
+
+@njit(cache=True)
+def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, ego_speed, v_go, margin, p):
+    """:meth:`ExpertPolicy._must_yield` for one zone ``e0, e1, a0, a1`` and one agent
+    (``p``: :meth:`ExpertPolicy._params`); the same arithmetic in the same order."""
+    zone_margin, merge_clear, startup, stopped_mps, committed = p[2], p[4], p[5], p[6], p[7]
+    ego_accel, half_e = p[9], 0.5 * p[10]
+    half_a = 0.5 * a_len
+    stopped = a_speed < stopped_mps
+    e1c = goal_s if goal_s < e1 else e1
+    if e0 > goal_s:
+        return False
+    d_in = e0 - half_e - s_e
+    d_out = e1c + half_e - s_e
+    if d_out <= 0.0:
+        return False  # the ego is past this zone
+    a_in = a0 - half_a - s_a
+    a_clear = a0 + merge_clear
+    a_out = (a_clear if a_clear < a1 else a1) + half_a - s_a
+    if a_out <= 0.0:
+        return False  # the agent is past this zone
+    top = a_speed if a_speed > top else top
+    t_a_in = _time_to_cover(a_in, a_speed, accel, top)
+    if stopped and a_in > 0.0:
+        t_a_in += startup
+    t_a_out = a_out / a_speed if a_speed > 0.3 else math.inf
+    if d_in <= 0.0:
+        if ego_speed > committed or d_in < -zone_margin:
+            return False  # committed
+        d_in = 0.0
+    t_go_in = _time_to_cover(d_in, ego_speed, ego_accel, v_go)
+    t_go_out = _time_to_cover(d_out, ego_speed, ego_accel, v_go)
+    if e1 - e0 > 2.0 * merge_clear:  # a merge: going first is fine if the agent never closes in
+        if _stays_ahead_sim(ego_speed, v_go, s_e - e0, a_speed, top, accel, s_a - a0, half_e + half_a,
+                            goal_s - e0, startup if stopped and a_in > 0 else 0.0, p[8], ego_accel):
+            return False
+    elif t_go_out + margin <= t_a_in:
+        return False  # clears the zone before the agent arrives
+    if t_go_in >= t_a_out + margin:
+        return False  # arrives after the agent has left
+    return True
+
+
+@njit(cache=True)
+def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close, p):
+    """:meth:`ExpertPolicy._go_speed`, :meth:`~ExpertPolicy._stop_distance`,
+    :meth:`~ExpertPolicy._back_off` and the stop's speed cap over packed arrays: ``zones``
+    (M, 4) ``e0, e1, a0, a1`` of every crossing movement in turn, ``rows`` one per such
+    movement ``s_a, speed, length, top, accel, its zone count``. Returns (target speed,
+    stop distance or inf)."""
+    margin_s, pressed, stop_buffer, merge_clear, startup, stopped_mps = p[0], p[1], p[3], p[4], p[5], p[6]
+    min_gap, ego_accel, ego_len, brake = p[8], p[9], p[10], p[11]
+    half_e = 0.5 * ego_len
+    m = zones.shape[0]
+    owner = np.empty(m, np.int64)
+    r = 0
+    for c in range(rows.shape[0]):
+        for _ in range(int(rows[c, 5])):
+            owner[r] = c
+            r += 1
+    # going on: at most what the leaders allow; an agent merging in ahead caps it too
+    v_go = max(min(v_pref, target), 1.0)
+    for r in range(m):
+        c = owner[r]
+        e0, e1, a0 = zones[r, 0], zones[r, 1], zones[r, 2]
+        s_a, a_speed, a_len, top, accel = rows[c, 0], rows[c, 1], rows[c, 2], rows[c, 3], rows[c, 4]
+        if e1 - e0 > 2.0 * merge_clear and e0 < goal_s and a0 + 0.5 * a_len >= s_a and e0 + half_e > s_e:
+            if not _stays_ahead_sim(ego_speed, v_go, s_e - e0, a_speed, a_speed if a_speed > top else top, accel,
+                                    s_a - a0, half_e + 0.5 * a_len, goal_s - e0,
+                                    startup if a_speed < stopped_mps else 0.0, min_gap, ego_accel):
+                v_go = max(min(v_go, max(a_speed, min(top, 4.0))), 1.0)
+    # gap acceptance over every zone ahead
+    must = math.inf
+    margin = pressed if followers_close else margin_s
+    for r in range(m):
+        c = owner[r]
+        if _must_yield_z(zones[r, 0], zones[r, 1], zones[r, 2], zones[r, 3], rows[c, 0], rows[c, 1], rows[c, 2],
+                         rows[c, 3], rows[c, 4], s_e, goal_s, ego_speed, v_go, margin, p):
+            d = zones[r, 0] - half_e - s_e - stop_buffer
+            must = d if d < must else must
+    if must == math.inf:
+        return target, must
+    # never stop with the front inside another zone: back off before it (spans sorted)
+    order = np.arange(m)
+    for i in range(1, m):
+        j = i
+        while j > 0 and (zones[order[j - 1], 0] > zones[order[j], 0] or (
+                zones[order[j - 1], 0] == zones[order[j], 0] and zones[order[j - 1], 1] > zones[order[j], 1])):
+            order[j - 1], order[j] = order[j], order[j - 1]
+            j -= 1
+    moved = True
+    while moved:
+        moved = False
+        front = s_e + must + half_e
+        for i in range(m):
+            e0, e1 = zones[order[i], 0], zones[order[i], 1]
+            if e0 < front <= e1 + ego_len and e0 - half_e - s_e - stop_buffer > -half_e:
+                new = e0 - half_e - s_e - stop_buffer
+                if new < must - 1e-6:
+                    must, moved = new, True
+    d = 0.0 if 0.0 > must else must
+    v = math.sqrt(2.0 * brake * d)
+    return (v if v < target else target), must

@@ -68,6 +68,7 @@ class Polyline:
         self._sl = self.s.tolist()
         self._pts, self._s = np.ascontiguousarray(pts), np.ascontiguousarray(self.s)
         self._hd = [math.atan2(y1 - y0, x1 - x0) for (x0, y0), (x1, y1) in zip(self._xy, self._xy[1:])]
+        self._hda = np.array(self._hd)
         self._n = len(self._sl) - 1
 
     @classmethod
@@ -114,6 +115,12 @@ class Polyline:
         s, lat, idx = _scan_all(self._pts, self._s, xy)
         hd, new = self._hd, _new
         return [new(Projection, (si, li, hd[i], i)) for si, li, i in zip(s.tolist(), lat.tolist(), idx.tolist())]
+
+    def scan_all(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`project_all` as three arrays (arc lengths, lateral offsets, headings), for
+        compiled callers (no Projection per row)."""
+        s, lat, idx = _scan_all(self._pts, self._s, xy)
+        return s, lat, self._hda[idx]
 
     def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
         """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""

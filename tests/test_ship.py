@@ -104,6 +104,20 @@ def test_validate_scores_checkpoints_on_the_same_trials(tiny_ship, tmp_path):
     assert int(rows[1].split(",")[-1]) > 9  # the test scenes that fit two junctions, one seed each
 
 
+def test_validate_by_scene_accounts_for_every_trial(tiny_ship):
+    """``--by-scene``: one row per test scene that fits, its trials summing to the total and
+    its failures (by outcome or collision kind) to its trials minus its successes."""
+    root, _ = tiny_ship
+    res = run("gcil.validate", str(root / "out" / "nn-cil.pt"), "--val-net", TEE, FIVE, "--trials", "1", "--by-scene")
+    assert res.returncode == 0, res.stderr
+    rows = [r.split("|")[1:-1] for r in res.stdout.splitlines() if r.startswith("| ") and "---" not in r][1:]
+    total = int(res.stdout.strip().splitlines()[-2].split()[-1])
+    assert len(rows) >= 5 and sum(int(r[1]) for r in rows) == total
+    for name, n, ok, fails in rows:
+        failed = sum(int(part.split()[-1]) for part in fails.split(",") if part.strip())
+        assert failed == round(int(n) * (1 - float(ok) / 100)), (name, n, ok, fails)
+
+
 @pytest.mark.parametrize("args, message", [
     (["--val-net", str(REPO / "networks" / "test" / "test.net.xml")], "held out"),
     (["--val-net", str(REPO / "networks" / "skew" / "skew.net.xml")], "held out"),

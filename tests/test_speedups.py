@@ -127,3 +127,35 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
         ahead = [path.point_at(s_m + d)[:2] for d in F.LOOKAHEAD_M]
         np.testing.assert_allclose(got, F.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
                                                            70.0, -70.0), rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("intent", ["known", "any"])
+def test_compiled_expert_decision_equals_the_python_reference(sim, test_junction, intent):
+    """Every state of expert-driven trials (the hard test scenes, and the two-lane junction,
+    whose agents may be on either lane): the compiled decision (target speed, stop
+    distance, follower flag) equals ExpertPolicy.target_speed_reference (to rounding: they
+    were bit-identical here on 28,000 states, but another CPU may fuse multiply-adds), and
+    the states include stops, going on, and followers."""
+    from sumo_bridge import NETWORKS_DIR
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+    from sumo_bridge.scenes import get_scene, make_trial, scene_fit
+    expert, cfg = ExpertPolicy(cfg=ExpertConfig(intent=intent)), TrialConfig()
+    twolane = Junction.from_net(NETWORKS_DIR / "twolane" / "twolane.net.xml")
+    stops = goes = close = 0
+    for junction in (test_junction, twolane):
+        for scene in ("hard-forward", "hard-left", "hard-right"):
+            if scene_fit(get_scene(scene), junction).reason:
+                continue
+            loop = TrialLoop(sim, make_trial(get_scene(scene), junction, 5, cfg), record=False)
+            obs = loop.observation
+            while obs is not None:
+                got, want = expert.target_speed(obs), expert.target_speed_reference(obs)
+                assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
+                np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
+                stops += want[1] < math.inf
+                goes += want[1] == math.inf
+                close += want[2]
+                obs = loop.advance(*expert.act(obs, loop.spec.command))
+    assert stops > 50 and goes > 200 and close > 0

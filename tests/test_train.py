@@ -65,6 +65,7 @@ def test_training_is_deterministic_for_a_seed(small_data, tmp_path):
     (["--model", "gcil", "--graph", "knn"], "unknown graph strategy 'knn'"),
     (["--model", "gcil", "--iterations", "0"], "--iterations must be at least 1"),
     (["--model", "gcil", "--data", "missing.npz"], "does not exist"),
+    (["--model", "gcil", "--loss", "huber"], "unknown --loss 'huber'"),
 ])
 def test_train_bad_input_is_one_line_exit_2(small_data, tmp_path, args, needle):
     base = {"--data": str(small_data), "--out": str(tmp_path / "m.pt")}
@@ -117,3 +118,25 @@ def test_node_encoder_and_sum_aggregation_run_on_every_backend_alike(small_data,
         ref = np.array(pols["numpy"].act_features(xe, xa, pos, "right"))
         np.testing.assert_allclose(pols["numba"]._fast.act_raw(ego, agents, np.zeros(0), 2), ref, rtol=1e-10, atol=1e-12)
         np.testing.assert_allclose(pols["torch"].act_features(xe, xa, pos, "right"), ref, atol=1e-4)
+
+
+def test_l1_loss_is_the_absolute_error_and_is_recorded(small_data, tmp_path):
+    """``--loss l1`` trains on (and keeps the checkpoint by) the sum of absolute action
+    errors: the recorded best validation loss is that of the kept weights, recomputed here."""
+    import torch
+
+    from gcil.train import _loss, prepare
+    out = tmp_path / "l1.pt"
+    assert main(["--data", str(small_data), "--model", "nn-cil", "--out", str(out), "--iterations", "60",
+                 "--eval-every", "20", "--batch-size", "48", "--loss", "l1", "--seed", "1", "--quiet"]) == 0
+    model, blob = C.load(out, "nn-cil")
+    assert blob["meta"]["train_config"]["loss"] == "l1"
+    data = prepare(D.load(small_data), "nn-cil", None)
+    idx = torch.arange(len(data["command"]))
+    with torch.inference_mode():
+        _, per_l1 = _loss(model.eval(), data, idx, "l1")
+        _, per_mse = _loss(model, data, idx, "mse")
+        pred = model(data["x_ego"], data["agents"], data["mask"], None)[idx, data["command"]]
+    np.testing.assert_allclose(per_l1.numpy(), (pred - data["action"]).abs().sum(1).numpy(), rtol=1e-6)
+    np.testing.assert_allclose(per_mse.numpy(), ((pred - data["action"]) ** 2).sum(1).numpy(), rtol=1e-6)
+    assert not torch.allclose(per_l1, per_mse)
