@@ -45,8 +45,12 @@ PAPER_COLLECT = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--n
 PAPER_TRAIN = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
 
 FAMILY_SEED = 0
-FAMILY_TRAIN = tuple(range(9))
-"""Family members (of seed :data:`FAMILY_SEED`) whose demonstrations train the models."""
+FAMILY_TRAIN = tuple(range(9)) + tuple(range(12, 36))
+"""Family members (of seed :data:`FAMILY_SEED`) whose demonstrations train the models: 33
+(members 0-8 alone, the first family sets' recipe, hold one right_before_left junction;
+these 33 hold 12, near the family's 40 %)."""
+FAMILY_EXTRA_NETS: tuple[str, ...] = ()
+"""Further training junctions beside the members (paths relative to the repository)."""
 FAMILY_VAL = (9, 10, 11, 36, 37, 38, 39, 40, 41)
 """Family members that choose the seed; never trained on."""
 FAMILY_INTENT = "any"
@@ -54,7 +58,7 @@ FAMILY_INTENT = "any"
 as the learner, which cannot see intentions, must; best on validation over five seeds."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
                   "--seed", "0", "--expert-intent", FAMILY_INTENT]
-FAMILY_TRAIN_ARGS = ["--features", "route", "--iterations", "6000", "--eval-every", "500", "--threads", "1"]
+FAMILY_TRAIN_ARGS = ["--features", "route", "--iterations", "12000", "--eval-every", "500", "--threads", "1"]
 FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
                      "nn-cil": [], "set-cil": []}
 """Per model kind: the recipe's model options (G-CIL: a per-node encoder, sum aggregation)."""
@@ -83,6 +87,15 @@ def train_args(name: str, data: Path, out: Path, iterations: int | None, seed: i
     if iterations is not None:
         args[args.index("--iterations") + 1] = str(iterations)
     return args + ["--quiet"]
+
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def default_data_name() -> str:
+    """The family dataset's file name in ``--work``: named by its training junction count
+    and labeller, so a changed recipe never reuses another's demonstrations."""
+    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}.npz"
 
 
 def _member_nets(work: Path, members) -> list[str]:
@@ -188,7 +201,7 @@ def _runs(members) -> list[tuple[int, int]]:
 def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
     """The training and validation members (built by ``networks/family.py`` when missing)
     and the commands that build them."""
-    script = Path(__file__).resolve().parent.parent / "networks" / "family.py"
+    script = REPO / "networks" / "family.py"
     members = set(FAMILY_TRAIN) | set(FAMILY_VAL)
     cmds = [["--first", str(first), "--count", str(count), "--seed", str(FAMILY_SEED), "--out", _relative(work / "family")]
             for first, count in _runs(members)]
@@ -203,9 +216,12 @@ def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
 def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
     work = Path(args.work)
     train_nets, val_nets, fam_cmd = _family_nets(work)
-    data = Path(args.data) if args.data else work / f"family-{FAMILY_INTENT}.npz"
-    prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL)}
-    prov["dataset"] = _dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT + ["--quiet"])
+    data = Path(args.data) if args.data else work / default_data_name()
+    train_nets += [_relative(REPO / n) for n in FAMILY_EXTRA_NETS]
+    prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL),
+                         "extra_train_nets": list(FAMILY_EXTRA_NETS)}
+    prov["dataset"] = _dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT
+                               + ["--workers", str(args.jobs), "--quiet"])
     prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
                           + f" --trials {args.val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
     keys = [(n, s) for n in names for s in FAMILY_SEEDS]
@@ -239,7 +255,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--set", default="family", help=f"checkpoint set to rebuild: {', '.join(CHECKPOINT_SETS)}")
     ap.add_argument("--out", help="checkpoint folder (default: gcil/checkpoints/<set>)")
     ap.add_argument("--data", help="dataset; collected with the set's recipe when missing "
-                    f"(default: paper data/expert-noisy.npz, family <work>/family-{FAMILY_INTENT}.npz)")
+                    f"(default: paper data/expert-noisy.npz, family <work>/{default_data_name()})")
     ap.add_argument("--work", default="data/ship-family", help="family: junctions, dataset, candidates "
                     "(default: data/ship-family)")
     ap.add_argument("--jobs", type=int, default=1, help="family: trainings at a time (default: 1)")

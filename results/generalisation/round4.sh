@@ -30,8 +30,18 @@ recipe() {
     n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
   done
   wait
-  # shellcheck disable=SC2086
-  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks --val-net $VAL --trials 8 --csv "$OUT/validation-$tag.csv" > /dev/null
+  n=0
+  for ck in $cks; do  # scored two at a time, each into its own CSV (kept: not scored again), then gathered
+    # shellcheck disable=SC2086
+    [ -f "$ck.val.csv" ] || OMP_NUM_THREADS=1 $PY -m gcil.validate "$ck" --val-net $VAL --trials 8 \
+        --csv "$ck.val.csv" > /dev/null &
+    n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
+  done
+  wait
+  first=1
+  for ck in $cks; do
+    if [ $first = 1 ]; then cat "$ck.val.csv"; first=0; else tail -n +2 "$ck.val.csv"; fi
+  done > "$OUT/validation-$tag.csv"
 }
 
 # (a) absolute instead of squared errors: the validation failures are mostly an ego that
@@ -39,9 +49,83 @@ recipe() {
 # the mean of split brake/go labels; the absolute error's minimiser is their median
 l1() { recipe "$DATA" gcil-encsum-intent-l1 "--loss l1"; }
 
+# (b) 33 training members (0-8 and 12-35) instead of 9, the same collection per junction: the
+# validation failures gather on right_before_left junctions (easy-left fails 8 of 8 seeds on
+# four of the five in validation), and members 0-8 hold one such junction (12 of the 33 do)
+family33() {
+  [ -d "$WORK/family/family-0-035" ] || $PY networks/family.py --first 12 --count 24 --seed 0 --out "$WORK/family" > /dev/null
+  # shellcheck disable=SC2046
+  [ -f "$WORK4/family33-any.npz" ] || $PY -m gcil.collect --out "$WORK4/family33-any.npz" \
+      --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --episodes 30 --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 \
+      --seed 0 --expert-intent any --workers 2 --quiet > /dev/null
+  recipe "$WORK4/family33-any.npz" gcil-encsum-intent-family33 ""
+}
+
+# (c) (b) with twice the optimiser steps: 3.7 times the data, so 6000 steps see each sample
+# about 4.6 times (17 times on the 9 members)
+family33_12k() {
+  family33
+  recipe "$WORK4/family33-any.npz" gcil-encsum-intent-family33-12k "--iterations 12000"
+}
+# (d) (b) with the training junction as a 34th member: the paper's training scenes are
+# measured on it (their target is 90 % each); networks/train is not held out
+family34() {
+  family33
+  # shellcheck disable=SC2046
+  [ -f "$WORK4/family34-any.npz" ] || $PY -m gcil.collect --out "$WORK4/family34-any.npz" \
+      --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) networks/train/train.net.xml --episodes 30 --random-scenes 60 \
+      --noise-prob 0.3 --noise-max 0.3 --seed 0 --expert-intent any --workers 2 --quiet > /dev/null
+  recipe "$WORK4/family34-any.npz" gcil-encsum-intent-family34 ""
+}
+
+# (e) DAgger on (c) (one iteration, expert share 0.8, the intent-blind labeller, 10 episodes
+# of each training scene and 30 sampled scenes per member): seeds 0-2, each scoring its
+# iterations on its own trial seeds (dagger.csv), two at a time
+dagger33() {
+  family33 > /dev/null
+  local s n=0
+  for s in 0 1 2; do
+    # shellcheck disable=SC2046
+    $PY -m gcil.dagger --data "$WORK4/family33-any.npz" --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --val-net $VAL \
+        --out "$WORK4/dagger33-s$s" --model gcil --features route --node-encoder 64 64 --aggregation sum \
+        --alpha-m 25 --threads 1 --iterations 1 --beta 0.8 --episodes 10 --random-scenes 30 --expert-intent any \
+        --train-iterations 12000 --val-trials 8 --seed $s --quiet --resume > /dev/null &
+    n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
+  done
+  wait
+  for s in 0 1 2; do cp "$WORK4/dagger33-s$s/dagger.csv" "$OUT/dagger33-s$s.csv"; done
+}
+# (f) 60 training members (0-8, 12-35, 42-68), 12,000 steps: does the trend of (b) go on?
+family60() {
+  [ -d "$WORK/family/family-0-068" ] || $PY networks/family.py --first 42 --count 27 --seed 0 --out "$WORK/family" > /dev/null
+  # shellcheck disable=SC2046
+  [ -f "$WORK4/family60-any.npz" ] || $PY -m gcil.collect --out "$WORK4/family60-any.npz" \
+      --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35) $(seq 42 68)) --episodes 30 --random-scenes 60 --noise-prob 0.3 \
+      --noise-max 0.3 --seed 0 --expert-intent any --workers 2 --quiet > /dev/null
+  recipe "$WORK4/family60-any.npz" gcil-encsum-intent-family60-12k "--iterations 12000"
+}
+
+# (g) the shipped recipe's three G-CIL candidates (gcil.ship --set family; the shipped seed is
+# chosen on validation only) on the held-out test junction and skew, and on the paper's
+# training scenes: reported with their spread over seeds, never used to choose
+heldout() {
+  local s ck
+  for s in 0 1 2; do
+    ck="$WORK/gcil-s$s.pt"
+    rm -rf "$OUT/family33-12k-s$s" "$OUT/family33-12k-skew-s$s" "$OUT/family33-12k-trainscenes-s$s"
+    $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$ck" --no-traces \
+        --out "$OUT/family33-12k-s$s" > /dev/null
+    $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method gcil \
+        --checkpoint "$ck" --no-traces --out "$OUT/family33-12k-skew-s$s" > /dev/null
+    $PY evaluation/benchmark.py --quiet --density train --method gcil --checkpoint "$ck" --no-traces \
+        --out "$OUT/family33-12k-trainscenes-s$s" > /dev/null
+  done
+  $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(l1)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(l1 family33 family33_12k family34 dagger33 family60 heldout)
 for stage in "${stages[@]}"; do "$stage"; done
 [ "${stages[*]}" = summary ] || summary
