@@ -37,6 +37,7 @@ from numba import njit
 from .config import EgoConfig
 from .errors import ConfigError
 from .kinematics import clip_unit
+from .geometry import _scan
 from .pursuit import PursuitConfig, pursuit_steer
 
 _VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
@@ -155,6 +156,54 @@ def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
     return (vmax - v0) / accel + (d - d_acc) / vmax
 
 
+class _TrialTable:
+    """One trial's static facts for the compiled decision, filled as agents appear: per
+    planned agent its length, width, top speed and candidate movements (each: its path's
+    points and arc lengths, junction entry and conflict zones with the ego's movement),
+    in concatenated arrays. Keyed by the trial's plans and ego movement (identity)."""
+
+    def __init__(self, expert: "ExpertPolicy", plans: dict, movement) -> None:
+        self.expert, self.plans, self.movement = expert, plans, movement
+        self.index: dict = {}
+        self._sizes, self._cand_of, self._pts, self._sl, self._cinfo, self._zones = [], [], [], [], [], []
+        self._n_pts = self._n_zones = 0
+        self._arrays = None
+
+    def _add(self, a) -> int:
+        plan, cfg = self.plans[a.id], self.expert.cfg
+        cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
+        self._cand_of.append((len(self._cinfo), len(cands)))
+        self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)))
+        for m in cands:
+            z = self.expert._zones_of(self.movement, m, a.width, packed=True)
+            self._cinfo.append((self._n_pts, len(m.path._s), m.entry_s_m, self._n_zones, len(z)))
+            self._pts.append(m.path._pts)
+            self._sl.append(m.path._s)
+            self._zones.append(z)
+            self._n_pts += len(m.path._s)
+            self._n_zones += len(z)
+        self._arrays = None
+        self.index[a.id] = k = len(self._sizes) - 1
+        return k
+
+    def indices(self, agents) -> np.ndarray:
+        """Each agent's row (-1: no plan), adding the agents seen for the first time."""
+        index, plans = self.index, self.plans
+        return np.array([index[a.id] if a.id in index else (self._add(a) if a.id in plans else -1) for a in agents],
+                        dtype=np.int64)
+
+    def arrays(self) -> tuple:
+        if self._arrays is None:
+            c = np.ascontiguousarray
+            self._arrays = (np.array(self._sizes, dtype=float).reshape(-1, 3),
+                            np.array(self._cand_of, dtype=np.int64).reshape(-1, 2),
+                            c(np.concatenate(self._pts)) if self._pts else np.zeros((0, 2)),
+                            c(np.concatenate(self._sl)) if self._sl else np.zeros(0),
+                            np.array(self._cinfo, dtype=float).reshape(-1, 5),
+                            c(np.concatenate(self._zones)) if self._zones else np.zeros((0, 4)))
+        return self._arrays
+
+
 class ExpertPolicy:
     """Privileged rule-based driver (see the module docstring)."""
 
@@ -168,6 +217,8 @@ class ExpertPolicy:
         movements): :func:`conflict_zones` by identity, which costs no Movement hashing
         per step (the movements are kept, so their ids stay theirs)."""
         self._packed_params = None
+        self._table = None
+        """The current trial's :class:`_TrialTable` (rebuilt when the trial changes)."""
 
     def _zones_of(self, ego_move, move, width: float, packed: bool = False):
         """The conflict zones of the two movements (``packed``: as a (k, 4) array
@@ -187,39 +238,28 @@ class ExpertPolicy:
             self._packed_params = np.array([
                 c.margin_s, c.pressed_margin_s, c.zone_margin_m, c.stop_buffer_m, c.merge_clear_m,
                 c.startup_delay_s, c.stopped_mps, c.committed_mps, c.min_gap_m, e.max_accel_mps2,
-                e.length_m, c.comfort_brake_mps2], dtype=float)
+                e.length_m, c.comfort_brake_mps2, e.width_m, c.headway_s, c.follower_horizon_s, c.lane_match_m,
+                c.agent_accel_mps2], dtype=float)
         return self._packed_params
 
     # -- the decision -----------------------------------------------------------
     def target_speed(self, obs) -> tuple[float, float, bool]:
         """(target speed m/s, distance the ego centre must stop within m or inf, whether a
-        follower is about to reach the ego). Compiled (:func:`_leaders`, :func:`_decide`):
-        the same arithmetic as :meth:`target_speed_reference`, tested equal."""
-        cfg, ego_cfg = self.cfg, self.ego_cfg
-        target, followers_close = obs.preferred_speed_mps, False
-        crossing = []
-        if obs.agents:
-            agents, plans = obs.agents, obs.plans
-            s, lat, head = obs.path.scan_all(obs.agent_array())
-            dims = np.array([(a.length, a.width, a.id in plans) for a in agents], dtype=float)
-            target, followers_close, cross = _leaders(
-                s, lat, head, obs.agent_array(), dims, obs.path_s_m, 0.5 * ego_cfg.length_m, ego_cfg.width_m,
-                obs.ego.speed, target, cfg.min_gap_m, cfg.headway_s, cfg.comfort_brake_mps2, cfg.follower_horizon_s)
-            crossing = [(a, plans[a.id]) for a, c in zip(agents, cross) if c]
-        if not crossing:
-            return target, math.inf, followers_close
-        zones, rows = [], []
-        for k, (a, s_a, top, accel, ego_move, move) in enumerate(self._crossing_moves(obs, crossing)):
-            z = self._zones_of(ego_move, move, a.width, packed=True)
-            if len(z):
-                zones.append(z)
-                rows.append((s_a, a.speed, a.length, top, accel, len(z)))
-        if not zones:
-            return target, math.inf, followers_close
-        target, must_stop_at = _decide(np.concatenate(zones), np.array(rows), obs.path_s_m, obs.goal_s_m,
-                                       obs.ego.speed, obs.preferred_speed_mps, target, followers_close,
-                                       self._params())
-        return target, must_stop_at, followers_close
+        follower is about to reach the ego). One compiled call (:func:`_decide_all`) over
+        the trial's table of agents, their candidate paths and conflict zones
+        (:class:`_TrialTable`): the same arithmetic as :meth:`target_speed_reference`,
+        tested equal."""
+        if not obs.agents:
+            return obs.preferred_speed_mps, math.inf, False
+        table = self._table
+        if table is None or table.plans is not obs.plans or table.movement is not obs.movement:
+            table = self._table = _TrialTable(self, obs.plans, obs.movement)
+        idx = table.indices(obs.agents)
+        path = obs.path
+        target, must_stop_at, close = _decide_all(
+            obs.agent_array(), idx, path._pts, path._s, path._hda, *table.arrays(), obs.path_s_m, obs.goal_s_m,
+            obs.ego.speed, obs.preferred_speed_mps, self._params())
+        return target, must_stop_at, close
 
     def target_speed_reference(self, obs) -> tuple[float, float, bool]:
         """:meth:`target_speed` in plain Python (the reference the compiled path is tested against)."""
@@ -570,3 +610,70 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
     d = 0.0 if 0.0 > must else must
     v = math.sqrt(2.0 * brake * d)
     return (v if v < target else target), must
+
+
+@njit(cache=True)
+def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
+    """The crossing agents' movements as :func:`_decide` takes them (``zones``, ``rows``):
+    :meth:`ExpertPolicy._crossing_moves` over the trial table. An agent with several
+    candidate movements is on the nearest (the first of equals) and, once past its
+    junction entry, on any within ``lane_match_m`` or its distance; before it, on all."""
+    lane_match, accel = p[15], p[16]
+    n_rows, n_zones = 0, 0
+    for i in range(agents.shape[0]):
+        if cross[i]:
+            c0, nc = cand_of[idx[i], 0], cand_of[idx[i], 1]
+            for c in range(c0, c0 + nc):
+                n_rows += 1
+                n_zones += int(cinfo[c, 4])
+    rows, zones = np.empty((n_rows, 6)), np.empty((n_zones, 4))
+    r, zr = 0, 0
+    s_c, lat_c = np.empty(32), np.empty(32)
+    for i in range(agents.shape[0]):
+        if not cross[i]:
+            continue
+        k = idx[i]
+        c0, nc = cand_of[k, 0], cand_of[k, 1]
+        if nc > s_c.shape[0]:
+            s_c, lat_c = np.empty(nc), np.empty(nc)
+        best = 0
+        for j in range(nc):
+            off, npts = int(cinfo[c0 + j, 0]), int(cinfo[c0 + j, 1])
+            s_c[j], lat_c[j], _ = _scan(cpts, csl, agents[i, 0], agents[i, 1], off, off + npts - 1)
+            if abs(lat_c[j]) < abs(lat_c[best]):
+                best = j
+        past = nc > 1 and s_c[best] > cinfo[c0 + best, 2]
+        lim = abs(lat_c[best])
+        lim = lim if lim >= lane_match else lane_match
+        for j in range(nc):
+            nz = int(cinfo[c0 + j, 4])
+            if (past and abs(lat_c[j]) > lim) or nz == 0:
+                continue
+            rows[r, 0], rows[r, 1], rows[r, 2] = s_c[j], agents[i, 3], sizes[k, 0]
+            rows[r, 3], rows[r, 4], rows[r, 5] = sizes[k, 2], accel, nz
+            z0 = int(cinfo[c0 + j, 3])
+            zones[zr:zr + nz] = zall[z0:z0 + nz]
+            r += 1
+            zr += nz
+    return zones[:zr], rows[:r]
+
+
+@njit(cache=True)
+def _decide_all(agents, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall, s_e, goal_s, ego_speed, v_pref, p):
+    """:meth:`ExpertPolicy.target_speed` in one call: every agent projected onto the ego
+    path (``ep``, ``es``, headings ``eh``), :func:`_leaders`, the crossing agents'
+    movements (:func:`_agent_rows`) and :func:`_decide`. ``idx``: each agent's row in the
+    trial table (-1: no plan). Returns (target speed, stop distance or inf, follower close)."""
+    n, m = agents.shape[0], ep.shape[0] - 1
+    s, lat, head = np.empty(n), np.empty(n), np.empty(n)
+    dims = np.zeros((n, 3))
+    for i in range(n):
+        s[i], lat[i], j = _scan(ep, es, agents[i, 0], agents[i, 1], 0, m)
+        head[i] = eh[j]
+        if idx[i] >= 0:
+            dims[i, 0], dims[i, 1], dims[i, 2] = sizes[idx[i], 0], sizes[idx[i], 1], 1.0
+    target, close, cross = _leaders(s, lat, head, agents, dims, s_e, 0.5 * p[10], p[12], ego_speed, v_pref, p[8],
+                                    p[13], p[11], p[14])
+    zones, rows = _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p)
+    target, must = _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, close, p)
+    return target, must, close

@@ -116,12 +116,6 @@ class Polyline:
         hd, new = self._hd, _new
         return [new(Projection, (si, li, hd[i], i)) for si, li, i in zip(s.tolist(), lat.tolist(), idx.tolist())]
 
-    def scan_all(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`project_all` as three arrays (arc lengths, lateral offsets, headings), for
-        compiled callers (no Projection per row)."""
-        s, lat, idx = _scan_all(self._pts, self._s, xy)
-        return s, lat, self._hda[idx]
-
     def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
         """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""
         pts, sl = self._xy, self._sl
