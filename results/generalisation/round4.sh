@@ -123,9 +123,17 @@ heldout() {
   $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
 }
 
+# (h) (c) with a wider graph (alpha 50 m instead of 25): easy-left, the weakest validation
+# scene of every model, fails head-on with an oncoming car that is 30-60 m away when the ego
+# starts to turn, where exp(-d^2/25^2) gives it a weight of 0.03-0.24
+alpha50() {
+  family33 > /dev/null
+  recipe "$WORK4/family33-any.npz" gcil-encsum-intent-family33-12k-a50 "--iterations 12000 --alpha-m 50"
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
-stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(l1 family33 family33_12k family34 dagger33 family60 heldout)
+stages=("$@"); [ ${#stages[@]} -gt 0 ] || stages=(l1 family33 family33_12k family34 dagger33 family60 heldout alpha50)
 for stage in "${stages[@]}"; do "$stage"; done
 [ "${stages[*]}" = summary ] || summary
