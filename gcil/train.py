@@ -5,7 +5,8 @@
 
 Three buffers, one per command; every minibatch (512) is drawn equally from them (the
 remainder of 512 / 3 rotates between commands). Adam; loss ``MSE(steer) + MSE(throttle)``
-(``--loss mse``, the paper's) or the absolute errors (``--loss l1``) on the command's branch only; the label is the expert's action at the visited state.
+(``--loss mse``, the paper's) or the absolute errors (``--loss l1``) on the command's
+branch only; the label is the expert's action at the visited state.
 Validation holds out whole episodes (``--val-fraction`` of each command's episodes),
 never single steps of a training episode. The checkpoint keeps the weights with the
 lowest validation loss. Beside it: ``<out>.curve.csv`` (one row per evaluation, written

@@ -44,9 +44,9 @@ def check_held_out(nets: list[str]) -> None:
             raise ConfigError(f"validation net {net} not found; give .net.xml files (e.g. from networks/family.py)")
 
 
-def trials(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[dict]:
-    """Every validation trial of ``checkpoint``: its net, scene, density, outcome and
-    collision kind, in play order."""
+def play(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[dict]:
+    """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and net): its
+    net, scene, density, outcome and collision kind, in play order."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
@@ -72,11 +72,6 @@ def trials(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[di
     return out
 
 
-def outcomes(checkpoint: Path, nets: list[str], trials_per_scene: int, seed: int) -> list[tuple[str, str]]:
-    """(density, outcome) of every validation trial of ``checkpoint``."""
-    return [(r["density"], r["outcome"]) for r in trials(checkpoint, nets, trials_per_scene, seed)]
-
-
 def by_scene(rows: list[dict]) -> str:
     """Markdown: per scene, trials, success (%), and the failures by outcome and collision kind."""
     lines = ["| scene | trials | success | failures |", "| --- | ---: | ---: | --- |"]
@@ -93,18 +88,19 @@ def by_scene(rows: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def score(results: list[tuple[str, str]]) -> dict:
-    """Success (%) per density and overall, collision (%) and trial count of ``results``."""
+def score(results: list[dict]) -> dict:
+    """Success (%) per density and overall, collision (%) and trial count of ``results``
+    (rows of :func:`play`)."""
     def rate(rows, what):
-        return round(100.0 * sum(o == what for _, o in rows) / max(len(rows), 1), 2)
-    row = {f"val_{d}": rate([r for r in results if r[0] == d], "success") for d in TEST_DENSITIES}
+        return round(100.0 * sum(r["outcome"] == what for r in rows) / max(len(rows), 1), 2)
+    row = {f"val_{d}": rate([r for r in results if r["density"] == d], "success") for d in TEST_DENSITIES}
     return {**row, "val_success": rate(results, "success"), "val_collision": rate(results, "collision"),
             "val_trials": len(results)}
 
 
 def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
     """Closed-loop score of ``checkpoint`` on the validation nets (see :func:`score`)."""
-    return score(outcomes(checkpoint, nets, trials, seed))
+    return score(play(checkpoint, nets, trials, seed))
 
 
 def recipe_of(checkpoint: str) -> str:
@@ -155,8 +151,8 @@ def _score_all(args) -> int:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:
-            played = trials(Path(c), args.val_net, args.trials, args.seed)
-            row = {"checkpoint": c, **score([(r["density"], r["outcome"]) for r in played])}
+            played = play(Path(c), args.val_net, args.trials, args.seed)
+            row = {"checkpoint": c, **score(played)}
             if args.by_scene:
                 print(f"{c} per scene:\n" + by_scene(played), flush=True)
             rows.append(row)

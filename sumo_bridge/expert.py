@@ -171,7 +171,7 @@ class _TrialTable:
 
     def _add(self, a) -> int:
         plan, cfg = self.plans[a.id], self.expert.cfg
-        cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
+        cands = self.expert._candidates(plan)
         self._cand_of.append((len(self._cinfo), len(cands)))
         self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)))
         for m in cands:
@@ -310,19 +310,16 @@ class ExpertPolicy:
                 crossing.append((a, plan))
         return target, followers_close, crossing
 
-    def _crossing_moves(self, obs, crossing):
-        """Per crossing agent and movement it may be on (see :meth:`_crossing_zones`):
-        (agent, its progress on that path, top speed, acceleration, ego movement, movement)."""
-        cfg, ego_move = self.cfg, obs.movement
-        for a, plan in crossing:
-            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
-            for m, p in self._agent_moves(a, plan):
-                yield a, p.s_m, top, cfg.agent_accel_mps2, ego_move, m
+    def _candidates(self, plan) -> tuple:
+        """The movements an agent with ``plan`` may be on: its own, the lane-level
+        alternatives between the same edges, and with ``intent="any"`` those to its
+        approach's other exits."""
+        return (plan.movement,) + plan.alternatives + (plan.possible if self.cfg.intent == "any" else ())
 
     def _agent_moves(self, a, plan) -> list:
-        """The movements agent ``a`` may be on, each with its projection onto it."""
+        """The movements agent ``a`` may be on now, each with its projection onto it."""
         cfg = self.cfg
-        cands = (plan.movement,) + plan.alternatives + (plan.possible if cfg.intent == "any" else ())
+        cands = self._candidates(plan)
         if len(cands) == 1:
             return [(plan.movement, plan.movement.path.project(a.x, a.y))]
         moves = [(m, m.path.project(a.x, a.y)) for m in cands]
@@ -338,8 +335,13 @@ class ExpertPolicy:
         its junction entry every lane-level movement between its edges counts; inside the
         junction the nearest one and any within ``lane_match_m``. With ``intent="any"`` the
         movements to the agent's other exits count the same way."""
-        return [_Crossing(a, s_a, top, accel, self._zones_of(ego_move, m, a.width))
-                for a, s_a, top, accel, ego_move, m in self._crossing_moves(obs, crossing)]
+        cfg, ego_move = self.cfg, obs.movement
+        out = []
+        for a, plan in crossing:
+            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
+            out += [_Crossing(a, p.s_m, top, cfg.agent_accel_mps2, self._zones_of(ego_move, m, a.width))
+                    for m, p in self._agent_moves(a, plan)]
+        return out
 
     def _go_speed(self, obs, target: float, crossing) -> float:
         """Going on means at most what the leaders allow: the zones are timed with that
@@ -615,7 +617,7 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
 @njit(cache=True)
 def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
     """The crossing agents' movements as :func:`_decide` takes them (``zones``, ``rows``):
-    :meth:`ExpertPolicy._crossing_moves` over the trial table. An agent with several
+    :meth:`ExpertPolicy._agent_moves` over the trial table. An agent with several
     candidate movements is on the nearest (the first of equals) and, once past its
     junction entry, on any within ``lane_match_m`` or its distance; before it, on all."""
     lane_match, accel = p[15], p[16]
