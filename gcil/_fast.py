@@ -15,6 +15,8 @@ import numpy as np
 from numba import njit
 
 STRATEGY_CODES = {"n-close": 0, "fully-connected": 1, "star": 2, "unweighted": 3}
+NO_EXTRA = np.zeros((0, 0))
+"""``extra`` for a model without the conflict features."""
 
 
 @njit(cache=True)
@@ -118,9 +120,9 @@ def _matmul(a, b):
 
 @njit(cache=True)
 def node_matrix(xe, xa):
-    """``[x_ego, x_i]`` per node, the ego first: (N + 1, 12)."""
+    """``[x_ego, x_i]`` per node, the ego first: (N + 1, 6 + agent width; 12 in the paper)."""
     n = xa.shape[0] + 1
-    h = np.zeros((n, 12))
+    h = np.zeros((n, 6 + xa.shape[1]))
     for i in range(n):
         h[i, :6] = xe
     for i in range(1, n):
@@ -170,7 +172,8 @@ def gcil_perception_h(h, xe, adj, g1, g2, g3):
 @njit(cache=True)
 def nn_input(xe, xa, nearest):
     """[x_ego, x_1 .. x_n] of the ``nearest`` agents by distance (stable), zero slots when fewer."""
-    out = np.zeros(6 * (nearest + 1))
+    w = xa.shape[1]
+    out = np.zeros(6 + w * nearest)
     out[:6] = xe
     m = xa.shape[0]
     taken = np.zeros(m, dtype=np.bool_)
@@ -185,7 +188,7 @@ def nn_input(xe, xa, nearest):
                     bj = j
                     break
         taken[bj] = True
-        out[6 * (slot + 1):6 * (slot + 2)] = xa[bj]
+        out[6 + w * slot:6 + w * (slot + 1)] = xa[bj]
     return out
 
 
@@ -196,7 +199,10 @@ def mlp3(x, w1, b1, w2, b2, w3, b3):
 
 @njit(cache=True)
 def set_sum(xe, xa, w1, b1, w2, b2, w3, b3):
-    out = mlp3(xe, w1, b1, w2, b2, w3, b3)
+    """phi(x_ego) + sum_i phi(x_i); the ego's row zero-padded to the agents' width."""
+    ego = np.zeros(w1.shape[0])
+    ego[:6] = xe
+    out = mlp3(ego, w1, b1, w2, b2, w3, b3)
     for i in range(xa.shape[0]):
         out += mlp3(xa[i], w1, b1, w2, b2, w3, b3)
     return out
@@ -238,15 +244,26 @@ def observe(ego, agents):
 
 
 @njit(cache=True)
-def gcil_act(ego, agents, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
-             t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
-    """G-CIL's whole step from raw state: features, graph, forward pass of one branch
-    (its weights ``w1, c1, w2, c2``); ``route`` is empty for the paper's features."""
+def scaled_inputs(ego, agents, extra, es, as_):
+    """:func:`observe`, each agent's row extended by ``extra`` (its conflict features; (N, 0)
+    without), both divided by the model's scales: (x_ego (6,), agent rows, positions)."""
     xe, xa, pos = observe(ego, agents)
+    if extra.shape[1]:
+        xa = np.hstack((xa, extra))
     xe = xe / es[:6]
     for i in range(xa.shape[0]):
-        for j in range(6):
+        for j in range(xa.shape[1]):
             xa[i, j] /= as_[j]
+    return xe, xa, pos
+
+
+@njit(cache=True)
+def gcil_act(ego, agents, extra, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
+             t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+    """G-CIL's whole step from raw state: features, graph, forward pass of one branch
+    (its weights ``w1, c1, w2, c2``); ``route`` is empty for the paper's features,
+    ``extra`` (N, 0) without the conflict features."""
+    xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
     adj = adjacency(pos, code, alpha_m, nearest)
     p = gcil_perception(xe, xa, adj, g1, g2, g3)
     if route.shape[0]:
@@ -255,16 +272,12 @@ def gcil_act(ego, agents, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
 
 
 @njit(cache=True)
-def gcil_act_encoded(ego, agents, route, es, as_, code, alpha_m, nearest, normalise, n_enc, e1, f1, e2, f2,
-                     g1, g2, g3, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+def gcil_act_encoded(ego, agents, extra, route, es, as_, code, alpha_m, nearest, normalise, n_enc, e1, f1, e2,
+                     f2, g1, g2, g3, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
     """:func:`gcil_act` for G-CIL with the recipe options: a node encoder of ``n_enc`` (0-2)
     layers ``(e1, f1)``, ``(e2, f2)`` before the GCN, and mean (``normalise``) or sum
     aggregation. The arithmetic of :meth:`CompiledForward.__call__`, in one call."""
-    xe, xa, pos = observe(ego, agents)
-    xe = xe / es[:6]
-    for i in range(xa.shape[0]):
-        for j in range(6):
-            xa[i, j] /= as_[j]
+    xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
     adj = adjacency(pos, code, alpha_m, nearest) if normalise else adjacency_raw(pos, code, alpha_m, nearest)
     h = node_matrix(xe, xa)
     if n_enc >= 1:
@@ -328,16 +341,20 @@ class CompiledForward:
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
 
-    def act_raw(self, ego: np.ndarray, agents: np.ndarray, route: np.ndarray, branch: int) -> np.ndarray:
-        """(steer, throttle) from raw state (see :func:`observe`): the closed loop's path,
-        features included, in one compiled call for G-CIL."""
+    def act_raw(self, ego: np.ndarray, agents: np.ndarray, route: np.ndarray, branch: int,
+                extra: np.ndarray = NO_EXTRA) -> np.ndarray:
+        """(steer, throttle) from raw state (see :func:`observe`; ``extra``: the agents'
+        conflict features, or (N, 0)): the closed loop's path, features included, in one
+        compiled call for G-CIL."""
         if self.kind == "gcil" and self.fused:
-            return gcil_act(ego, agents, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
+            return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
                             *self.trunk, *self.branches[branch])
         if self.kind == "gcil" and self.encoded is not None:
-            return gcil_act_encoded(ego, agents, route, self.es, self.as_, self.code, self.alpha, self.k,
+            return gcil_act_encoded(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k,
                                     *self.encoded, *self.gcn, *self.trunk, *self.branches[branch])
         xe, xa, pos = observe(ego, agents)
+        if extra.shape[1]:
+            xa = np.hstack((xa, extra))
         if route.shape[0]:
             xe = np.concatenate((xe, route))
         return self(xe, xa, pos, branch)
@@ -345,7 +362,7 @@ class CompiledForward:
     def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
         xe_all = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
         xe = xe_all[:6]
-        xa = np.ascontiguousarray(x_agents, dtype=np.float64).reshape(-1, 6) / self.as_
+        xa = np.ascontiguousarray(x_agents, dtype=np.float64).reshape(-1, len(self.as_)) / self.as_
         if self.kind == "gcil":
             pos = np.ascontiguousarray(positions, dtype=np.float64)
             adj = (adjacency if self.normalise else adjacency_raw)(pos, self.code, self.alpha, self.k)

@@ -30,7 +30,7 @@ def pad_steps(x_ego: np.ndarray, agent_features: np.ndarray, agent_offsets: np.n
         raise ValueError(f"a step has {counts.max()} agents, more than the {k} slots")
     rows = np.repeat(np.arange(t), counts)
     cols = np.arange(len(agent_features)) - np.repeat(agent_offsets[:-1], counts)
-    agents = np.zeros((t, k, 6), dtype=np.float32)
+    agents = np.zeros((t, k, agent_features.shape[1]), dtype=np.float32)
     agents[rows, cols] = agent_features
     mask = np.zeros((t, k), dtype=bool)
     mask[rows, cols] = True
@@ -52,10 +52,10 @@ def with_adjacency(batch: dict, strategy: str, alpha_m: float = ALPHA_M, normali
     return {**batch, "adj": adj}
 
 
-def single(x_ego: np.ndarray, x_agents: np.ndarray, positions: np.ndarray) -> dict:
-    """One observation as a batch of one (no padding)."""
+def single(x_ego: np.ndarray, x_agents: np.ndarray, positions: np.ndarray, width: int = 6) -> dict:
+    """One observation as a batch of one (no padding); ``width``: an agent row's."""
     n = len(x_agents)
     return {"x_ego": np.asarray(x_ego, dtype=np.float32)[None],
-            "agents": np.asarray(x_agents, dtype=np.float32).reshape(1, n, 6),
+            "agents": np.asarray(x_agents, dtype=np.float32).reshape(1, n, width),
             "mask": np.ones((1, n), dtype=bool),
             "positions": np.asarray(positions, dtype=np.float32).reshape(1, n + 1, 2)}

@@ -26,9 +26,11 @@ from .policy import BACKENDS, LearnedPolicy
 from .shipped import SHIPPED, shipped_checkpoint
 
 
-def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, route: bool = False) -> list:
+def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, route: bool = False,
+           conflict: bool = False) -> list:
     """``(x_ego, x_agents, positions, command)`` tuples; ``route``: ``x_ego`` carries the
-    route features too (recorded ones with ``data``, random ones otherwise)."""
+    route features too, ``conflict``: each agent row its conflict features (recorded ones
+    with ``data``, random ones otherwise)."""
     rng = np.random.default_rng(seed)
     cmds = ("forward", "left", "right")
     if data:
@@ -43,13 +45,18 @@ def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, r
                 if "route_features" not in ds.arrays:
                     raise GcilError(f"{data} has no route features; give a dataset from the current gcil.collect")
                 x_ego = np.concatenate([x_ego, ds["route_features"][t].astype(float)])
+            if conflict:
+                if "conflict_features" not in ds.arrays:
+                    raise GcilError(f"{data} has no conflict features; give a dataset from the current gcil.collect")
+                o = ds["agent_offsets"]
+                f = np.hstack([f, ds["conflict_features"][o[t]:o[t + 1]]])
             out.append((x_ego, f.astype(float), pos, cmds[int(ds["command"][t])]))
         return out
     out = []
     for i in range(n_states):
         pos = rng.uniform(-40, 40, (agents + 1, 2))
         rel = pos[1:] - pos[0]
-        xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, 3))])
+        xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, 3 + 7 * conflict))])
         out.append((rng.normal(0, 10, 16 if route else 6), xa, pos, cmds[i % 3]))
     return out
 
@@ -80,15 +87,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.agents < 0 or args.calls < 15:
         raise GcilError("--agents must be >= 0 and --calls >= 15")
     paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
-    obs = {False: states(1000, args.agents, data=args.data)}
+    obs = {(False, False): states(1000, args.agents, data=args.data)}
     rows = []
     for p in paths:
         us = {}
         for backend in BACKENDS:
             pol = LearnedPolicy.from_checkpoint(p, backend=backend)
-            if pol.route not in obs:  # a route checkpoint: the same states with route features
-                obs[pol.route] = states(1000, args.agents, data=args.data, route=True)
-            us[backend] = time_policy(pol, obs[pol.route], args.calls)
+            key = (pol.route, pol.conflict)
+            if key not in obs:  # a route (conflict) checkpoint: the same states with those features
+                obs[key] = states(1000, args.agents, data=args.data, route=pol.route, conflict=pol.conflict)
+            us[backend] = time_policy(pol, obs[key], args.calls)
         rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
                      "features": pol.model.feature_set,
                      **{f"{b}_us": v for b, v in us.items()},

@@ -31,7 +31,8 @@ def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> No
     path = Path(path)
     blob = {"format": FORMAT, "version": VERSION, "kind": model.kind, "graph": graph,
             "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES),
-            **({"feature_set": "route", "route_features": list(F.ROUTE_FEATURES)} if model.route_dim else {}),
+            **({"feature_set": model.feature_set, "route_features": list(F.ROUTE_FEATURES)} if model.route_dim else {}),
+            **({"conflict_features": list(F.CONFLICT_FEATURES)} if model.conflict_dim else {}),
             "agent_features": list(F.AGENT_FEATURES), "commands": list(COMMANDS),
             "state_dict": {k: v.detach().clone() for k, v in model.state_dict().items()}, "meta": meta}
     tmp = path.with_name(path.name + ".part")
@@ -67,8 +68,9 @@ def read(path: str | Path) -> dict:
         raise CheckpointError(f"{path} holds an unknown model kind {blob.get('kind')!r}")
     if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
         raise CheckpointError(f"{path} was trained on other features than this version computes")
-    if blob.get("feature_set", "paper") not in F.FEATURE_SETS or \
-            (blob.get("feature_set") == "route" and blob.get("route_features") != list(F.ROUTE_FEATURES)):
+    fs = blob.get("feature_set", "paper")
+    if fs not in F.FEATURE_SETS or (F.uses_route(fs) and blob.get("route_features") != list(F.ROUTE_FEATURES)) \
+            or (fs == "conflict" and blob.get("conflict_features") != list(F.CONFLICT_FEATURES)):
         raise CheckpointError(f"{path} was trained on a feature set this version does not compute "
                               f"({blob.get('feature_set')!r})")
     return blob

@@ -26,7 +26,7 @@ import numpy as np
 
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
-from sumo_bridge.features import ROUTE_FEATURES
+from sumo_bridge.features import CONFLICT_FEATURES, ROUTE_FEATURES
 from sumo_bridge.vocabulary import COMMANDS
 
 from . import dataset as D
@@ -43,7 +43,7 @@ class Recorder:
     def reset(self, spec) -> None:
         self.rows = []
 
-    def drive(self, obs, command: str, label: tuple[float, float], x_ego, x_agents, route
+    def drive(self, obs, command: str, label: tuple[float, float], x_ego, x_agents, route, conflict
               ) -> tuple[tuple[float, float], bool]:
         """(the action to execute, whether it is not the expert's own); the state's features
         are given, computed once for the record and for a learner that drives."""
@@ -52,10 +52,10 @@ class Recorder:
     def act(self, obs, command):
         label = self.expert.act(obs, command)
         x_ego, x_agents = obs.features()
-        route = obs.route_features()
-        executed, other = self.drive(obs, command, label, x_ego, x_agents, route)
+        route, conflict = obs.route_features(), obs.conflict_features()
+        executed, other = self.drive(obs, command, label, x_ego, x_agents, route, conflict)
         self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y), [(a.x, a.y) for a in obs.agents],
-                          label, executed, other, route))
+                          label, executed, other, route, conflict))
         return executed
 
 
@@ -93,7 +93,7 @@ class NoisyExpert(Recorder):
 
 
 _STEP_COLUMNS = ("ego_features", "agent_features", "ego_positions", "agent_positions", "command", "action",
-                 "executed_action", "noisy", "episode", "t_s", "route_features")
+                 "executed_action", "noisy", "episode", "t_s", "route_features", "conflict_features")
 
 
 class _Columns:
@@ -106,7 +106,7 @@ class _Columns:
 
     def add_episode(self, rows, cmd_index: int, scene: str, outcome: str, seed: int, net: str) -> None:
         cols, e = self.cols, len(self.episodes["seed"])
-        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy, route in rows:
+        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy, route, conflict in rows:
             cols["ego_features"].append(x_ego)
             cols["agent_features"].append(x_agents)
             cols["ego_positions"].append(ego_xy)
@@ -118,6 +118,7 @@ class _Columns:
             cols["episode"].append(e)
             cols["t_s"].append(t_s)
             cols["route_features"].append(route)
+            cols["conflict_features"].append(conflict)
             self.offsets.append(self.offsets[-1] + len(x_agents))
         for k, v in (("scene", scene), ("outcome", outcome), ("seed", seed), ("steps", len(rows)), ("net", net)):
             self.episodes[k].append(v)
@@ -145,6 +146,7 @@ class _Columns:
             "episode_steps": np.asarray(ep["steps"], dtype=np.int64),
             "route_features": np.asarray(cols["route_features"], dtype=f32).reshape(-1, len(ROUTE_FEATURES)),
             "episode_net": np.asarray(ep["net"], dtype=str),
+            "conflict_features": stacked("conflict_features", len(CONFLICT_FEATURES)),
         }
 
 
@@ -305,7 +307,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
             "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "nets": nets,
             "random_scenes_per_net": random_scenes, "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
-            "route_features": list(F.ROUTE_FEATURES),
+            "route_features": list(F.ROUTE_FEATURES), "conflict_features": list(F.CONFLICT_FEATURES),
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
             "expert_config": asdict(expert_cfg)}
     digest = D.save(out, arrays, meta)

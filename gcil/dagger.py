@@ -54,11 +54,13 @@ class MixtureRecorder(Recorder):
         super().__init__(expert)
         self.learner, self.beta, self.rng = learner, beta, rng
 
-    def drive(self, obs, command, label, x_ego, x_agents, route):
+    def drive(self, obs, command, label, x_ego, x_agents, route, conflict):
         if self.beta >= 1.0 or self.rng.random() < self.beta:
             return label, False
         if self.learner.route:
             x_ego = np.concatenate([x_ego, route])
+        if self.learner.conflict:
+            x_agents = np.hstack([x_agents, conflict])
         return self.learner.act_features(x_ego, x_agents, obs.positions(), command), True
 
 
@@ -239,7 +241,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", required=True, help="run folder")
     ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
     ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
-    ap.add_argument("--features", default="route", help="paper or route (default: route)")
+    ap.add_argument("--features", default="route", help="paper, route or conflict (default: route)")
     ap.add_argument("--alpha-m", type=float, default=None, help="gcil.train --alpha-m for every training")
     ap.add_argument("--aggregation", default=None, choices=["mean", "sum"], help="gcil.train --aggregation")
     ap.add_argument("--node-encoder", type=int, nargs="+", default=None, help="gcil.train --node-encoder")

@@ -25,6 +25,7 @@ Optional (written by the current collector; older files lack them):
 | --- | --- | --- |
 | ``route_features`` | (T, 10) float32 | ``r`` (``sumo_bridge.features.ROUTE_FEATURES``), for the ``route`` feature set |
 | ``episode_net`` | (E,) str | the network each episode was played on |
+| ``conflict_features`` | (A, 7) float32 | ``c_i`` of every agent, rows as ``agent_features`` (``sumo_bridge.features.CONFLICT_FEATURES``), for the ``conflict`` feature set |
 
 Files are written with fixed zip timestamps, so the same content gives the same bytes.
 """
@@ -47,7 +48,7 @@ ARRAY_KEYS = ("ego_features", "agent_features", "agent_offsets", "ego_positions"
               "episode_outcome", "episode_seed", "episode_steps")
 
 
-OPTIONAL_KEYS = ("route_features", "episode_net")
+OPTIONAL_KEYS = ("route_features", "episode_net", "conflict_features")
 
 
 class DatasetError(GcilError):

@@ -23,10 +23,11 @@ each worker its own).
 Observation (``Dict``), the inputs of the learned models:
 
 - ``ego`` (6,) or (16,) float32: the ego features (``d_goal, dx_goal, dy_goal, v_err, vx,
-  vy``), followed, for ``features="route"``, by the 10 route features;
+  vy``), followed, for ``features="route"`` or ``"conflict"``, by the 10 route features;
 - ``agents`` (max_agents, 6) float32: each agent's ``d, dx, dy, v_rel, vx_rel, vy_rel`` in
   the ego frame, nearest first, zero rows for padding; agents beyond ``max_agents``
-  (the farthest) are left out;
+  (the farthest) are left out; (max_agents, 13) for ``features="conflict"``, each row
+  followed by the agent's 7 conflict features (``sumo_bridge.features.CONFLICT_FEATURES``);
 - ``mask`` (max_agents,) int8: 1 for a real agent row;
 - ``adjacency`` (max_agents + 1, max_agents + 1) float32: the row-normalised graph of
   the chosen strategy over the ego (node 0) and the agent rows (padding rows zero);
@@ -43,7 +44,7 @@ the last step ``success``, ``collision`` or ``off_route``. A timeout adds nothin
 
 Constructor options: ``net`` (a .net.xml, default the test junction), ``junction`` (its
 id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
-``"random"``) or ``density`` + ``command``, ``features`` (``paper`` or ``route``),
+``"random"``) or ``density`` + ``command``, ``features`` (``paper``, ``route`` or ``conflict``),
 ``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow`` or
 ``paper``), ``expert`` (compute ``info["expert_action"]``), ``reward``, ``render_mode``,
 ``backend`` (``libsumo``, or ``traci`` for several envs in one process), ``timeout_s``.
@@ -72,7 +73,7 @@ from gymnasium import spaces
 
 from sumo_bridge.config import EgoConfig, TrialConfig, check_agent_mode
 from sumo_bridge.errors import ConfigError, SceneError
-from sumo_bridge.features import AGENT_FEATURES, EGO_FEATURES, ROUTE_FEATURES, check_feature_set
+from sumo_bridge.features import EGO_FEATURES, ROUTE_FEATURES, agent_width, check_feature_set, uses_route
 from sumo_bridge.sim import check_gui
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
@@ -114,8 +115,10 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
     # two compiled calls (the kernels of the learned policies' loop): the features of
     # sumo_bridge.features, then padding, nearest first, and the graph of gcil.graphs (tested)
     x_ego, x_agents, pos = observe(obs.ego_array(), obs.agent_array())
-    if features == "route":
+    if uses_route(features):
         x_ego = np.concatenate([x_ego, obs.route_features()])
+    if features == "conflict":
+        x_agents = np.hstack([x_agents, obs.conflict_features()])
     agents, mask, adj = pack_observation(x_agents, pos, max_agents, STRATEGY_CODES[graph], ALPHA_M, NEAREST)
     return {"ego": x_ego.astype(np.float32), "agents": agents, "mask": mask, "adjacency": adj,
             "command": COMMANDS.index(obs.command)}
@@ -171,11 +174,11 @@ class JunctionEnv(gym.Env):
         if expert:
             from sumo_bridge.expert import ExpertPolicy
             self._expert = ExpertPolicy(self.ego_cfg)
-        ego_dim = len(EGO_FEATURES) + (len(ROUTE_FEATURES) if self.features == "route" else 0)
+        ego_dim = len(EGO_FEATURES) + (len(ROUTE_FEATURES) if uses_route(self.features) else 0)
         n = max_agents
         self.observation_space = spaces.Dict({
             "ego": spaces.Box(-np.inf, np.inf, (ego_dim,), np.float32),
-            "agents": spaces.Box(-np.inf, np.inf, (n, len(AGENT_FEATURES)), np.float32),
+            "agents": spaces.Box(-np.inf, np.inf, (n, agent_width(self.features)), np.float32),
             "mask": spaces.MultiBinary(n),
             "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
             "command": spaces.Discrete(len(COMMANDS)),

@@ -20,6 +20,11 @@ Inputs are divided by per-feature scales (the training data's standard deviation
 kept as buffers in the model; scaling without centring keeps padding and the ego
 node's ``x_0 = 0`` at zero.
 
+Feature sets (``sumo_bridge.features``): ``route`` appends the route features to the
+control module's input; ``conflict`` also widens each agent's row to ``[x_i, c_i]``
+(13-d), so the G-CIL node is 19-d, NN-CIL's input ``6 + 3 * 13`` and Set-CIL's shared
+MLP takes 13 (the ego's row zero-padded).
+
 Shapes: ``x_ego`` (B, 6), ``agents`` (B, K, 6), ``mask`` (B, K) bool, ``adj``
 (B, K + 1, K + 1); output (B, 3, 2): every branch (index with ``COMMANDS``).
 """
@@ -29,7 +34,7 @@ import torch
 from torch import nn
 
 from sumo_bridge.errors import ConfigError
-from sumo_bridge.features import ROUTE_FEATURES, check_feature_set
+from sumo_bridge.features import CONFLICT_FEATURES, ROUTE_FEATURES, check_feature_set
 from sumo_bridge.vocabulary import COMMANDS
 
 KINDS = ("gcil", "nn-cil", "set-cil")
@@ -83,13 +88,20 @@ class CILModel(nn.Module):
         """Width of the route features appended to ``x_ego`` (0: the paper's feature set)."""
         if self.route_dim not in (0, len(ROUTE_FEATURES)):
             raise ConfigError(f"{type(self).__name__}: route_dim must be 0 or {len(ROUTE_FEATURES)}, got {self.route_dim}")
+        self.conflict_dim = int(self.hparams.get("conflict_dim", 0))
+        """Width of the conflict features appended to each agent's ``x_i`` (0: none)."""
+        if self.conflict_dim not in (0, len(CONFLICT_FEATURES)) or (self.conflict_dim and not self.route_dim):
+            raise ConfigError(f"{type(self).__name__}: conflict_dim must be 0 or {len(CONFLICT_FEATURES)} "
+                              f"(with the route features), got {self.conflict_dim}")
+        self.agent_dim = 6 + self.conflict_dim
+        """Width of an agent's row: ``x_i``, then ``c_i`` for the conflict feature set."""
         self.register_buffer("ego_scale", torch.ones(6 + self.route_dim))
-        self.register_buffer("agent_scale", torch.ones(6))
+        self.register_buffer("agent_scale", torch.ones(self.agent_dim))
         self.control = Control(self.perception_dim + self.route_dim)
 
     @property
     def feature_set(self) -> str:
-        return "route" if self.route_dim else "paper"
+        return "conflict" if self.conflict_dim else ("route" if self.route_dim else "paper")
 
     def set_scales(self, ego_scale, agent_scale) -> None:
         self.ego_scale.copy_(torch.as_tensor(ego_scale, dtype=torch.float32).clamp_min(1e-3))
@@ -118,9 +130,10 @@ class GCIL(CILModel):
     def __init__(self, **hparams) -> None:
         super().__init__(**hparams)
         enc = list(self.hparams.get("node_encoder", []))
-        self.encoder = _mlp([12] + enc) if enc else None
+        node = 6 + self.agent_dim
+        self.encoder = _mlp([node] + enc) if enc else None
         """Optional per-node MLP before the GCN (``node_encoder`` widths; the paper has none)."""
-        widths = [enc[-1] if enc else 12] + list(self.hparams["gcn_widths"])
+        widths = [enc[-1] if enc else node] + list(self.hparams["gcn_widths"])
         if widths[-1] != 10:
             raise ConfigError(f"GCIL: the last GCN width must be 10 (docs/method.md), got {widths[-1]}")
         self.gcn = nn.ParameterList(
@@ -128,9 +141,10 @@ class GCIL(CILModel):
 
     @staticmethod
     def node_matrix(x_ego, agents, mask) -> torch.Tensor:
-        """``S`` (B, K + 1, 12): ``[x_ego, x_i]`` per node, ego node ``[x_ego, 0]``, padding 0."""
-        b, k, _ = agents.shape
-        h = torch.zeros(b, k + 1, 12, dtype=x_ego.dtype, device=x_ego.device)
+        """``S`` (B, K + 1, 6 + agent width): ``[x_ego, x_i]`` per node (12-d in the paper),
+        ego node ``[x_ego, 0]``, padding 0."""
+        b, k, w = agents.shape
+        h = torch.zeros(b, k + 1, 6 + w, dtype=x_ego.dtype, device=x_ego.device)
         h[:, :, :6] = x_ego.unsqueeze(1)
         h[:, 1:, 6:] = agents
         h[:, 1:, :6] *= mask.unsqueeze(-1)
@@ -156,14 +170,14 @@ class GCIL(CILModel):
 
 
 def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int) -> torch.Tensor:
-    """(B, n, 6): the ``n`` agents with the smallest distance feature, zero rows when fewer."""
-    b, k, _ = agents.shape
+    """(B, n, W): the ``n`` agents with the smallest distance feature, zero rows when fewer."""
+    b, k, w = agents.shape
     if k < n:
-        agents = torch.cat([agents, agents.new_zeros(b, n - k, 6)], dim=1)
+        agents = torch.cat([agents, agents.new_zeros(b, n - k, w)], dim=1)
         mask = torch.cat([mask, mask.new_zeros(b, n - k)], dim=1)
     d = torch.where(mask, agents[..., 0], torch.full_like(agents[..., 0], float("inf")))
     idx = torch.sort(d, dim=1, stable=True).indices[:, :n]
-    picked = torch.gather(agents, 1, idx.unsqueeze(-1).expand(-1, -1, 6))
+    picked = torch.gather(agents, 1, idx.unsqueeze(-1).expand(-1, -1, w))
     return picked * torch.gather(mask, 1, idx).unsqueeze(-1)
 
 
@@ -174,7 +188,7 @@ class NNCIL(CILModel):
         self.perception_dim = {**DEFAULT_HPARAMS["nn-cil"], **hparams}["mlp_widths"][-1]
         super().__init__(**hparams)
         n = int(self.hparams["nearest"])
-        self.mlp = _mlp([6 * (n + 1)] + list(self.hparams["mlp_widths"]))
+        self.mlp = _mlp([6 + self.agent_dim * n] + list(self.hparams["mlp_widths"]))
 
     def perceive(self, x_ego, agents, mask, adj):
         near = nearest_agents(agents, mask, int(self.hparams["nearest"]))
@@ -187,9 +201,13 @@ class SetCIL(CILModel):
     def __init__(self, **hparams) -> None:
         self.perception_dim = {**DEFAULT_HPARAMS["set-cil"], **hparams}["mlp_widths"][-1]
         super().__init__(**hparams)
-        self.phi = _mlp([6] + list(self.hparams["mlp_widths"]))
+        self.phi = _mlp([self.agent_dim] + list(self.hparams["mlp_widths"]))
 
     def perceive(self, x_ego, agents, mask, adj):
+        """``phi(x_ego) + sum_i phi(x_i)``; with the conflict features the ego's row is
+        padded with zeros to the agents' width (it has no conflict with itself)."""
+        if self.conflict_dim:
+            x_ego = torch.cat([x_ego, x_ego.new_zeros(len(x_ego), self.conflict_dim)], dim=1)
         return self.phi(x_ego) + (self.phi(agents) * mask.unsqueeze(-1)).sum(1)
 
 
@@ -198,8 +216,11 @@ MODELS = {"gcil": GCIL, "nn-cil": NNCIL, "set-cil": SetCIL}
 
 def make_model(kind: str, feature_set: str = "paper", **hparams) -> CILModel:
     """A fresh model; ``feature_set`` ``route`` appends the route features (10-d) to the
-    control module's input (``hparams["route_dim"]``)."""
+    control module's input (``hparams["route_dim"]``); ``conflict`` does too and widens
+    every agent's row by the conflict features (``hparams["conflict_dim"]``, 7)."""
     check_feature_set(feature_set)
-    if feature_set == "route":
+    if feature_set in ("route", "conflict"):
         hparams = {**hparams, "route_dim": len(ROUTE_FEATURES)}
+    if feature_set == "conflict":
+        hparams = {**hparams, "conflict_dim": len(CONFLICT_FEATURES)}
     return MODELS[check_kind(kind)](**hparams)

@@ -24,6 +24,7 @@ from sumo_bridge.errors import ConfigError
 from . import checkpoint as C
 from .batching import single
 from .graphs import ALPHA_M, adjacency, check_strategy
+from ._fast import NO_EXTRA
 from .models import COMMANDS, CILModel
 
 BACKENDS = ("numba", "numpy", "torch")
@@ -69,7 +70,7 @@ class NumpyForward:
         xa = x_agents / self.agent_scale
         n = len(xa)
         if self.kind == "gcil":
-            h = np.zeros((n + 1, 12))
+            h = np.zeros((n + 1, 6 + len(self.agent_scale)))
             h[:, :6] = xe
             h[1:, 6:] = xa
             if self.encoder:
@@ -79,13 +80,15 @@ class NumpyForward:
                 np.maximum(h, 0.0, out=h)
             p = np.concatenate([h[0], xe])
         elif self.kind == "nn-cil":
-            near = np.zeros((self.nearest, 6))
+            near = np.zeros((self.nearest, len(self.agent_scale)))
             if n:
                 order = np.argsort(xa[:, 0] * self.agent_scale[0], kind="stable")[:self.nearest]
                 near[:len(order)] = xa[order]
             p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]
         else:
-            p = _relu_stack(np.vstack([xe[None], xa]), self.phi).sum(0)
+            ego = np.zeros((1, len(self.agent_scale)))  # the ego's row, zero-padded to the agents' width
+            ego[0, :6] = xe
+            p = _relu_stack(np.vstack([ego, xa.reshape(n, len(self.agent_scale))]), self.phi).sum(0)
         if len(route):
             p = np.concatenate([p, route])
         z = _relu_stack(p[None], self.trunk)
@@ -111,6 +114,9 @@ class LearnedPolicy:
         """The graph's distance scale the model was trained with (m)."""
         self.route = bool(model.route_dim)
         """Whether the model takes the route features (``obs.route_features()``) too."""
+        self.feature_set = model.feature_set
+        self.conflict = bool(model.conflict_dim)
+        """Whether each agent's row carries its conflict features (``obs.conflict_features()``)."""
         if self._gcil:
             check_strategy(graph)
         self.normalise = model.hparams.get("aggregation", "mean") == "mean"
@@ -138,7 +144,7 @@ class LearnedPolicy:
         if self._np is not None:
             out = self._np(x_ego, x_agents, adj, branch)
         else:
-            b = single(x_ego, x_agents, positions)
+            b = single(x_ego, x_agents, positions, self.model.agent_dim)
             with torch.inference_mode():
                 t = {k: torch.from_numpy(v) for k, v in b.items()}
                 a = torch.from_numpy(adj[None].astype(np.float32)) if adj is not None else None
@@ -148,9 +154,10 @@ class LearnedPolicy:
     def act(self, obs, command: str) -> tuple[float, float]:
         if self._fast is not None:  # features, graph and forward pass compiled, from raw state
             route = obs.route_features() if self.route else _NO_ROUTE
-            out = self._fast.act_raw(obs.ego_array(), obs.agent_array(), route, COMMANDS.index(command))
+            extra = obs.conflict_features() if self.conflict else NO_EXTRA
+            out = self._fast.act_raw(obs.ego_array(), obs.agent_array(), route, COMMANDS.index(command), extra)
             return float(out[0]), float(out[1])
-        x_ego, x_agents = obs.features()
+        x_ego = obs.features()[0]
         if self.route:
             x_ego = np.concatenate([x_ego, obs.route_features()])
-        return self.act_features(x_ego, x_agents, obs.positions(), command)
+        return self.act_features(x_ego, obs.agent_inputs(self.feature_set), obs.positions(), command)

@@ -28,6 +28,7 @@ import torch
 
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError, GcilError
+from sumo_bridge import features as F
 
 from . import checkpoint as C
 from . import dataset as D
@@ -102,20 +103,36 @@ def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
     return train_ep[ep_of_step], val_ep[ep_of_step]
 
 
+def check_features(ds: D.Dataset, feature_set: str) -> None:
+    """A one-line error if the dataset lacks a column ``feature_set`` needs."""
+    for key, older in (("route_features", "paper"), ("conflict_features", "route")):
+        needed = F.uses_route(feature_set) if key == "route_features" else feature_set == "conflict"
+        if needed and key not in ds.arrays:
+            raise GcilError(f"the dataset has no {key.replace('_', ' ')} (collected by an older gcil.collect); "
+                            f"collect it again or train with --features {older}")
+
+
 def ego_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
     """``x_ego`` as the model takes it: (T, 6), or (T, 16) with the route features."""
-    if feature_set == "paper":
+    check_features(ds, feature_set)
+    if not F.uses_route(feature_set):
         return ds["ego_features"]
-    if "route_features" not in ds.arrays:
-        raise GcilError("the dataset has no route features (collected by an older gcil.collect); "
-                        "collect it again or train with --features paper")
     return np.concatenate([ds["ego_features"], ds["route_features"]], axis=1)
+
+
+def agent_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
+    """Every agent's row as the model takes it: ``x_i`` (A, 6), or ``[x_i, c_i]`` (A, 13)
+    with the conflict features."""
+    check_features(ds, feature_set)
+    if feature_set != "conflict":
+        return ds["agent_features"]
+    return np.concatenate([ds["agent_features"], ds["conflict_features"]], axis=1)
 
 
 def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M,
             normalise: bool = True) -> dict:
     """All steps padded (and their adjacency for gcil) as torch tensors."""
-    b = pad_steps(ego_inputs(ds, feature_set), ds["agent_features"], ds["agent_offsets"], ds["ego_positions"],
+    b = pad_steps(ego_inputs(ds, feature_set), agent_inputs(ds, feature_set), ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
     if kind == "gcil":
         b = with_adjacency(b, graph, alpha_m, normalise)
@@ -207,6 +224,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
 def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
           argv: list[str], progress: bool = True, feature_set: str = "paper", hparams: dict | None = None) -> dict:
     ds = D.load(data_path)
+    check_features(ds, feature_set)
     digest = D.file_hash(data_path)
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
@@ -219,7 +237,7 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
     agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), ds["agent_features"][agent_train].std(0))
+    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), agent_inputs(ds, feature_set)[agent_train].std(0))
 
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")
@@ -297,8 +315,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
     ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
     ap.add_argument("--features", default="paper", choices=None,
-                    help="ego feature set: paper (default) or route (adds the route features, "
-                         "sumo_bridge.features.ROUTE_FEATURES)")
+                    help="feature set: paper (default), route (adds the route features, "
+                         "sumo_bridge.features.ROUTE_FEATURES) or conflict (route, and each agent's "
+                         "conflict features, sumo_bridge.features.CONFLICT_FEATURES)")
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--alpha-m", type=float, default=None,

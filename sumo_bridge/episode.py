@@ -105,6 +105,21 @@ class Observation:
                 F.LOOKAHEAD_ARRAY, F.ROUTE_CLIP_M)
         return cached
 
+    def conflict_features(self) -> np.ndarray:
+        """``c_i`` (N, 7) of every agent, :data:`sumo_bridge.features.CONFLICT_FEATURES`
+        (computed once per observation, like :meth:`features`)."""
+        cached = self.__dict__.get("_conflict")
+        if cached is None:
+            from .conflict import conflict_features
+            cached = self.__dict__["_conflict"] = conflict_features(self)
+        return cached
+
+    def agent_inputs(self, feature_set: str) -> np.ndarray:
+        """The agents' rows as a model with ``feature_set`` takes them: ``x_i`` (N, 6), or
+        ``[x_i, c_i]`` (N, 13) for ``conflict``."""
+        x_agents = self.features()[1]
+        return np.hstack([x_agents, self.conflict_features()]) if feature_set == "conflict" else x_agents
+
     def route_features_reference(self) -> np.ndarray:
         """:meth:`route_features` through :meth:`Polyline.point_at` and
         :func:`sumo_bridge.features.route_features` (the plain-Python reference)."""

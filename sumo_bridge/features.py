@@ -63,8 +63,24 @@ def node_features(x_ego: np.ndarray, x_agents: np.ndarray) -> np.ndarray:
 
 
 # --- the route feature set ------------------------------------------------------------
-FEATURE_SETS = ("paper", "route")
-"""``paper``: ``x_ego`` and ``x_i`` as above. ``route``: the same, plus :data:`ROUTE_FEATURES`."""
+FEATURE_SETS = ("paper", "route", "conflict")
+"""``paper``: ``x_ego`` and ``x_i`` as above. ``route``: the same, plus :data:`ROUTE_FEATURES`.
+``conflict``: ``route``, and each agent's ``x_i`` extended by :data:`CONFLICT_FEATURES`
+(where its possible paths meet the ego's: :mod:`sumo_bridge.conflict`)."""
+CONFLICT_FEATURES = ("path_s", "path_lat", "zone_ego", "zone_agent", "t_ego", "t_agent", "has_zone")
+"""Per-agent conflict features (``c_i``, 7-d), defined in :mod:`sumo_bridge.conflict`."""
+
+
+def agent_width(feature_set: str) -> int:
+    """Width of an agent's row in ``feature_set``: ``x_i`` (6), with ``c_i`` (13) for ``conflict``."""
+    return len(AGENT_FEATURES) + (len(CONFLICT_FEATURES) if feature_set == "conflict" else 0)
+
+
+def uses_route(feature_set: str) -> bool:
+    """Whether ``feature_set`` appends :data:`ROUTE_FEATURES` to ``x_ego``."""
+    return feature_set in ("route", "conflict")
+
+
 def check_feature_set(name: str) -> str:
     """``name`` if it is one of :data:`FEATURE_SETS`; a one-line error naming them otherwise."""
     if name not in FEATURE_SETS:

@@ -86,7 +86,15 @@ def test_collection_over_several_junctions_records_each_episodes_net(family, tmp
         per_net[str(net)] += 1
     assert all(v >= 2 for v in per_net.values()), per_net  # the preset (if it fits) and 2 random scenes each
     assert ds["route_features"].shape == (ds.num_steps, 10)
+    conflict = ds["conflict_features"]  # one row per agent row, some with a live conflict zone, some without
+    assert conflict.shape == (len(ds["agent_features"]), 7) and 0 < conflict[:, 6].sum() < len(conflict)
     assert {"random-0", "random-1"} <= set(ds["episode_scene"])
+    # a dataset from before the conflict features: training on them is one line, exit 2
+    old = tmp_path / "old.npz"
+    D.save(old, {k: v for k, v in ds.arrays.items() if k != "conflict_features"}, ds.meta)
+    res = run([sys.executable, "-m", "gcil.train", "--data", str(old), "--model", "gcil", "--features", "conflict",
+               "--iterations", "2", "--out", str(tmp_path / "c.pt")])
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and "conflict" in res.stderr, res.stderr
 
 
 @pytest.mark.parametrize("cmd,message", [

@@ -62,3 +62,37 @@ def test_route_features_by_hand_on_a_constructed_pose_and_path():
     assert r[8] == 30.0 and r[9] == -ROUTE_CLIP_M  # past the exit by 80 m: clipped
     wrapped = route_features(0.0, 0.0, math.radians(179), 0.0, math.radians(-179), ahead, 0.0, 0.0)
     assert math.isclose(wrapped[1], math.radians(-2))  # heading error wraps across +-pi
+
+
+def test_conflict_features_by_hand_on_constructed_paths():
+    """The ego 20 m along a path due east (0,0)-(100,0) at 4 m/s. Agent A (approaching
+    from the south at 5 m/s, 15 m right of the ego path) may take two movements: the
+    listed-first one meets the ego path in a zone it reaches in 5 s, the other in 2.6 s:
+    the earlier is chosen. B has no plan (map features only); C is past its zone; D
+    stands still (its time counts at the 1 m/s floor)."""
+    from sumo_bridge.conflict import CLIP_M, LAT_CLIP_M, T_CLIP_S, _conflict_kernel
+    ep, es = np.array([[0.0, 0.0], [100.0, 0.0]]), np.array([0.0, 100.0])
+    north = np.array([[50.0, -50.0], [50.0, 50.0]])
+    cpts = np.vstack([north, north])  # two candidate movements on the same line
+    csl = np.array([0.0, 100.0, 0.0, 100.0])
+    # per candidate: first point, points, junction entry, first zone, zones
+    cinfo = np.array([[0, 2, 40.0, 0, 1], [2, 2, 40.0, 1, 1]], dtype=float)
+    zall = np.array([[70.0, 75.0, 60.0, 65.0], [48.0, 52.0, 48.0, 52.0]])
+    sizes = np.array([[4.0, 1.8, 14.0]])
+    cand_of = np.array([[0, 2]], dtype=np.int64)
+    agents = np.array([[50.0, -15.0, math.pi / 2, 5.0],   # A
+                       [10.0, 3.0, 0.0, 2.0],             # B: no plan
+                       [50.0, 53.0, math.pi / 2, 5.0],    # C: beyond its path's end, past both zones
+                       [50.0, 40.0 - 50.0 + 1.0, math.pi / 2, 0.0]])  # D: stopped 9 m south of the line
+    idx = np.array([0, -1, 0, 0], dtype=np.int64)
+    out = _conflict_kernel(agents, idx, ep, es, sizes, cand_of, cpts, csl, cinfo, zall, 20.0, 4.0, 2.5, 2.0)
+    assert out.shape == (4, len(F.CONFLICT_FEATURES)) == (4, 7)
+    # A: on the ego path at s 50 (30 m ahead), 15 m right; zone 2: ego 28 m (7 s), agent 13 m (2.6 s)
+    np.testing.assert_allclose(out[0], [30.0, -15.0, 28.0, 13.0, 7.0, 2.6, 1.0], rtol=1e-12)
+    np.testing.assert_allclose(out[1], [-10.0, 3.0, CLIP_M, CLIP_M, T_CLIP_S, T_CLIP_S, 0.0], rtol=1e-12)
+    np.testing.assert_allclose(out[2], [30.0, LAT_CLIP_M, CLIP_M, CLIP_M, T_CLIP_S, T_CLIP_S, 0.0], rtol=1e-12)
+    # D at s_a 41 on its path: zone 2 is 7 m ahead of it, at the 1 m/s floor 7 s
+    np.testing.assert_allclose(out[3], [30.0, -9.0, 28.0, 7.0, 7.0, 7.0, 1.0], rtol=1e-12)
+    # the ego past zone 2 (its rear beyond e1 = 52): only zone 1 is left for A
+    late = _conflict_kernel(agents[:1], idx[:1], ep, es, sizes, cand_of, cpts, csl, cinfo, zall, 55.0, 4.0, 2.5, 2.0)
+    np.testing.assert_allclose(late[0], [-5.0, -15.0, 15.0, 25.0, 3.75, 5.0, 1.0], rtol=1e-12)

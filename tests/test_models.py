@@ -106,19 +106,22 @@ def test_zero_agents_and_padded_batches_match_single_graphs(kind):
     assert torch.isfinite(batched).all()
 
 
-@pytest.mark.parametrize("features", ["paper", "route"])
+@pytest.mark.parametrize("features", ["paper", "route", "conflict"])
 @pytest.mark.parametrize("kind,graph", [("gcil", g) for g in STRATEGIES] + [("nn-cil", None), ("set-cil", None)])
 def test_numba_and_numpy_inference_equal_torch(kind, graph, features):
     torch.manual_seed(6)
     m = make_model(kind, features)
-    route = m.route_dim
-    m.set_scales([10, 5, 5, 3, 4, 1] + ([1.5, 0.3] + [8.0] * 6 + [30, 30] if route else []), [20, 15, 15, 4, 5, 5])
+    route, conflict = m.route_dim, m.conflict_dim
+    m.set_scales([10, 5, 5, 3, 4, 1] + ([1.5, 0.3] + [8.0] * 6 + [30, 30] if route else []),
+                 [20, 15, 15, 4, 5, 5] + [30, 5, 30, 30, 4, 4, 0.5][:conflict])
     compiled, plain, ref = (LearnedPolicy(m, graph, b) for b in ("numba", "numpy", "torch"))
     rng = np.random.default_rng(3)
     for n in (0, 1, 2, 3, 7, 11):
         x_ego, x_agents, pos = scene(n, seed=20 + n)
         if route:
             x_ego = np.concatenate([x_ego, rng.normal(0.0, 5.0, route)])
+        if conflict:
+            x_agents = np.hstack([x_agents, rng.normal(0.0, 10.0, (n, conflict))])
         for cmd in ("forward", "left", "right"):
             want = ref.act_features(x_ego, x_agents, pos, cmd)
             np.testing.assert_allclose(plain.act_features(x_ego, x_agents, pos, cmd), want, rtol=1e-5, atol=1e-6)
@@ -214,3 +217,30 @@ def test_a_route_checkpoint_round_trips_with_its_feature_set(tmp_path):
     assert loaded.route_dim == 10
     for k, v in m.state_dict().items():
         assert torch.equal(v, loaded.state_dict()[k])
+
+
+def test_conflict_models_widen_every_agent_row_and_answer_to_it(tmp_path):
+    """The conflict feature set: route features on x_ego, 13-d agent rows (x_i, c_i) in
+    every model; a changed conflict feature changes the action; the checkpoint records
+    the set and loads back as it."""
+    from gcil import checkpoint as C
+    torch.manual_seed(3)
+    x_ego, x_agents, pos = scene(3, seed=5)
+    x_ego = np.concatenate([x_ego, np.zeros(10)])
+    rows = np.hstack([x_agents, np.tile([20.0, 0.0, 10.0, 8.0, 2.0, 1.5, 1.0], (3, 1))])
+    moved = rows.copy()
+    moved[0, 9:13] = (1.0, 0.5, 0.2, 0.1)  # the nearest agent reaches the shared zone first now
+    for kind, graph, width in (("gcil", "n-close", 19), ("nn-cil", None, 6 + 3 * 13), ("set-cil", None, 13)):
+        m = make_model(kind, "conflict")
+        assert m.feature_set == "conflict" and m.agent_dim == 13 and m.agent_scale.shape == (13,)
+        first = {"gcil": lambda: m.gcn[0].shape[0], "nn-cil": lambda: m.mlp[0].in_features,
+                 "set-cil": lambda: m.phi[0].in_features}[kind]()
+        assert first == width
+        pol = LearnedPolicy(m.eval(), graph, "numba")
+        assert pol.act_features(x_ego, rows, pos, "left") != pol.act_features(x_ego, moved, pos, "left")
+        C.save(tmp_path / f"{kind}.pt", m, graph, {})
+        blob = C.read(tmp_path / f"{kind}.pt")
+        assert blob["feature_set"] == "conflict" and len(blob["conflict_features"]) == 7
+        assert C.load(tmp_path / f"{kind}.pt")[0].feature_set == "conflict"
+    with pytest.raises(ConfigError, match="conflict_dim"):
+        make_model("gcil", "paper", conflict_dim=7)  # conflict features come with the route ones

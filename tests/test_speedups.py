@@ -159,3 +159,32 @@ def test_compiled_expert_decision_equals_the_python_reference(sim, test_junction
                 close += want[2]
                 obs = loop.advance(*expert.act(obs, loop.spec.command))
     assert stops > 50 and goes > 200 and close > 0
+
+
+def test_compiled_conflict_features_equal_the_python_reference(sim, test_junction):
+    """Every state of expert-driven trials (the test scenes, and the two-lane junction,
+    whose agents may change lanes): the compiled conflict features equal
+    conflict_features_reference (the expert's own movement choice and zones, in Python);
+    the states include agents with and without a live conflict zone."""
+    from sumo_bridge import NETWORKS_DIR
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.conflict import conflict_features_reference
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
+    expert, cfg = ExpertPolicy(), TrialConfig()
+    twolane = Junction.from_net(NETWORKS_DIR / "twolane" / "twolane.net.xml")
+    rows = live = 0
+    for junction in (test_junction, twolane):
+        for scene in TEST_SCENES[::2]:
+            if scene_fit(get_scene(scene), junction).reason:
+                continue
+            loop = TrialLoop(sim, make_trial(get_scene(scene), junction, 2, cfg), record=False)
+            obs = loop.observation
+            while obs is not None:
+                got = obs.conflict_features()
+                np.testing.assert_allclose(got, conflict_features_reference(obs), rtol=1e-12, atol=1e-12)
+                rows += len(got)
+                live += int(got[:, 6].sum()) if len(got) else 0
+                obs = loop.advance(*expert.act(obs, loop.spec.command))
+    assert live > 500 and rows - live > 500

@@ -10,6 +10,7 @@ WORK=${WORK:-data/ship-family}
 WORK4=${WORK4:-data/g4}
 OUT=results/generalisation
 SEEDS=${SEEDS:-"0 1 2 3 4"}
+FEATURES=${FEATURES:-route}  # gcil.train --features of every recipe (stage conflict33 sets its own)
 mkdir -p "$WORK4"
 fam() { for k in "$@"; do printf '%s/family/family-0-%03d/family-0-%03d.net.xml ' "$WORK" "$k" "$k"; done; }
 VAL=$(fam 9 10 11 36 37 38 39 40 41)
@@ -24,7 +25,7 @@ recipe() {
   for s in $SEEDS; do
     ck="$WORK4/$tag-s$s.pt"; cks+=" $ck"
     # shellcheck disable=SC2086
-    [ -f "$ck" ] || $PY -m gcil.train --data "$data" --model gcil --features route --node-encoder 64 64 \
+    [ -f "$ck" ] || $PY -m gcil.train --data "$data" --model gcil --features "$FEATURES" --node-encoder 64 64 \
         --aggregation sum --alpha-m 25 --threads 1 --seed "$s" --iterations 6000 --eval-every 500 $extra \
         --out "$ck" --quiet > /dev/null &
     n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
@@ -129,6 +130,20 @@ heldout() {
 alpha50() {
   family33 > /dev/null
   recipe "$WORK4/family33-any.npz" gcil-encsum-intent-family33-12k-a50 "--iterations 12000 --alpha-m 50"
+}
+
+# (i) (c) with each agent's conflict features (--features conflict: where the agent's possible
+# paths first meet the ego's, both distances and arrival times, from the map, never its
+# intent): the validation failures are an ego that turns left after a crossing bicycle into
+# an oncoming car whose path it cannot tell from x_i. Collected again (the same episodes: the
+# collector now also writes the conflict_features column)
+conflict33() {
+  [ -d "$WORK/family/family-0-035" ] || $PY networks/family.py --first 12 --count 24 --seed 0 --out "$WORK/family" > /dev/null
+  # shellcheck disable=SC2046
+  [ -f "$WORK4/family33c-any.npz" ] || $PY -m gcil.collect --out "$WORK4/family33c-any.npz" \
+      --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --episodes 30 --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 \
+      --seed 0 --expert-intent any --workers 2 --quiet > /dev/null
+  FEATURES=conflict recipe "$WORK4/family33c-any.npz" gcil-encsum-intent-family33-12k-conflict "--iterations 12000"
 }
 
 summary() {
