@@ -90,3 +90,28 @@ def test_the_model_recipe_options_reach_every_training(demos, tmp_path):
     assert res.returncode == 0, res.stderr
     hp = C.read(out / "iter-0.pt")["hparams"]
     assert hp["node_encoder"] == [8] and hp["aggregation"] == "sum" and hp["alpha_m"] == 20.0
+
+
+def test_the_mixture_drives_a_conflict_learner_on_its_own_inputs():
+    """With beta 0 the learner acts, on x_ego + route and each agent's x_i + c_i; with
+    beta 1 the expert's label is executed."""
+    import torch
+    from gcil.dagger import MixtureRecorder
+    from gcil.models import make_model
+    from gcil.policy import LearnedPolicy
+    torch.manual_seed(0)
+    learner = LearnedPolicy(make_model("gcil", "conflict"), "n-close", "numpy")
+    rng = np.random.default_rng(0)
+    x_ego, route = rng.normal(0, 5, 6), rng.normal(0, 5, 10)
+    x_agents, conflict = rng.normal(0, 5, (3, 6)), rng.normal(0, 5, (3, 7))
+
+    class Obs:
+        def positions(self):
+            return np.array([[0.0, 0.0], [5.0, 1.0], [-3.0, 8.0], [10.0, -2.0]])
+    got, learned = MixtureRecorder(None, learner, 0.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents,
+                                                                  route, conflict)
+    want = learner.act_features(np.concatenate([x_ego, route]), np.hstack([x_agents, conflict]), Obs().positions(),
+                                "left")
+    assert learned and got == want
+    assert MixtureRecorder(None, learner, 1.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents, route,
+                                                          conflict) == ((0.1, 0.2), False)

@@ -118,6 +118,22 @@ def test_route_features_and_random_scenes():
     e.close()
 
 
+def test_conflict_features_widen_the_agent_rows():
+    e = E.JunctionEnv(density="hard", command="left", features="conflict")
+    obs, _ = e.reset(seed=3)
+    assert obs["ego"].shape == (16,) and obs["agents"].shape == (10, 13) and e.observation_space.contains(obs)
+    for _ in range(15):
+        obs, *_ = e.step([0.0, 0.5])
+    n = int(obs["mask"].sum())
+    bridge = e.unwrapped.observation
+    want = bridge.conflict_features()
+    # the env's rows are the agents nearest first: every real row's conflict part is one of the bridge's rows
+    for row in obs["agents"][:n, 6:]:
+        assert np.isclose(want.astype(np.float32), row, rtol=1e-6, atol=1e-5).all(axis=1).any()
+    assert n > 0 and (obs["agents"][n:] == 0).all()
+    e.close()
+
+
 def test_rgb_frames_change_as_the_trial_moves(env):
     env.reset(seed=7)
     f0 = env.render()

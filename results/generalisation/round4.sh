@@ -109,17 +109,20 @@ family60() {
 # (g) the shipped recipe's three G-CIL candidates (gcil.ship --set family; the shipped seed is
 # chosen on validation only) on the held-out test junction and skew, and on the paper's
 # training scenes: reported with their spread over seeds, never used to choose
+# (HELDOUT_TAG names the folders: family33-12k for the route-feature recipe, family33-conflict
+# once the set was reshipped with the conflict features)
+HELDOUT_TAG=${HELDOUT_TAG:-family33-12k}
 heldout() {
-  local s ck
+  local s ck tag=$HELDOUT_TAG
   for s in 0 1 2; do
     ck="$WORK/gcil-s$s.pt"
-    rm -rf "$OUT/family33-12k-s$s" "$OUT/family33-12k-skew-s$s" "$OUT/family33-12k-trainscenes-s$s"
+    rm -rf "$OUT/$tag-s$s" "$OUT/$tag-skew-s$s" "$OUT/$tag-trainscenes-s$s"
     $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$ck" --no-traces \
-        --out "$OUT/family33-12k-s$s" > /dev/null
+        --out "$OUT/$tag-s$s" > /dev/null
     $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method gcil \
-        --checkpoint "$ck" --no-traces --out "$OUT/family33-12k-skew-s$s" > /dev/null
+        --checkpoint "$ck" --no-traces --out "$OUT/$tag-skew-s$s" > /dev/null
     $PY evaluation/benchmark.py --quiet --density train --method gcil --checkpoint "$ck" --no-traces \
-        --out "$OUT/family33-12k-trainscenes-s$s" > /dev/null
+        --out "$OUT/$tag-trainscenes-s$s" > /dev/null
   done
   $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
 }
