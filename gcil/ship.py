@@ -12,7 +12,8 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
 - ``family``: ``networks/family.py`` (training and validation members, seed 0), one
   ``python -m gcil.collect`` over the training members (their three training scenes and
   sampled traffic, labelled by the intent-blind expert), then per checkpoint
-  ``python -m gcil.train`` with the route features for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
+  ``python -m gcil.train`` with the conflict features (route features, and each agent's
+  conflict features) for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
   validation members (never the test junction or ``networks/skew``) and the best one is
   shipped. All candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
@@ -58,7 +59,10 @@ FAMILY_INTENT = "any"
 as the learner, which cannot see intentions, must; best on validation over five seeds."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
                   "--seed", "0", "--expert-intent", FAMILY_INTENT]
-FAMILY_TRAIN_ARGS = ["--features", "route", "--iterations", "12000", "--eval-every", "500", "--threads", "1"]
+FAMILY_FEATURES = "conflict"
+"""The recipe's feature set: the route features and each agent's conflict features (on the
+validation members over five seeds 91.9 % [85.7-94.4] against the route features' 82.7 [78-86])."""
+FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1"]
 FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
                      "nn-cil": [], "set-cil": []}
 """Per model kind: the recipe's model options (G-CIL: a per-node encoder, sum aggregation)."""
@@ -93,9 +97,10 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def default_data_name() -> str:
-    """The family dataset's file name in ``--work``: named by its training junction count
-    and labeller, so a changed recipe never reuses another's demonstrations."""
-    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}.npz"
+    """The family dataset's file name in ``--work``: named by its training junction count,
+    labeller and feature set, so a changed recipe never reuses another's demonstrations
+    (nor a dataset collected before its features were recorded)."""
+    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{FAMILY_FEATURES}.npz"
 
 
 def _member_nets(work: Path, members) -> list[str]:
