@@ -37,7 +37,7 @@ from numba import njit
 from .config import EgoConfig
 from .errors import ConfigError
 from .kinematics import clip_unit
-from .geometry import _scan
+from .geometry import _point_xy, _scan
 from .pursuit import PursuitConfig, pursuit_steer
 
 _VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
@@ -123,7 +123,42 @@ class Zone:
 @lru_cache(maxsize=4096)
 def conflict_zones(ego_move, agent_move, ego_width: float, agent_width: float,
                    margin: float, step_m: float = 0.5) -> tuple[Zone, ...]:
-    """Stretches where the two movements' centrelines are closer than the clearance."""
+    """Stretches where the two movements' centrelines are closer than the clearance: the
+    ego path sampled every ``step_m``, each sample projected onto the agent's path, in one
+    compiled call (:func:`_zone_runs`; the arithmetic of :func:`conflict_zones_reference`,
+    tested equal)."""
+    ego, agent = ego_move.path, agent_move.path
+    clearance = 0.5 * (ego_width + agent_width) + margin
+    runs = _zone_runs(ego._pts, ego._s, agent._pts, agent._s, np.arange(0.0, ego.length, step_m), clearance)
+    return tuple(Zone(*r) for r in runs.tolist())
+
+
+@njit(cache=True)
+def _zone_runs(ep, es, ap, asl, samples, clearance):
+    """(k, 4) ``e0, e1, a0, a1`` of every run of ``samples`` (ego arc lengths) whose point
+    lies within ``clearance`` of the agent's path (its projection's point, as
+    ``Polyline.project`` and ``point_at`` find them)."""
+    out = np.empty((samples.shape[0], 4))
+    k, inside = 0, False
+    m = ap.shape[0] - 1
+    for s in samples:
+        x, y = _point_xy(ep, es, s)
+        s_a = _scan(ap, asl, x, y, 0, m)[0]
+        ax, ay = _point_xy(ap, asl, s_a)
+        if math.hypot(ax - x, ay - y) < clearance:
+            if not inside:
+                out[k, 0], out[k, 2], out[k, 3], inside = s, s_a, s_a, True
+            out[k, 1] = s
+            out[k, 2] = min(out[k, 2], s_a)
+            out[k, 3] = max(out[k, 3], s_a)
+        elif inside:
+            k, inside = k + 1, False
+    return out[:k + 1] if inside else out[:k]
+
+
+def conflict_zones_reference(ego_move, agent_move, ego_width: float, agent_width: float,
+                             margin: float, step_m: float = 0.5) -> tuple[Zone, ...]:
+    """:func:`conflict_zones` in plain Python (the reference the compiled runs are tested against)."""
     ego, agent = ego_move.path, agent_move.path
     clearance = 0.5 * (ego_width + agent_width) + margin
     samples = np.arange(0.0, ego.length, step_m)

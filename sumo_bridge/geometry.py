@@ -206,6 +206,17 @@ def _scan(pts, sl, x, y, lo, hi):
 
 
 @njit(cache=True)
+def _point_xy(pts, sl, s_m):
+    """(x, y) at arc length ``s_m``: :meth:`Polyline.point_at`'s arithmetic, compiled."""
+    n = sl.shape[0]
+    s_m = min(max(s_m, 0.0), sl[n - 1])
+    i = np.searchsorted(sl, s_m, side="right") - 1
+    i = min(max(i, 0), n - 2)
+    u = (s_m - sl[i]) / (sl[i + 1] - sl[i])
+    return pts[i, 0] + u * (pts[i + 1, 0] - pts[i, 0]), pts[i, 1] + u * (pts[i + 1, 1] - pts[i, 1])
+
+
+@njit(cache=True)
 def _scan_all(pts, sl, xy):
     """:func:`_scan` over all segments for every row of ``xy``: (arc lengths, lateral
     offsets, segments)."""

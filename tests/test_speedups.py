@@ -188,3 +188,23 @@ def test_compiled_conflict_features_equal_the_python_reference(sim, test_junctio
                 live += int(got[:, 6].sum()) if len(got) else 0
                 obs = loop.advance(*expert.act(obs, loop.spec.command))
     assert live > 500 and rows - live > 500
+
+
+def test_compiled_conflict_zones_equal_the_python_reference(test_junction):
+    """Every pair of movements on the test and two-lane junctions, a car's and a
+    bicycle's width: the compiled zone runs equal conflict_zones_reference exactly (the
+    same samples, projections and points; the expert's and the conflict features' zones)."""
+    from sumo_bridge import NETWORKS_DIR
+    from sumo_bridge.expert import conflict_zones, conflict_zones_reference
+    twolane = Junction.from_net(NETWORKS_DIR / "twolane" / "twolane.net.xml")
+    pairs = zones = 0
+    for junction in (test_junction, twolane):
+        moves = [m for a in junction.approaches for m in a.movements.values()]
+        for e in moves:
+            for m in moves:
+                for width in (1.8, 0.65):
+                    want = conflict_zones_reference(e, m, 1.8, width, 0.8)
+                    assert conflict_zones.__wrapped__(e, m, 1.8, width, 0.8) == want
+                    pairs += 1
+                    zones += len(want)
+    assert pairs > 500 and zones > 200
