@@ -108,15 +108,18 @@ def _table(obs) -> _TrialTable:
     return table
 
 
+_HALF_EGO_M, _LANE_MATCH_M = 0.5 * _MAP.ego_cfg.length_m, _MAP.cfg.lane_match_m
+_NONE = np.zeros((0, len(CONFLICT_FEATURES)))
+
+
 def conflict_features(obs) -> np.ndarray:
     """(N, 7) :data:`CONFLICT_FEATURES` of the observation's agents (one compiled call)."""
     if not obs.agents:
-        return np.zeros((0, len(CONFLICT_FEATURES)))
+        return _NONE
     table = _table(obs)
-    idx = table.indices(obs.agents)
     path = obs.path
-    return _conflict_kernel(obs.agent_array(), idx, path._pts, path._s, *table.arrays(), obs.path_s_m,
-                            obs.ego.speed, 0.5 * _MAP.ego_cfg.length_m, _MAP.cfg.lane_match_m)
+    return _conflict_kernel(obs.agent_array(), table.indices(obs.agents), path._pts, path._s, *table.arrays(),
+                            obs.path_s_m, obs.ego.speed, _HALF_EGO_M, _LANE_MATCH_M)
 
 
 def conflict_features_reference(obs) -> np.ndarray:

@@ -46,6 +46,18 @@ class AgentState(NamedTuple):
     vclass: str
 
 
+_CONFLICT = []
+
+
+def _conflict_features():
+    """:func:`sumo_bridge.conflict.conflict_features`, imported on first use (it compiles
+    kernels that only the conflict feature set needs)."""
+    if not _CONFLICT:
+        from .conflict import conflict_features
+        _CONFLICT.append(conflict_features)
+    return _CONFLICT[0]
+
+
 @dataclass
 class Observation:
     """Everything known at one step. Learned policies use :meth:`features`; rule-based
@@ -110,8 +122,7 @@ class Observation:
         (computed once per observation, like :meth:`features`)."""
         cached = self.__dict__.get("_conflict")
         if cached is None:
-            from .conflict import conflict_features
-            cached = self.__dict__["_conflict"] = conflict_features(self)
+            cached = self.__dict__["_conflict"] = _conflict_features()(self)
         return cached
 
     def agent_inputs(self, feature_set: str) -> np.ndarray:
