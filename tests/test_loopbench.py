@@ -40,11 +40,14 @@ def test_inference_bench_times_a_route_checkpoint_on_route_sized_states(tmp_path
     from gcil.models import make_model
     torch.manual_seed(0)
     C.save(tmp_path / "route.pt", make_model("gcil", "route"), "n-close", {})
+    C.save(tmp_path / "conflict.pt", make_model("set-cil", "conflict"), None, {})
     res = subprocess.run([sys.executable, "-m", "gcil.bench", "--checkpoints", str(tmp_path / "route.pt"),
-                          "--calls", "30", "--json"], capture_output=True, text=True, timeout=300)
+                          str(tmp_path / "conflict.pt"), "--calls", "30", "--json"],
+                         capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    row = json.loads(res.stdout)["rows"][0]
+    row, conflict = json.loads(res.stdout)["rows"]
     assert row["features"] == "route" and row["numba_us"] > 0 and row["torch_us"] > 0
+    assert conflict["features"] == "conflict" and conflict["numba_us"] > 0  # 13-d agent rows were timed
 
 
 def test_env_bench_times_env_and_loop_on_the_same_trials():

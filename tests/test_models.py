@@ -179,7 +179,7 @@ def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
     for name, (kind, graph) in SHIPPED.items():
         model, blob = C.load(shipped_checkpoint(name, checkpoint_set), kind)
         assert blob["graph"] == graph
-        assert model.feature_set == ("route" if checkpoint_set == "family" else "paper")
+        assert model.feature_set == ("conflict" if checkpoint_set == "family" else "paper")
         p = prov["checkpoints"][name]
         assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
         assert p["command"] == blob["meta"]["made_by"]
