@@ -69,7 +69,7 @@ def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_sh
     assert "family-0-001" in prov["validation"]["command"] and prov["junctions"]["validation_members"] == [1]
     assert "family-0-000" in prov["dataset"]["command"] and "family-0-001" not in prov["dataset"]["command"]
     assert prov["dataset"]["collect_wall_s"] > 0 and p["cost_s"] >= sum(c["train_wall_s"] for c in p["candidates"])
-    assert "--features route" in p["command"] and p["torch_threads"] == 1
+    assert "--features conflict" in p["command"] and p["torch_threads"] == 1
 
 
 def test_ship_family_reuses_finished_candidates_and_retrains_a_changed_recipe(tiny_ship):

@@ -75,10 +75,10 @@ def test_projecting_all_points_at_once_equals_one_by_one():
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
 def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
     """Both sets: the paper's G-CIL (fused gcil_act), the family's with a node encoder,
-    sum aggregation and route features (gcil_act_encoded), NN-CIL and Set-CIL."""
-    from gcil._fast import observe
+    sum aggregation and the conflict features (gcil_act_encoded), NN-CIL and Set-CIL."""
+    from gcil._fast import NO_EXTRA, observe
     pol = make_policy(kind, checkpoint_set=checkpoint_set)
-    assert pol.route == (checkpoint_set == "family")
+    assert pol.route == pol.conflict == (checkpoint_set == "family")
     if kind == "gcil":
         assert (pol._fast.encoded is not None and not pol._fast.fused) == (checkpoint_set == "family")
     rng = np.random.default_rng(2)
@@ -87,12 +87,14 @@ def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
                         rng.uniform(-0.2, 0.2), rng.uniform(-40, 40), rng.uniform(-40, 40), 8.0])
         agents = np.column_stack([rng.uniform(-40, 40, (n, 2)), rng.uniform(-math.pi, math.pi, n), rng.uniform(0, 12, n)])
         route = rng.uniform(-20, 20, 10) if pol.route else np.zeros(0)
+        extra = rng.uniform(-20, 20, (n, 7)) if pol.conflict else NO_EXTRA
         xe, xa, pos = observe(ego, agents)
         np.testing.assert_allclose(xe, F.ego_features(*ego[:5], tuple(ego[5:7]), ego[7]), rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(xa, F.agent_features(*ego[:5], agents), rtol=1e-12, atol=1e-12)
+        rows = np.hstack([xa, extra]) if pol.conflict else xa
         for branch, command in enumerate(("forward", "left", "right")):
-            fused = pol._fast.act_raw(ego, agents, route, branch)
-            ref = pol._np(*pol_inputs(pol, np.concatenate([xe, route]), xa, pos), branch)
+            fused = pol._fast.act_raw(ego, agents, route, branch, extra)
+            ref = pol._np(*pol_inputs(pol, np.concatenate([xe, route]), rows, pos), branch)
             np.testing.assert_allclose(fused, ref, rtol=1e-10, atol=1e-12)
 
 
