@@ -81,36 +81,23 @@ family34() {
 
 # (e) DAgger on (c) (one iteration, expert share 0.8, the intent-blind labeller, 10 episodes
 # of each training scene and 30 sampled scenes per member): seeds 0-2, each scoring its
-# iterations on its own trial seeds (dagger.csv), two at a time
-dagger33() {
-  family33 > /dev/null
-  local s n=0
+# iterations on its own trial seeds (dagger.csv), two at a time.   dagger1 DATA TAG FEATURES
+dagger1() {
+  local data=$1 tag=$2 features=$3 s n=0
   for s in 0 1 2; do
     # shellcheck disable=SC2046
-    $PY -m gcil.dagger --data "$WORK4/family33-any.npz" --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --val-net $VAL \
-        --out "$WORK4/dagger33-s$s" --model gcil --features route --node-encoder 64 64 --aggregation sum \
+    $PY -m gcil.dagger --data "$data" --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --val-net $VAL \
+        --out "$WORK4/$tag-s$s" --model gcil --features "$features" --node-encoder 64 64 --aggregation sum \
         --alpha-m 25 --threads 1 --iterations 1 --beta 0.8 --episodes 10 --random-scenes 30 --expert-intent any \
         --train-iterations 12000 --val-trials 8 --seed $s --quiet --resume > /dev/null &
     n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
   done
   wait
-  for s in 0 1 2; do cp "$WORK4/dagger33-s$s/dagger.csv" "$OUT/dagger33-s$s.csv"; done
+  for s in 0 1 2; do cp "$WORK4/$tag-s$s/dagger.csv" "$OUT/$tag-s$s.csv"; done
 }
+dagger33() { family33 > /dev/null; dagger1 "$WORK4/family33-any.npz" dagger33 route; }
 # (e') (e) on the conflict-feature recipe (i): does DAgger pay once the base policy is better?
-dagger33c() {
-  conflict33 > /dev/null
-  local s n=0
-  for s in 0 1 2; do
-    # shellcheck disable=SC2046
-    $PY -m gcil.dagger --data "$WORK4/family33c-any.npz" --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --val-net $VAL \
-        --out "$WORK4/dagger33c-s$s" --model gcil --features conflict --node-encoder 64 64 --aggregation sum \
-        --alpha-m 25 --threads 1 --iterations 1 --beta 0.8 --episodes 10 --random-scenes 30 --expert-intent any \
-        --train-iterations 12000 --val-trials 8 --seed $s --quiet --resume > /dev/null &
-    n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
-  done
-  wait
-  for s in 0 1 2; do cp "$WORK4/dagger33c-s$s/dagger.csv" "$OUT/dagger33c-s$s.csv"; done
-}
+dagger33c() { conflict33 > /dev/null; dagger1 "$WORK4/family33c-any.npz" dagger33c conflict; }
 # (f) 60 training members (0-8, 12-35, 42-68), 12,000 steps: does the trend of (b) go on?
 family60() {
   [ -d "$WORK/family/family-0-068" ] || $PY networks/family.py --first 42 --count 27 --seed 0 --out "$WORK/family" > /dev/null
