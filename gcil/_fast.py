@@ -170,18 +170,23 @@ def gcil_perception_h(h, xe, adj, g1, g2, g3):
 
 
 @njit(cache=True)
-def nn_input(xe, xa, nearest):
-    """[x_ego, x_1 .. x_n] of the ``nearest`` agents by distance (stable), zero slots when fewer."""
+def nn_input(xe, xa, nearest, shift):
+    """[x_ego, x_1 .. x_n] of the ``nearest`` agents by distance (stable), zero slots when
+    fewer; ``shift`` > 0: agents with a conflict zone (last column > 0) sort as their
+    distance minus ``shift`` (in the distance's scaled units), so they come first."""
     w = xa.shape[1]
     out = np.zeros(6 + w * nearest)
     out[:6] = xe
     m = xa.shape[0]
+    key = np.empty(m)
+    for j in range(m):
+        key[j] = xa[j, 0] - shift if shift > 0.0 and xa[j, w - 1] > 0.0 else xa[j, 0]
     taken = np.zeros(m, dtype=np.bool_)
     for slot in range(min(nearest, m)):
         best, bj = np.inf, -1
         for j in range(m):
-            if not taken[j] and xa[j, 0] < best:
-                best, bj = xa[j, 0], j
+            if not taken[j] and key[j] < best:
+                best, bj = key[j], j
         if bj < 0:  # NaN distances: keep the order
             for j in range(m):
                 if not taken[j]:
@@ -337,6 +342,8 @@ class CompiledForward:
             """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
+            self.shift = 1e6 if ref.conflict_first else 0.0
+            """Conflicting agents first (``order="conflict"``): ``gcil.models.CONFLICT_FIRST``."""
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
@@ -374,7 +381,7 @@ class CompiledForward:
             else:
                 p = gcil_perception(xe, xa, adj, *self.gcn)
         elif self.kind == "nn-cil":
-            p = mlp3(nn_input(xe, xa, self.nearest), *self.mlp)
+            p = mlp3(nn_input(xe, xa, self.nearest, self.shift), *self.mlp)
         else:
             p = set_sum(xe, xa, *self.phi)
         if len(xe_all) > 6:
@@ -392,7 +399,7 @@ def warm_up() -> None:
     gcil_perception(np.zeros(6), np.zeros((2, 6)), adjacency(pos, 0, 10.0, 3), w, np.zeros((4, 4)), np.zeros((4, 10)))
     dense_relu(np.zeros(3), np.zeros((3, 2)), np.zeros(2))
     z = (np.zeros((6, 2)), np.zeros(2))
-    mlp3(nn_input(np.zeros(6), np.zeros((1, 6)), 1)[:6], *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
+    mlp3(nn_input(np.zeros(6), np.zeros((1, 6)), 1, 0.0)[:6], *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     set_sum(np.zeros(6), np.zeros((1, 6)), *z, np.zeros((2, 2)), np.zeros(2), np.zeros((2, 2)), np.zeros(2))
     control(np.zeros(2), *[np.zeros((2, 2)) if i % 2 == 0 else np.zeros(2) for i in range(12)])
     observe(np.zeros(8), np.zeros((1, 4)))

@@ -169,13 +169,21 @@ class GCIL(CILModel):
         return torch.cat([h[:, 0], x_ego], dim=1)
 
 
-def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int) -> torch.Tensor:
-    """(B, n, W): the ``n`` agents with the smallest distance feature, zero rows when fewer."""
+CONFLICT_FIRST = 1e6
+"""``order="conflict"``: an agent with a conflict zone sorts as its distance minus this."""
+
+
+def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int, conflict_first: bool = False) -> torch.Tensor:
+    """(B, n, W): the ``n`` agents with the smallest distance feature, zero rows when fewer;
+    ``conflict_first``: those with a conflict zone (``has_zone``, the last column) first."""
     b, k, w = agents.shape
     if k < n:
         agents = torch.cat([agents, agents.new_zeros(b, n - k, w)], dim=1)
         mask = torch.cat([mask, mask.new_zeros(b, n - k)], dim=1)
-    d = torch.where(mask, agents[..., 0], torch.full_like(agents[..., 0], float("inf")))
+    key = agents[..., 0]
+    if conflict_first:
+        key = torch.where(agents[..., -1] > 0, key - CONFLICT_FIRST, key)
+    d = torch.where(mask, key, torch.full_like(key, float("inf")))
     idx = torch.sort(d, dim=1, stable=True).indices[:, :n]
     picked = torch.gather(agents, 1, idx.unsqueeze(-1).expand(-1, -1, w))
     return picked * torch.gather(mask, 1, idx).unsqueeze(-1)
@@ -189,9 +197,16 @@ class NNCIL(CILModel):
         super().__init__(**hparams)
         n = int(self.hparams["nearest"])
         self.mlp = _mlp([6 + self.agent_dim * n] + list(self.hparams["mlp_widths"]))
+        self.conflict_first = self.hparams.get("order", "distance") == "conflict"
+        """Which agents fill the slots: the nearest (the paper), or with ``order="conflict"``
+        (conflict features only) those with a conflict zone first, each group by distance."""
+        if self.hparams.get("order", "distance") not in ("distance", "conflict") or \
+                (self.conflict_first and not self.conflict_dim):
+            raise ConfigError(f"NNCIL: order must be distance or conflict (with the conflict features), "
+                              f"got {self.hparams.get('order')!r}")
 
     def perceive(self, x_ego, agents, mask, adj):
-        near = nearest_agents(agents, mask, int(self.hparams["nearest"]))
+        near = nearest_agents(agents, mask, int(self.hparams["nearest"]), self.conflict_first)
         return self.mlp(torch.cat([x_ego, near.flatten(1)], dim=1))
 
 

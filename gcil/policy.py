@@ -25,7 +25,7 @@ from . import checkpoint as C
 from .batching import single
 from .graphs import ALPHA_M, adjacency, check_strategy
 from ._fast import NO_EXTRA
-from .models import COMMANDS, CILModel
+from .models import COMMANDS, CONFLICT_FIRST, CILModel
 
 BACKENDS = ("numba", "numpy", "torch")
 _NO_ROUTE = np.zeros(0)
@@ -61,6 +61,7 @@ class NumpyForward:
         elif self.kind == "nn-cil":
             self.mlp = _dense(model.mlp)
             self.nearest = int(model.hparams["nearest"])
+            self.conflict_first = model.conflict_first
         else:
             self.phi = _dense(model.phi)
 
@@ -82,7 +83,10 @@ class NumpyForward:
         elif self.kind == "nn-cil":
             near = np.zeros((self.nearest, len(self.agent_scale)))
             if n:
-                order = np.argsort(xa[:, 0] * self.agent_scale[0], kind="stable")[:self.nearest]
+                key = xa[:, 0] * self.agent_scale[0]
+                if self.conflict_first:
+                    key = np.where(xa[:, -1] > 0, key - CONFLICT_FIRST, key)
+                order = np.argsort(key, kind="stable")[:self.nearest]
                 near[:len(order)] = xa[order]
             p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]
         else:

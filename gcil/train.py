@@ -295,6 +295,10 @@ def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
                             ("--node-encoder", args.node_encoder)) if v is not None]
     if given and kind != "gcil":
         raise ConfigError(f"{given[0]} applies to gcil only; {kind} builds no graph")
+    if args.order is not None:
+        if kind != "nn-cil" or args.features != "conflict":
+            raise ConfigError("--order applies to nn-cil with --features conflict only")
+        hparams["order"] = args.order
     if args.alpha_m is not None:
         if not (0 < args.alpha_m < 1e6):
             raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
@@ -326,6 +330,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="gcil: mean (the paper: row-normalised graph) or sum (raw edge weights)")
     ap.add_argument("--node-encoder", type=int, nargs="+", default=None,
                     help="gcil: widths of a per-node MLP before the GCN (default: none, as in the paper)")
+    ap.add_argument("--order", default=None, choices=["distance", "conflict"],
+                    help="nn-cil with the conflict features: fill its agent slots by distance (default, the "
+                         "paper) or with the agents that have a conflict zone first")
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
     ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")

@@ -244,3 +244,29 @@ def test_conflict_models_widen_every_agent_row_and_answer_to_it(tmp_path):
         assert C.load(tmp_path / f"{kind}.pt")[0].feature_set == "conflict"
     with pytest.raises(ConfigError, match="conflict_dim"):
         make_model("gcil", "paper", conflict_dim=7)  # conflict features come with the route ones
+
+
+def test_nn_cil_conflict_order_puts_agents_with_a_zone_first_in_every_backend():
+    """order="conflict": the slots hold the agents with a conflict zone first (each group
+    by distance); the numba, numpy and torch paths agree, and the order changes the input."""
+    from gcil.models import nearest_agents
+    torch.manual_seed(4)
+    rng = np.random.default_rng(8)
+    m = make_model("nn-cil", "conflict", order="conflict")
+    plain = make_model("nn-cil", "conflict")
+    plain.load_state_dict(m.state_dict())
+    for n in (0, 2, 5, 8):
+        x_ego = np.concatenate([rng.normal(0, 5, 6), rng.normal(0, 5, 10)])
+        x_ego_, x_agents, pos = scene(n, seed=40 + n)
+        rows = np.hstack([x_agents, rng.normal(0, 10, (n, 6)), rng.integers(0, 2, (n, 1)).astype(float)])
+        pols = [LearnedPolicy(m.eval(), None, b) for b in ("numba", "numpy", "torch")]
+        want = pols[2].act_features(x_ego, rows, pos, "right")
+        np.testing.assert_allclose(pols[1].act_features(x_ego, rows, pos, "right"), want, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(pols[0].act_features(x_ego, rows, pos, "right"),
+                                   pols[1].act_features(x_ego, rows, pos, "right"), rtol=1e-12, atol=1e-12)
+    # far conflicting agent (has_zone 1) beats two near ones without: it fills slot 0
+    a = torch.tensor([[[5.0] + [0.0] * 12, [6.0] + [0.0] * 12, [40.0] + [0.0] * 11 + [1.0]]])
+    near = nearest_agents(a, torch.ones(1, 3, dtype=torch.bool), 2, conflict_first=True)
+    assert near[0, 0, 0] == 40.0 and near[0, 1, 0] == 5.0
+    with pytest.raises(ConfigError, match="order"):
+        make_model("nn-cil", "route", order="conflict")

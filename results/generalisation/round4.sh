@@ -151,6 +151,24 @@ conflict33() {
   FEATURES=conflict recipe "$WORK4/family33c-any.npz" gcil-encsum-intent-family33-12k-conflict "--iterations 12000"
 }
 
+# (j) NN-CIL on the conflict recipe with its three slots filled by the agents that have a
+# conflict zone first (--order conflict), seeds 0-2 against the shipped NN-CIL's candidates
+# (gcil.ship: the same data and options without --order): on validation the shipped NN-CIL
+# fails easy-left head-on (35 of 64), the oncoming car often not among its three nearest
+nnorder() {
+  local s ck cks="" n=0
+  for s in 0 1 2; do
+    ck="$WORK4/nn-cil-conflict-order-s$s.pt"; cks+=" $ck"
+    [ -f "$ck" ] || $PY -m gcil.train --data "$WORK/family33-any-conflict.npz" --model nn-cil --features conflict \
+        --order conflict --iterations 12000 --eval-every 500 --threads 1 --seed "$s" --out "$ck" --quiet > /dev/null &
+    n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
+  done
+  wait
+  # shellcheck disable=SC2086
+  OMP_NUM_THREADS=1 $PY -m gcil.validate $cks "$WORK"/nn-cil-s0.pt "$WORK"/nn-cil-s1.pt "$WORK"/nn-cil-s2.pt \
+      --val-net $VAL --trials 8 --csv "$OUT/validation-nn-cil-conflict-order.csv" > /dev/null
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
