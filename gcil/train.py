@@ -312,16 +312,8 @@ def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
     return graph, hparams
 
 
-@guarded
-def main(argv: list[str] | None = None) -> int:
-    argv = list(sys.argv[1:] if argv is None else argv)
-    ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
-    ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
-    ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
-    ap.add_argument("--features", default="paper", choices=None,
-                    help="feature set: paper (default), route (adds the route features, "
-                         "sumo_bridge.features.ROUTE_FEATURES) or conflict (route, and each agent's "
-                         "conflict features, sumo_bridge.features.CONFLICT_FEATURES)")
+def _model_options(ap: argparse.ArgumentParser) -> None:
+    """The model's recipe options (read by :func:`_graph_hparams`)."""
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--alpha-m", type=float, default=None,
@@ -333,6 +325,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--order", default=None, choices=["distance", "conflict"],
                     help="nn-cil with the conflict features: fill its agent slots by distance (default, the "
                          "paper) or with the agents that have a conflict zone first")
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
+    ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
+    ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
+    ap.add_argument("--features", default="paper", choices=None,
+                    help="feature set: paper (default), route (adds the route features, "
+                         "sumo_bridge.features.ROUTE_FEATURES) or conflict (route, and each agent's "
+                         "conflict features, sumo_bridge.features.CONFLICT_FEATURES)")
+    _model_options(ap)
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
     ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")
