@@ -130,9 +130,11 @@ def agent_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
 
 
 def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M,
-            normalise: bool = True) -> dict:
-    """All steps padded (and their adjacency for gcil) as torch tensors."""
-    b = pad_steps(ego_inputs(ds, feature_set), agent_inputs(ds, feature_set), ds["agent_offsets"], ds["ego_positions"],
+            normalise: bool = True, agents: np.ndarray | None = None) -> dict:
+    """All steps padded (and their adjacency for gcil) as torch tensors; ``agents``: the
+    rows of :func:`agent_inputs` when the caller has them already."""
+    agents = agent_inputs(ds, feature_set) if agents is None else agents
+    b = pad_steps(ego_inputs(ds, feature_set), agents, ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
     if kind == "gcil":
         b = with_adjacency(b, graph, alpha_m, normalise)
@@ -231,13 +233,14 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     gen = torch.Generator().manual_seed(cfg.seed)
     train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
     model = make_model(kind, feature_set, **(hparams or {}))
+    agents = agent_inputs(ds, feature_set)
     data = prepare(ds, kind, graph, feature_set, float(model.hparams.get("alpha_m", ALPHA_M)),
-                   model.hparams.get("aggregation", "mean") == "mean")
+                   model.hparams.get("aggregation", "mean") == "mean", agents)
     tr = torch.from_numpy(np.flatnonzero(train_mask))
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
     agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), agent_inputs(ds, feature_set)[agent_train].std(0))
+    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), agents[agent_train].std(0))
 
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")

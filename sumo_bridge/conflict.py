@@ -70,7 +70,7 @@ def _conflict_kernel(agents, idx, ep, es, sizes, cand_of, cpts, csl, cinfo, zall
     arc lengths; ``s_e``, ``v_e``, ``half_e``: the ego's progress, speed and half length."""
     n, m = agents.shape[0], ep.shape[0] - 1
     out = np.zeros((n, 7))
-    s_c, keep = np.empty(32), np.empty(32, np.bool_)
+    s_c, lat_c, keep = np.empty(32), np.empty(32), np.empty(32, np.bool_)
     for i in range(n):
         s, lat, _ = _scan(ep, es, agents[i, 0], agents[i, 1], 0, m)
         out[i, 0], out[i, 1] = _clip_c(s - s_e, -CLIP_M, CLIP_M), _clip_c(lat, -LAT_CLIP_M, LAT_CLIP_M)
@@ -80,8 +80,8 @@ def _conflict_kernel(agents, idx, ep, es, sizes, cand_of, cpts, csl, cinfo, zall
             continue
         c0, nc = cand_of[k, 0], cand_of[k, 1]
         if nc > s_c.shape[0]:
-            s_c, keep = np.empty(nc), np.empty(nc, np.bool_)
-        _moves_on(agents[i, 0], agents[i, 1], c0, nc, cpts, csl, cinfo, lane_match, s_c, keep)
+            s_c, lat_c, keep = np.empty(nc), np.empty(nc), np.empty(nc, np.bool_)
+        _moves_on(agents[i, 0], agents[i, 1], c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep)
         v_a, half_a = agents[i, 3], 0.5 * sizes[k, 0]
         best_t, best_de, best_da = math.inf, 0.0, 0.0
         for j in range(nc):

@@ -24,6 +24,7 @@ import numpy as np
 
 from . import features as F
 from .config import EgoConfig, TrialConfig
+from .conflict import conflict_features
 from .errors import SimulationError
 from .geometry import Polyline, boxes_overlap, wrap_angle, yaw_to_sumo_angle
 from .kinematics import EgoState, step as kin_step
@@ -44,18 +45,6 @@ class AgentState(NamedTuple):
     length: float
     width: float
     vclass: str
-
-
-_CONFLICT = []
-
-
-def _conflict_features():
-    """:func:`sumo_bridge.conflict.conflict_features`, imported on first use (it compiles
-    kernels that only the conflict feature set needs)."""
-    if not _CONFLICT:
-        from .conflict import conflict_features
-        _CONFLICT.append(conflict_features)
-    return _CONFLICT[0]
 
 
 @dataclass
@@ -122,7 +111,7 @@ class Observation:
         (computed once per observation, like :meth:`features`)."""
         cached = self.__dict__.get("_conflict")
         if cached is None:
-            cached = self.__dict__["_conflict"] = _conflict_features()(self)
+            cached = self.__dict__["_conflict"] = conflict_features(self)
         return cached
 
     def agent_inputs(self, feature_set: str) -> np.ndarray:

@@ -650,13 +650,13 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
 
 
 @njit(cache=True)
-def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, keep):
+def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep):
     """Which of an agent's ``nc`` candidate movements (table rows ``c0``...) it may be on
-    (``keep``) and its progress along each (``s_c``), as :meth:`ExpertPolicy._agent_moves`
-    picks them: the nearest path (the first of equals) and, once past its junction
-    entry, any within ``lane_match`` or its distance; before it, all."""
+    (``keep``) and its progress along each (``s_c``; ``lat_c`` its offsets, both buffers
+    of at least ``nc``), as :meth:`ExpertPolicy._agent_moves` picks them: the nearest path
+    (the first of equals) and, once past its junction entry, any within ``lane_match`` or
+    its distance; before it, all."""
     best = 0
-    lat_c = np.empty(nc)
     for j in range(nc):
         off, npts = int(cinfo[c0 + j, 0]), int(cinfo[c0 + j, 1])
         s_c[j], lat_c[j], _ = _scan(cpts, csl, x, y, off, off + npts - 1)
@@ -685,15 +685,15 @@ def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
                 n_zones += int(cinfo[c, 4])
     rows, zones = np.empty((n_rows, 6)), np.empty((n_zones, 4))
     r, zr = 0, 0
-    s_c, keep = np.empty(32), np.empty(32, np.bool_)
+    s_c, lat_c, keep = np.empty(32), np.empty(32), np.empty(32, np.bool_)
     for i in range(agents.shape[0]):
         if not cross[i]:
             continue
         k = idx[i]
         c0, nc = cand_of[k, 0], cand_of[k, 1]
         if nc > s_c.shape[0]:
-            s_c, keep = np.empty(nc), np.empty(nc, np.bool_)
-        _moves_on(agents[i, 0], agents[i, 1], c0, nc, cpts, csl, cinfo, lane_match, s_c, keep)
+            s_c, lat_c, keep = np.empty(nc), np.empty(nc), np.empty(nc, np.bool_)
+        _moves_on(agents[i, 0], agents[i, 1], c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep)
         for j in range(nc):
             nz = int(cinfo[c0 + j, 4])
             if not keep[j] or nz == 0:
