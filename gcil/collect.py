@@ -1,7 +1,8 @@
 """Collect expert demonstrations into a dataset file (schema: :mod:`gcil.dataset`).
 
     python -m gcil.collect --out data/expert.npz [--episodes 100] [--seed 0]
-                           [--scenes train-forward train-left train-right] [--net NET]
+                           [--scenes train-forward train-left train-right]
+                           [--net NET... [--random-scenes N] [--leader-prob 0.5]]
                            [--noise-prob 0.1] [--noise-max 0.3] [--workers 2] [--executor ray]
 
 Runs the privileged expert on each scene for ``--episodes`` trial seeds
@@ -150,12 +151,13 @@ class _Columns:
         }
 
 
-def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_scenes: int):
+def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_scenes: int,
+              leader_prob: float = 0.0):
     """(net index, net, preset, trial seed, episode index) of every episode, in order.
 
     ``None`` as a net plays each preset on its shipped net. Random scenes are sampled
     per (run seed, net index, episode) on each net, so adding a net never changes the
-    scenes of the others."""
+    scenes of the others; ``leader_prob`` is :func:`~sumo_bridge.scenes.sample_scene`'s."""
     from sumo_bridge import shipped_net
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import sample_scene, scene_fit
@@ -172,7 +174,7 @@ def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_
             junction = Junction.from_net(net)
             for i in range(random_scenes):
                 rng = np.random.default_rng([seed, n, i, 7])
-                yield n, net, sample_scene(rng, junction, f"random-{i}"), seed + i, i
+                yield n, net, sample_scene(rng, junction, f"random-{i}", leader_prob=leader_prob), seed + i, i
 
 
 def shared_expert(ego_cfg, expert_cfg):
@@ -281,7 +283,7 @@ def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc:
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[str] | None,
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
-            address: str | None = None, expert_intent: str = "known") -> dict:
+            address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -291,7 +293,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
 
     presets = [get_scene(s) for s in scenes]
     ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig(intent=expert_intent)
-    plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0))
+    plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0, leader_prob))
     if not plan:
         raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
 
@@ -305,7 +307,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
             "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "nets": nets,
-            "random_scenes_per_net": random_scenes, "noise_prob_per_s": noise_prob, "noise_max": noise_max,
+            "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob, "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
             "route_features": list(F.ROUTE_FEATURES), "conflict_features": list(F.CONFLICT_FEATURES),
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
@@ -349,6 +351,8 @@ def _checked(args) -> Path:
         raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
     if args.random_scenes < 0 or (args.random_scenes and not args.net):
         raise GcilError("--random-scenes takes a count >= 0 and needs --net")
+    if not 0.0 <= args.leader_prob <= 1.0:
+        raise GcilError(f"--leader-prob must be within [0, 1], got {args.leader_prob}")
     if args.net:
         from sumo_bridge.junction import Junction
         for net in args.net:
@@ -369,6 +373,8 @@ def main(argv: list[str] | None = None) -> int:
                     "(several: every scene on every net)")
     ap.add_argument("--random-scenes", type=int, default=0,
                     help="with --net: also this many sampled scenes per net (sumo_bridge.scenes.sample_scene)")
+    ap.add_argument("--leader-prob", type=float, default=0.0, help="share of sampled scenes given a slower leader "
+                    "on the ego's lane (default: 0)")
     ap.add_argument("--noise-prob", type=float, default=0.0,
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
@@ -388,7 +394,7 @@ def main(argv: list[str] | None = None) -> int:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
                           random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
-                          address=args.address, expert_intent=args.expert_intent)
+                          address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

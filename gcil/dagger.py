@@ -2,7 +2,7 @@
 
     python -m gcil.dagger --data data/family.npz --net NET... --val-net NET... --out runs/dagger
                           [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
-                          [--episodes 10] [--random-scenes 30] [--train-iterations 6000]
+                          [--episodes 10] [--random-scenes 30] [--leader-prob 0] [--train-iterations 6000]
                           [--val-trials 10] [--seed 0] [--resume] [--workers 2] [--executor ray]
 
 Iteration 0 trains on ``--data`` (expert demonstrations). Iteration ``i >= 1`` drives
@@ -11,7 +11,8 @@ probability ``beta ** i``, else the policy of iteration ``i - 1``; every visited
 labelled with the expert's action there (the expert acts on the current observation
 only, so it can label any state). The episodes play ``--scenes`` (default: the three
 training scenes) ``--episodes`` times and ``--random-scenes`` sampled scenes on every
-``--net``, with trial seeds that differ per iteration. The new states join the
+``--net`` (``--leader-prob`` of them with a slower leader in front of the ego, as in
+``gcil.collect``), with trial seeds that differ per iteration. The new states join the
 aggregate and the model is retrained on all of it from scratch (same seed).
 
 After every iteration the checkpoint is scored in closed loop on ``--val-net`` (the test
@@ -109,7 +110,8 @@ def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
     ego_cfg, trial_cfg = EgoConfig(), TrialConfig()
     presets = [get_scene(s) for s in args.scenes]
     # trial seeds of iteration i: disjoint blocks, so every iteration meets new traffic
-    plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes))
+    plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes,
+                          args.leader_prob))
     from sumo_bridge.expert import ExpertConfig
     mixture = MixtureFactory(str(prev_ckpt), beta, args.seed, i, ego_cfg, ExpertConfig(intent=args.expert_intent))
     data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}",
@@ -165,6 +167,7 @@ def _check_same_run(out: Path, args) -> None:
         raise ConfigError(f"--resume: {out}/run.json is missing or unreadable, so the run cannot be matched; "
                           "start it in another --out") from None
     before.setdefault("expert_intent", "known")  # runs from before the option labelled with the known intent
+    before.setdefault("leader_prob", 0.0)  # and sampled no leaders
     now = {k: v for k, v in vars(args).items() if k != "resume"}
     diff = [k for k in sorted(set(before) | set(now)) if k not in RESUMABLE_CHANGES and before.get(k) != now.get(k)]
     if diff:
@@ -251,6 +254,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"])
     ap.add_argument("--episodes", type=int, default=10, help="episodes per scene and net per iteration (default: 10)")
     ap.add_argument("--random-scenes", type=int, default=30, help="sampled scenes per net per iteration (default: 30)")
+    ap.add_argument("--leader-prob", type=float, default=0.0, help="gcil.collect --leader-prob (default: 0)")
     ap.add_argument("--train-iterations", type=int, default=6000, help="optimiser steps per training (default: 6000)")
     ap.add_argument("--val-trials", type=int, default=10, help="validation seeds per scene and net (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="seeds training, mixture draws and trial seeds (default: 0)")
@@ -271,9 +275,9 @@ def main(argv: list[str] | None = None) -> int:
     check_kind(args.model)
     check_feature_set(args.features)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
-            or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0:
-        raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta within [0, 1], "
-                          "--train-iterations and --val-trials >= 1")
+            or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0:
+        raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta and --leader-prob "
+                          "within [0, 1], --train-iterations and --val-trials >= 1")
     check_held_out(args.net + args.val_net)
     from .parallel import check_executor
     check_executor(args.executor, args.workers)

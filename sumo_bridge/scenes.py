@@ -9,7 +9,8 @@ and the same seed is SUMO's ``--seed``, so the seed fixes the trial completely.
 
 Distances: ``start_m`` of an agent is its front bumper's distance before the end of its
 approach lane (the stop line). For role ``behind`` it is the gap behind the ego's front
-bumper instead, so a follower never starts inside the ego.
+bumper instead, so a follower never starts inside the ego; for role ``ahead`` (a leader
+on the ego's own arm) the gap between the ego's front bumper and the leader's rear.
 """
 from __future__ import annotations
 
@@ -21,6 +22,15 @@ import numpy as np
 from .config import TrialConfig
 from .errors import SceneError
 from .junction import ROLES, Junction, Movement
+
+SPEC_ROLES = ROLES + ("ahead",)
+"""Roles an :class:`AgentSpec` may take: the junction's (:data:`ROLES`) and ``ahead``, a
+leader on the ego's own approach that starts between the ego and the stop line."""
+
+
+def _approach_of(roles: dict, role: str):
+    """The approach an agent of ``role`` starts on (a leader: the ego's, like a follower)."""
+    return roles.get("behind" if role == "ahead" else role)
 from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
 
 VEHICLE_TYPES = {
@@ -37,7 +47,8 @@ EGO_TYPE = ("ego", 4.5, 1.8)
 @dataclass(frozen=True)
 class AgentSpec:
     role: str
-    """Arm relative to the ego: behind (the ego's own arm), right, opposite, left."""
+    """Arm relative to the ego: behind (the ego's own arm), right, opposite, left; or
+    ahead (the ego's own arm, in front of it)."""
     command: str
     """forward, left or right, from the agent's own point of view."""
     vtype: str
@@ -48,8 +59,8 @@ class AgentSpec:
     """Cap on this agent's speed (m/s); None keeps its type's and the road's limit."""
 
     def __post_init__(self) -> None:
-        if self.role not in ROLES:
-            raise SceneError(f"AgentSpec.role must be one of {ROLES}, got {self.role!r}")
+        if self.role not in SPEC_ROLES:
+            raise SceneError(f"AgentSpec.role must be one of {SPEC_ROLES}, got {self.role!r}")
         if self.command not in COMMANDS:
             raise SceneError(f"AgentSpec.command must be one of {COMMANDS}, got {self.command!r}")
         if self.vtype not in VEHICLE_TYPES:
@@ -268,6 +279,19 @@ MIN_RANGE_SCALE = 0.3
 scene is not the same scene any more and cannot be played on that junction."""
 FOLLOWER_ROOM_M = 12.0
 """Room kept behind the ego's start for a follower of the preset, beyond its length (m)."""
+LEADER_HEADWAY_S = 1.5
+LEADER_BRAKE_MPS2 = 4.5
+"""A leader (role ``ahead``) starts at least ``LEADER_HEADWAY_S`` of the ego's start speed
+plus the ego's braking distance down to the leader's cap (at ``LEADER_BRAKE_MPS2``) in
+front of it, bumper to bumper: closer, SUMO refuses to insert the ego behind it."""
+
+
+def _leader_room(ego_v: float, cap: float | None) -> float:
+    v_lead = ego_v if cap is None else min(cap, ego_v)
+    return LEADER_HEADWAY_S * ego_v + (ego_v * ego_v - v_lead * v_lead) / (2.0 * LEADER_BRAKE_MPS2)
+LEADER_LINE_GAP_M = 1.0
+"""A leader (role ``ahead``) starts with its front at least this far before the stop line,
+or not at all (m)."""
 MIN_FOLLOWER_GAP_M = 15.0
 """A follower starts at least this far (bumper to bumper) behind the ego, or not at all:
 closer, SUMO refuses to insert the ego in front of it (m)."""
@@ -315,10 +339,10 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float) 
                        f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
     scales, placed = [], []
     for k, spec in enumerate(preset.agents):
-        app = roles.get(spec.role)
+        app = _approach_of(roles, spec.role)
         ok = app is not None and spec.command in app.movements
         placed.append(ok)
-        if not ok or spec.role == "behind":
+        if not ok or spec.role in ("behind", "ahead"):
             scales.append(None)
             continue
         am = app.movements[spec.command]
@@ -384,9 +408,14 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         draw = float(rng.uniform(*spec.start_m))  # drawn even when skipped: seeds stay aligned
         if not fit.placed[k]:
             continue
-        am = roles[spec.role].movements[spec.command]
+        app = _approach_of(roles, spec.role)
+        am = app.movements[spec.command]
         length = VEHICLE_TYPES[spec.vtype][1]
-        if spec.role == "behind":
+        if spec.role == "ahead":
+            pos = ego_pos + max(draw, MIN_START_GAP_M, _leader_room(ego_v, spec.max_speed_mps)) + length
+            if pos > am.entry_s_m - LEADER_LINE_GAP_M or am.approach_lane != move.approach_lane:
+                continue  # no room between the ego and the stop line, or not on the ego's lane
+        elif spec.role == "behind":
             gap = draw * _fit_factor(ego_pos - length, spec.start_m[1])
             if gap - EGO_TYPE[1] < MIN_FOLLOWER_GAP_M:
                 continue  # no room for this follower in this trial
@@ -394,7 +423,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
-        others = [m for c, m in roles[spec.role].movements.items() if c != spec.command]
+        others = [m for c, m in app.movements.items() if c != spec.command]
         possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
         agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
                                 junction.alternatives(am), possible))
@@ -439,10 +468,12 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
 SAMPLER_TYPES = ("car", "van", "truck", "motorcycle", "bicycle")
 SAMPLER_TYPE_WEIGHTS = (0.45, 0.15, 0.1, 0.15, 0.15)
 SAMPLER_MAX_AGENTS = 8
+SAMPLER_LEADER_SPEED_MPS = (3.0, 7.0)
+"""Range of a sampled leader's speed cap (m/s): slower than the ego's preferred 8 m/s."""
 
 
 def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "random",
-                 ego_bearing_deg: float = 270.0) -> ScenePreset:
+                 ego_bearing_deg: float = 270.0, leader_prob: float = 0.0) -> ScenePreset:
     """A random scene preset for ``junction`` (training traffic beside the paper's scenes).
 
     The ego's command is uniform over those its approach has; 0-8 agents
@@ -451,7 +482,11 @@ def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "rand
     ``SAMPLER_TYPES`` (cars most often, bicycles included) and a 12 m wide start range
     5-75 m before its stop line (followers: 22-54 m behind the ego, capped at 4-7 m/s).
     Some agents cross the ego's path, some do not; :func:`scene_fit` fits the ranges to
-    the junction like any preset's. Deterministic for the generator's state.
+    the junction like any preset's. With probability ``leader_prob`` one more agent is a
+    leader (role ``ahead``): on the ego's lane 6-24 m in front of it (a 6 m range), any
+    command, capped at ``SAMPLER_LEADER_SPEED_MPS``, so the ego must follow a slower
+    vehicle up to and through the junction; it is drawn after the others, so the rest of
+    the scene is the one ``leader_prob=0`` draws. Deterministic for the generator's state.
     """
     ego_app = junction.ego_approach(ego_bearing_deg)
     command = str(rng.choice(ego_app.commands))
@@ -468,6 +503,11 @@ def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "rand
         else:
             lo = float(rng.uniform(5.0, 63.0))
             agents.append(AgentSpec(role, cmd, vtype, (lo, lo + 12.0)))
+    if leader_prob > 0.0 and rng.random() < leader_prob:
+        cmd = str(rng.choice(ego_app.commands))
+        vtype = str(rng.choice(SAMPLER_TYPES, p=SAMPLER_TYPE_WEIGHTS))
+        lo = float(rng.uniform(6.0, 18.0))
+        agents.append(AgentSpec("ahead", cmd, vtype, (lo, lo + 6.0), float(rng.uniform(*SAMPLER_LEADER_SPEED_MPS))))
     return ScenePreset(name, command, "random", tuple(agents),
                        ego_start_m=(20.0, 35.0), ego_speed_mps=(3.0, 8.0), net="test")
 

@@ -69,6 +69,9 @@ def test_the_held_out_junctions_are_refused(demos, tmp_path):
     res = run("gcil.dagger", "--data", str(demos), "--net", TRAIN, "--val-net",
               str(REPO / "networks" / "skew" / "skew.net.xml"), "--out", str(tmp_path / "x"))
     assert res.returncode == 2 and "held out" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    res = run("gcil.dagger", "--data", str(demos), "--net", TRAIN, "--val-net", TRAIN, "--leader-prob", "1.5",
+              "--out", str(tmp_path / "x"))
+    assert res.returncode == 2 and "--leader-prob" in res.stderr and len(res.stderr.strip().splitlines()) == 1
 
 
 def test_concat_renumbers_episodes_and_agent_rows():

@@ -118,3 +118,29 @@ def test_sumo_command_has_explicit_seed_and_no_duplicates():
     opts = [c for c in cmd if c.startswith("--")]
     assert len(opts) == len(set(opts)) and "--random" not in opts
     assert "--lateral-resolution" in sumo_command(TRAIN_NET, 1, TrialConfig(lateral_resolution_m=0.8))
+
+
+def _leader_preset(gap, cap, ego_speed=6.0, ego_start=30.0, command="forward"):
+    from sumo_bridge.scenes import AgentSpec, ScenePreset
+    return ScenePreset("leader", "forward", "train", (AgentSpec("ahead", command, "car", (gap, gap), cap),),
+                       ego_start_m=(ego_start, ego_start), ego_speed_mps=(ego_speed, ego_speed), net="train")
+
+
+def test_a_leader_starts_on_the_egos_lane_in_front_of_it_with_room_to_insert(train_junction):
+    from sumo_bridge.scenes import LEADER_BRAKE_MPS2, LEADER_HEADWAY_S
+    spec = make_trial(_leader_preset(12.0, 4.0), train_junction, 0)
+    (a,) = spec.agents
+    assert a.movement.approach_lane == spec.movement.approach_lane and a.max_speed_mps == 4.0
+    # the drawn 12 m gap (rear of the leader to the ego's front) is more than the 1.5 s x 6 m/s
+    # plus braking 6 -> 4 m/s (11.2 m) the rule asks for: kept as drawn
+    room = LEADER_HEADWAY_S * 6.0 + (36.0 - 16.0) / (2 * LEADER_BRAKE_MPS2)
+    assert room < 12.0 and a.depart_pos_m - a.length_m - spec.ego_depart_pos_m == pytest.approx(12.0)
+    # a faster ego: the gap grows to the rule's room (1.5 x 8 + (64 - 16) / 9 = 17.33 m)
+    spec = make_trial(_leader_preset(10.0, 4.0, ego_speed=8.0), train_junction, 0)
+    assert spec.agents[0].depart_pos_m - spec.agents[0].length_m - spec.ego_depart_pos_m == \
+        pytest.approx(12.0 + 48.0 / 9.0)
+    # no room between the ego and the stop line: the leader is left out of the trial, not misplaced
+    assert make_trial(_leader_preset(10.0, 4.0, ego_start=12.0), train_junction, 0).agents == ()
+    # the leader's own movement need not be the ego's (one lane: every movement starts on it)
+    spec = make_trial(_leader_preset(10.0, 4.0, command="left"), train_junction, 0)
+    assert spec.agents[0].movement.to_edge != spec.movement.to_edge

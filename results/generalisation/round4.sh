@@ -11,13 +11,15 @@ WORK4=${WORK4:-data/g4}
 OUT=results/generalisation
 SEEDS=${SEEDS:-"0 1 2 3 4"}
 FEATURES=${FEATURES:-route}  # gcil.train --features of every recipe (stage conflict33 sets its own)
+MODEL=${MODEL:-gcil}         # gcil.train --model of every recipe, with the recipe's options OPTS
+OPTS=${OPTS:-"--node-encoder 64 64 --aggregation sum --alpha-m 25"}
 mkdir -p "$WORK4"
 fam() { for k in "$@"; do printf '%s/family/family-0-%03d/family-0-%03d.net.xml ' "$WORK" "$k" "$k"; done; }
 VAL=$(fam 9 10 11 36 37 38 39 40 41)
 DATA="$WORK/family-any.npz"
 [ -f "$DATA" ] || $PY -m gcil.ship --set family --work "$WORK" --only gcil --out "$WORK4/ship" > /dev/null
 
-# G-CIL with the shipped recipe's options plus EXTRA (a quoted string of gcil.train options) on
+# MODEL (G-CIL unless set) with the shipped recipe's options OPTS plus EXTRA (a quoted string of gcil.train options) on
 # DATA, every seed of $SEEDS (two at a time, one torch thread each), into $WORK4/TAG-s<seed>.pt;
 # then each scored on the validation members into $OUT/validation-TAG.csv.   recipe DATA TAG "EXTRA"
 recipe() {
@@ -25,9 +27,8 @@ recipe() {
   for s in $SEEDS; do
     ck="$WORK4/$tag-s$s.pt"; cks+=" $ck"
     # shellcheck disable=SC2086
-    [ -f "$ck" ] || $PY -m gcil.train --data "$data" --model gcil --features "$FEATURES" --node-encoder 64 64 \
-        --aggregation sum --alpha-m 25 --threads 1 --seed "$s" --iterations 6000 --eval-every 500 $extra \
-        --out "$ck" --quiet > /dev/null &
+    [ -f "$ck" ] || $PY -m gcil.train --data "$data" --model "$MODEL" --features "$FEATURES" $OPTS \
+        --threads 1 --seed "$s" --iterations 6000 --eval-every 500 $extra --out "$ck" --quiet > /dev/null &
     n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
   done
   wait
@@ -168,6 +169,27 @@ nnorder() {
   OMP_NUM_THREADS=1 $PY -m gcil.validate $cks "$WORK"/nn-cil-s0.pt "$WORK"/nn-cil-s1.pt "$WORK"/nn-cil-s2.pt \
       --val-net $VAL --trials 8 --csv "$OUT/validation-nn-cil-conflict-order.csv" > /dev/null
 }
+
+# (k) (i) with a slower leader on the ego's lane in a share of the sampled scenes (gcil.collect
+# --leader-prob: 6-24 m ahead, capped at 3-7 m/s, any command; the rest of each scene as
+# before): on validation the recipe's seeds fail middle-right by driving at 8 m/s into a
+# bicycle that crossed ahead into the ego's exit (seed 1: 11 of its 72 trials there), and
+# the demonstrations hold almost no car following. G-CIL over five seeds, NN-CIL over three.
+# lead PROB TAG: the share PROB, recipes named ...-leadTAG
+lead() {
+  local prob=$1 tag=$2 data="$WORK4/family33c-lead$2.npz"
+  [ -d "$WORK/family/family-0-035" ] || $PY networks/family.py --first 12 --count 24 --seed 0 --out "$WORK/family" > /dev/null
+  # shellcheck disable=SC2046
+  [ -f "$data" ] || $PY -m gcil.collect --out "$data" \
+      --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --episodes 30 --random-scenes 60 --noise-prob 0.3 --noise-max 0.3 \
+      --seed 0 --expert-intent any --workers 2 --leader-prob "$prob" --quiet > /dev/null
+  FEATURES=conflict recipe "$data" "gcil-encsum-intent-family33-12k-conflict-lead$tag" "--iterations 12000"
+  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="" recipe "$data" "nn-cil-conflict-lead$tag" "--iterations 12000"
+}
+lead50() { lead 0.5 50; }
+# (k') a fifth as many leaders: lead50 fixed middle-right (its rear-ends 28 -> 6 over five
+# seeds) but easy-left failed head-on more often (26 -> 64)
+lead20() { lead 0.2 20; }
 
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
