@@ -11,7 +11,8 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   :data:`gcil.shipped.SHIPPED`, the paper's features, all with seed 0.
 - ``family``: ``networks/family.py`` (training and validation members, seed 0), one
   ``python -m gcil.collect`` over the training members (their three training scenes and
-  sampled traffic, labelled by the intent-blind expert), then per checkpoint
+  sampled traffic, a fifth of it behind a slower leader, labelled by the intent-blind
+  expert), then per checkpoint
   ``python -m gcil.train`` with the conflict features (route features, and each agent's
   conflict features) for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
   validation members (never the test junction or ``networks/skew``) and the best one is
@@ -57,8 +58,12 @@ FAMILY_VAL = (9, 10, 11, 36, 37, 38, 39, 40, 41)
 FAMILY_INTENT = "any"
 """The labeller: the expert that allows for any movement of an agent (``ExpertConfig.intent``),
 as the learner, which cannot see intentions, must; best on validation over five seeds."""
+FAMILY_LEADER_PROB = 0.2
+"""Share of the sampled scenes given a slower leader in front of the ego (``gcil.collect
+--leader-prob``): on the validation members over five seeds 93.9 % [89.6-96.5] against
+91.9 [85.7-94.4] without leaders (and 91.0 [88.9-96.3] with half the scenes led)."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
-                  "--seed", "0", "--expert-intent", FAMILY_INTENT]
+                  "--seed", "0", "--expert-intent", FAMILY_INTENT, "--leader-prob", str(FAMILY_LEADER_PROB)]
 FAMILY_FEATURES = "conflict"
 """The recipe's feature set: the route features and each agent's conflict features (on the
 validation members over five seeds 91.9 % [85.7-94.4] against the route features' 82.7 [78-86])."""
@@ -98,9 +103,10 @@ REPO = Path(__file__).resolve().parent.parent
 
 def default_data_name() -> str:
     """The family dataset's file name in ``--work``: named by its training junction count,
-    labeller and feature set, so a changed recipe never reuses another's demonstrations
-    (nor a dataset collected before its features were recorded)."""
-    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{FAMILY_FEATURES}.npz"
+    labeller, feature set and leader share, so a changed recipe never reuses another's
+    demonstrations (nor a dataset collected before its features were recorded)."""
+    lead = f"-lead{round(100 * FAMILY_LEADER_PROB)}" if FAMILY_LEADER_PROB else ""
+    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{FAMILY_FEATURES}{lead}.npz"
 
 
 def _member_nets(work: Path, members) -> list[str]:

@@ -184,6 +184,8 @@ def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
         assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
         assert p["command"] == blob["meta"]["made_by"]
         assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
+        # the family set's demonstrations hold sampled scenes with a slower leader; the paper's none
+        assert ("--leader-prob" in prov["dataset"]["command"]) == (checkpoint_set == "family")
         if checkpoint_set == "family":  # the shipped seed is the best of its candidates on validation
             scores = [c["validation"]["val_success"] for c in p["candidates"]]
             assert len(scores) == 3 and p["validation"]["val_success"] == max(scores)
