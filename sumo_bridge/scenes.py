@@ -23,7 +23,7 @@ from .config import TrialConfig
 from .errors import SceneError
 from .junction import ROLES, Junction, Movement
 
-SPEC_ROLES = ROLES + ("ahead",)
+AGENT_ROLES = ROLES + ("ahead",)
 """Roles an :class:`AgentSpec` may take: the junction's (:data:`ROLES`) and ``ahead``, a
 leader on the ego's own approach that starts between the ego and the stop line."""
 
@@ -59,8 +59,8 @@ class AgentSpec:
     """Cap on this agent's speed (m/s); None keeps its type's and the road's limit."""
 
     def __post_init__(self) -> None:
-        if self.role not in SPEC_ROLES:
-            raise SceneError(f"AgentSpec.role must be one of {SPEC_ROLES}, got {self.role!r}")
+        if self.role not in AGENT_ROLES:
+            raise SceneError(f"AgentSpec.role must be one of {AGENT_ROLES}, got {self.role!r}")
         if self.command not in COMMANDS:
             raise SceneError(f"AgentSpec.command must be one of {COMMANDS}, got {self.command!r}")
         if self.vtype not in VEHICLE_TYPES:

@@ -111,33 +111,31 @@ def test_bad_input_to_the_new_commands_is_one_line_and_exit_2(cmd, message):
     assert message in res.stderr and "Traceback" not in res.stderr
 
 
-def test_sampled_leaders_add_to_the_same_scene_and_the_expert_follows_them(family):
+def test_sampled_leaders_add_to_the_same_scene_and_the_expert_follows_them(family, sim):
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.expert import ExpertConfig, ExpertPolicy
     from sumo_bridge.scenes import SAMPLER_LEADER_SPEED_MPS
-    from sumo_bridge.sim import Simulation
     _, nets = family
     j, cfg = Junction.from_net(nets[0]), TrialConfig()
     expert, followed = ExpertPolicy(cfg=ExpertConfig(intent="any")), 0
-    with Simulation(nets[0], cfg) as sim:
-        for i in range(12):
-            plain = sample_scene(np.random.default_rng([0, i]), j, "r")
-            led = sample_scene(np.random.default_rng([0, i]), j, "r", leader_prob=1.0)
-            # the leader is drawn after the rest: the scene is the one without it, plus it
-            assert led.agents[:-1] == plain.agents and led.agents[-1].role == "ahead"
-            lo, hi = SAMPLER_LEADER_SPEED_MPS
-            assert lo <= led.agents[-1].max_speed_mps <= hi
-            spec = make_trial(led, j, i)
-            lead = [a for a in spec.agents if a.movement.approach_lane == spec.movement.approach_lane
-                    and a.depart_pos_m > spec.ego_depart_pos_m]
-            if not lead:
-                continue  # no room in front of the ego in this trial
-            res = run_trial(sim, spec, expert, trial_cfg=cfg, record=True, record_agents=True)
-            assert res.outcome != "collision" or res.collision_with != lead[0].vehicle_id
-            # while both are on the approach, the ego stays behind the slower leader
-            ahead = [next((ag for ag in step if ag.id == lead[0].vehicle_id), None) for step in res.agent_log]
-            seen = [(row, ag) for row, ag in zip(res.log, ahead) if ag is not None]
-            assert seen and all(np.hypot(ag.x - row[3], ag.y - row[4]) > 0.5 * (4.5 + ag.length) for row, ag in seen)
-            followed += 1
+    for i in range(12):
+        plain = sample_scene(np.random.default_rng([0, i]), j, "r")
+        led = sample_scene(np.random.default_rng([0, i]), j, "r", leader_prob=1.0)
+        # the leader is drawn after the rest: the scene is the one without it, plus it
+        assert led.agents[:-1] == plain.agents and led.agents[-1].role == "ahead"
+        lo, hi = SAMPLER_LEADER_SPEED_MPS
+        assert lo <= led.agents[-1].max_speed_mps <= hi
+        spec = make_trial(led, j, i)
+        lead = [a for a in spec.agents if a.movement.approach_lane == spec.movement.approach_lane
+                and a.depart_pos_m > spec.ego_depart_pos_m]
+        if not lead:
+            continue  # no room in front of the ego in this trial
+        res = run_trial(sim, spec, expert, trial_cfg=cfg, record=True, record_agents=True)
+        assert res.outcome != "collision" or res.collision_with != lead[0].vehicle_id
+        # the ego never reaches the slower leader (the session's simulation plays the member's net)
+        ahead = [next((ag for ag in step if ag.id == lead[0].vehicle_id), None) for step in res.agent_log]
+        seen = [(row, ag) for row, ag in zip(res.log, ahead) if ag is not None]
+        assert seen and all(np.hypot(ag.x - row[3], ag.y - row[4]) > 0.5 * (4.5 + ag.length) for row, ag in seen)
+        followed += 1
     assert followed >= 4
