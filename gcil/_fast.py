@@ -342,8 +342,8 @@ class CompiledForward:
             """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
-            self.shift = 1e6 if ref.conflict_first else 0.0
-            """Conflicting agents first (``order="conflict"``): ``gcil.models.CONFLICT_FIRST``."""
+            self.shift = ref.shift
+            """Conflicting agents first (``order="conflict"``): the reference's shift."""
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)

@@ -307,7 +307,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
             "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "nets": nets,
-            "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob, "noise_prob_per_s": noise_prob, "noise_max": noise_max,
+            "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob,
+            "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
             "route_features": list(F.ROUTE_FEATURES), "conflict_features": list(F.CONFLICT_FEATURES),
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),

@@ -61,7 +61,8 @@ class NumpyForward:
         elif self.kind == "nn-cil":
             self.mlp = _dense(model.mlp)
             self.nearest = int(model.hparams["nearest"])
-            self.conflict_first = model.conflict_first
+            self.shift = CONFLICT_FIRST if model.conflict_first else 0.0
+            """Subtracted from the sort key of agents with a conflict zone (``order="conflict"``)."""
         else:
             self.phi = _dense(model.phi)
 
@@ -84,8 +85,8 @@ class NumpyForward:
             near = np.zeros((self.nearest, len(self.agent_scale)))
             if n:
                 key = xa[:, 0] * self.agent_scale[0]
-                if self.conflict_first:
-                    key = np.where(xa[:, -1] > 0, key - CONFLICT_FIRST, key)
+                if self.shift:
+                    key = np.where(xa[:, -1] > 0, key - self.shift, key)
                 order = np.argsort(key, kind="stable")[:self.nearest]
                 near[:len(order)] = xa[order]
             p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]

@@ -22,6 +22,7 @@ import numpy as np
 from .config import TrialConfig
 from .errors import SceneError
 from .junction import ROLES, Junction, Movement
+from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
 
 AGENT_ROLES = ROLES + ("ahead",)
 """Roles an :class:`AgentSpec` may take: the junction's (:data:`ROLES`) and ``ahead``, a
@@ -31,7 +32,7 @@ leader on the ego's own approach that starts between the ego and the stop line."
 def _approach_of(roles: dict, role: str):
     """The approach an agent of ``role`` starts on (a leader: the ego's, like a follower)."""
     return roles.get("behind" if role == "ahead" else role)
-from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
+
 
 VEHICLE_TYPES = {
     # id: (vClass, length_m, width_m), as in data/vtypes.add.xml
@@ -284,17 +285,19 @@ LEADER_BRAKE_MPS2 = 4.5
 """A leader (role ``ahead``) starts at least ``LEADER_HEADWAY_S`` of the ego's start speed
 plus the ego's braking distance down to the leader's cap (at ``LEADER_BRAKE_MPS2``) in
 front of it, bumper to bumper: closer, SUMO refuses to insert the ego behind it."""
-
-
-def _leader_room(ego_v: float, cap: float | None) -> float:
-    v_lead = ego_v if cap is None else min(cap, ego_v)
-    return LEADER_HEADWAY_S * ego_v + (ego_v * ego_v - v_lead * v_lead) / (2.0 * LEADER_BRAKE_MPS2)
 LEADER_LINE_GAP_M = 1.0
 """A leader (role ``ahead``) starts with its front at least this far before the stop line,
 or not at all (m)."""
 MIN_FOLLOWER_GAP_M = 15.0
 """A follower starts at least this far (bumper to bumper) behind the ego, or not at all:
 closer, SUMO refuses to insert the ego in front of it (m)."""
+
+
+def _leader_room(ego_v: float, cap: float | None) -> float:
+    """The least bumper-to-bumper gap a leader capped at ``cap`` keeps ahead of an ego
+    starting at ``ego_v`` (see :data:`LEADER_HEADWAY_S`)."""
+    v_lead = ego_v if cap is None else min(cap, ego_v)
+    return LEADER_HEADWAY_S * ego_v + (ego_v * ego_v - v_lead * v_lead) / (2.0 * LEADER_BRAKE_MPS2)
 
 
 @dataclass(frozen=True)

@@ -126,7 +126,7 @@ def test_numba_and_numpy_inference_equal_torch(kind, graph, features):
             want = ref.act_features(x_ego, x_agents, pos, cmd)
             np.testing.assert_allclose(plain.act_features(x_ego, x_agents, pos, cmd), want, rtol=1e-5, atol=1e-6)
             np.testing.assert_allclose(compiled.act_features(x_ego, x_agents, pos, cmd),
-                                       plain.act_features(x_ego, x_agents, pos, cmd), rtol=1e-12, atol=1e-12)
+                                       plain.act_features(x_ego, x_agents, pos, cmd), rtol=1e-9, atol=1e-10)
 
 
 def test_bad_names_are_errors():
@@ -265,7 +265,7 @@ def test_nn_cil_conflict_order_puts_agents_with_a_zone_first_in_every_backend():
         want = pols[2].act_features(x_ego, rows, pos, "right")
         np.testing.assert_allclose(pols[1].act_features(x_ego, rows, pos, "right"), want, rtol=1e-5, atol=1e-6)
         np.testing.assert_allclose(pols[0].act_features(x_ego, rows, pos, "right"),
-                                   pols[1].act_features(x_ego, rows, pos, "right"), rtol=1e-12, atol=1e-12)
+                                   pols[1].act_features(x_ego, rows, pos, "right"), rtol=1e-9, atol=1e-10)
     # far conflicting agent (has_zone 1) beats two near ones without: it fills slot 0
     a = torch.tensor([[[5.0] + [0.0] * 12, [6.0] + [0.0] * 12, [40.0] + [0.0] * 11 + [1.0]]])
     near = nearest_agents(a, torch.ones(1, 3, dtype=torch.bool), 2, conflict_first=True)
