@@ -198,6 +198,28 @@ def nn_input(xe, xa, nearest, shift):
 
 
 @njit(cache=True)
+def nn_encoded_input(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2):
+    """:func:`nn_input` with NN-CIL's slot encoder of ``n_enc`` (1-2) layers ``(e1, f1)``,
+    ``(e2, f2)`` over ``[x_ego, x_i]`` of each filled slot; empty slots stay zero."""
+    w = xa.shape[1]
+    flat = nn_input(xe, xa, nearest, shift)
+    filled = min(nearest, xa.shape[0])
+    rows = np.zeros((filled, 6 + w))
+    for slot in range(filled):
+        rows[slot, :6] = xe
+        rows[slot, 6:] = flat[6 + w * slot:6 + w * (slot + 1)]
+    h = relu_rows(rows, e1, f1)
+    if n_enc >= 2:
+        h = relu_rows(h, e2, f2)
+    width = e2.shape[1] if n_enc >= 2 else e1.shape[1]
+    out = np.zeros(6 + width * nearest)
+    out[:6] = xe
+    for slot in range(filled):
+        out[6 + width * slot:6 + width * (slot + 1)] = h[slot]
+    return out
+
+
+@njit(cache=True)
 def mlp3(x, w1, b1, w2, b2, w3, b3):
     return dense_relu(dense_relu(dense_relu(x, w1, b1), w2, b2), w3, b3)
 
@@ -345,6 +367,10 @@ class CompiledForward:
             self.shift = ref.shift
             """Conflicting agents first (``order="conflict"``): the reference's shift."""
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
+            self.encoder = [(c(w), c(b)) for w, b in ref.encoder]
+            (e1, f1), (e2, f2) = (self.encoder + [(np.zeros((1, 1)), np.zeros(1))] * 2)[:2]
+            self.slot_encoder = (len(self.encoder), e1, f1, e2, f2) if 0 < len(self.encoder) <= 2 else None
+            """A slot encoder of up to two layers for :func:`nn_encoded_input` (deeper ones: layer by layer)."""
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
 
@@ -366,6 +392,19 @@ class CompiledForward:
             xe = np.concatenate((xe, route))
         return self(xe, xa, pos, branch)
 
+    def _encode_slots(self, flat: np.ndarray, xe: np.ndarray, n_agents: int) -> np.ndarray:
+        """NN-CIL's slot encoder deeper than :func:`nn_encoded_input` takes, layer by layer."""
+        w, filled = len(self.as_), min(self.nearest, n_agents)
+        h = np.zeros((filled, 6 + w))
+        h[:, :6] = xe
+        h[:, 6:] = flat[6:6 + w * filled].reshape(filled, w)
+        for wt, b in self.encoder:
+            h = relu_rows(h, wt, b)
+        out = np.zeros(6 + self.encoder[-1][0].shape[1] * self.nearest)
+        out[:6] = xe
+        out[6:6 + h.size] = h.ravel()
+        return out
+
     def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
         xe_all = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
         xe = xe_all[:6]
@@ -381,7 +420,12 @@ class CompiledForward:
             else:
                 p = gcil_perception(xe, xa, adj, *self.gcn)
         elif self.kind == "nn-cil":
-            p = mlp3(nn_input(xe, xa, self.nearest, self.shift), *self.mlp)
+            if self.slot_encoder is not None:
+                p = mlp3(nn_encoded_input(xe, xa, self.nearest, self.shift, *self.slot_encoder), *self.mlp)
+            elif self.encoder:
+                p = mlp3(self._encode_slots(nn_input(xe, xa, self.nearest, self.shift), xe, len(xa)), *self.mlp)
+            else:
+                p = mlp3(nn_input(xe, xa, self.nearest, self.shift), *self.mlp)
         else:
             p = set_sum(xe, xa, *self.phi)
         if len(xe_all) > 6:

@@ -20,6 +20,11 @@ Inputs are divided by per-feature scales (the training data's standard deviation
 kept as buffers in the model; scaling without centring keeps padding and the ego
 node's ``x_0 = 0`` at zero.
 
+Recipe options beyond the paper (in the hyper-parameters): G-CIL's ``node_encoder`` (a
+per-node MLP before the GCN), ``alpha_m`` and ``aggregation``; NN-CIL's ``nearest`` (its
+slot count), ``order`` and ``node_encoder`` (a per-slot MLP over ``[x_ego, x_i]``, shared
+by the slots, before the concatenation; empty slots stay zero).
+
 Feature sets (``sumo_bridge.features``): ``route`` appends the route features to the
 control module's input; ``conflict`` also widens each agent's row to ``[x_i, c_i]``
 (13-d), so the G-CIL node is 19-d, NN-CIL's input ``6 + 3 * 13`` and Set-CIL's shared
@@ -173,9 +178,11 @@ CONFLICT_FIRST = 1e6
 """``order="conflict"``: an agent with a conflict zone sorts as its distance minus this."""
 
 
-def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int, conflict_first: bool = False) -> torch.Tensor:
+def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int, conflict_first: bool = False,
+                   with_mask: bool = False):
     """(B, n, W): the ``n`` agents with the smallest distance feature, zero rows when fewer;
-    ``conflict_first``: those with a conflict zone (``has_zone``, the last column) first."""
+    ``conflict_first``: those with a conflict zone (``has_zone``, the last column) first.
+    ``with_mask``: also the (B, n) mask of the slots that hold an agent."""
     b, k, w = agents.shape
     if k < n:
         agents = torch.cat([agents, agents.new_zeros(b, n - k, w)], dim=1)
@@ -186,7 +193,9 @@ def nearest_agents(agents: torch.Tensor, mask: torch.Tensor, n: int, conflict_fi
     d = torch.where(mask, key, torch.full_like(key, float("inf")))
     idx = torch.sort(d, dim=1, stable=True).indices[:, :n]
     picked = torch.gather(agents, 1, idx.unsqueeze(-1).expand(-1, -1, w))
-    return picked * torch.gather(mask, 1, idx).unsqueeze(-1)
+    filled = torch.gather(mask, 1, idx)
+    picked = picked * filled.unsqueeze(-1)
+    return (picked, filled) if with_mask else picked
 
 
 class NNCIL(CILModel):
@@ -196,7 +205,11 @@ class NNCIL(CILModel):
         self.perception_dim = {**DEFAULT_HPARAMS["nn-cil"], **hparams}["mlp_widths"][-1]
         super().__init__(**hparams)
         n = int(self.hparams["nearest"])
-        self.mlp = _mlp([6 + self.agent_dim * n] + list(self.hparams["mlp_widths"]))
+        enc = list(self.hparams.get("node_encoder", []))
+        self.encoder = _mlp([6 + self.agent_dim] + enc) if enc else None
+        """Optional per-slot MLP over ``[x_ego, x_i]`` before the concatenation (``node_encoder``
+        widths, shared by the slots; an empty slot stays zero; the paper has none)."""
+        self.mlp = _mlp([6 + (enc[-1] if enc else self.agent_dim) * n] + list(self.hparams["mlp_widths"]))
         self.conflict_first = self.hparams.get("order", "distance") == "conflict"
         """Which agents fill the slots: the nearest (the paper), or with ``order="conflict"``
         (conflict features only) those with a conflict zone first, each group by distance."""
@@ -206,7 +219,10 @@ class NNCIL(CILModel):
                               f"got {self.hparams.get('order')!r}")
 
     def perceive(self, x_ego, agents, mask, adj):
-        near = nearest_agents(agents, mask, int(self.hparams["nearest"]), self.conflict_first)
+        near, filled = nearest_agents(agents, mask, int(self.hparams["nearest"]), self.conflict_first, with_mask=True)
+        if self.encoder is not None:
+            rows = torch.cat([x_ego.unsqueeze(1).expand(-1, near.shape[1], -1), near], dim=2)
+            near = self.encoder(rows) * filled.unsqueeze(-1)
         return self.mlp(torch.cat([x_ego, near.flatten(1)], dim=1))
 
 

@@ -60,6 +60,7 @@ class NumpyForward:
             self.normalise = model.hparams.get("aggregation", "mean") == "mean"
         elif self.kind == "nn-cil":
             self.mlp = _dense(model.mlp)
+            self.encoder = _dense(model.encoder) if model.encoder is not None else []
             self.nearest = int(model.hparams["nearest"])
             self.shift = CONFLICT_FIRST if model.conflict_first else 0.0
             """Subtracted from the sort key of agents with a conflict zone (``order="conflict"``)."""
@@ -89,6 +90,13 @@ class NumpyForward:
                     key = np.where(xa[:, -1] > 0, key - self.shift, key)
                 order = np.argsort(key, kind="stable")[:self.nearest]
                 near[:len(order)] = xa[order]
+            if self.encoder:  # [x_ego, x_i] per filled slot, encoded; empty slots stay zero
+                filled = min(n, self.nearest)
+                rows = np.zeros((filled, 6 + near.shape[1]))
+                rows[:, :6] = xe
+                rows[:, 6:] = near[:filled]
+                near = np.zeros((self.nearest, self.encoder[-1][0].shape[1]))
+                near[:filled] = _relu_stack(rows, self.encoder)
             p = _relu_stack(np.concatenate([xe, near.ravel()])[None], self.mlp)[0]
         else:
             ego = np.zeros((1, len(self.agent_scale)))  # the ego's row, zero-padded to the agents' width

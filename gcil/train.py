@@ -80,6 +80,8 @@ class TrainConfig:
 
 
 LOSSES = ("mse", "l1")
+MAX_NEAREST = 32
+"""``--nearest``'s bound: the agent rows a dataset holds per state are padded to its largest scene."""
 
 
 def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
@@ -285,8 +287,8 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
 
 
 def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
-    """(graph strategy, model hparams) from --graph and the gcil recipe options
-    (--alpha-m, --aggregation, --node-encoder)."""
+    """(graph strategy, model hparams) from --graph and the recipe options (gcil: --alpha-m,
+    --aggregation, --node-encoder; nn-cil: --order, --nearest)."""
     if kind == "gcil":
         graph = check_strategy(args.graph or "n-close")
     elif args.graph is not None:
@@ -294,14 +296,21 @@ def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
     else:
         graph = None
     hparams: dict = {}
-    given = [o for o, v in (("--alpha-m", args.alpha_m), ("--aggregation", args.aggregation),
-                            ("--node-encoder", args.node_encoder)) if v is not None]
+    given = [o for o, v in (("--alpha-m", args.alpha_m), ("--aggregation", args.aggregation)) if v is not None]
     if given and kind != "gcil":
         raise ConfigError(f"{given[0]} applies to gcil only; {kind} builds no graph")
+    if args.node_encoder is not None and kind == "set-cil":
+        raise ConfigError("--node-encoder applies to gcil and nn-cil; set-cil's shared MLP is its encoder")
     if args.order is not None:
         if kind != "nn-cil" or args.features != "conflict":
             raise ConfigError("--order applies to nn-cil with --features conflict only")
         hparams["order"] = args.order
+    if args.nearest is not None:
+        if kind != "nn-cil":
+            raise ConfigError(f"--nearest applies to nn-cil only; {kind} has no agent slots")
+        if not 1 <= args.nearest <= MAX_NEAREST:
+            raise ConfigError(f"--nearest must be 1-{MAX_NEAREST} agent slots, got {args.nearest}")
+        hparams["nearest"] = int(args.nearest)
     if args.alpha_m is not None:
         if not (0 < args.alpha_m < 1e6):
             raise ConfigError(f"--alpha-m must be a positive number of metres, got {args.alpha_m}")
@@ -324,10 +333,13 @@ def _model_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--aggregation", default=None, choices=["mean", "sum"],
                     help="gcil: mean (the paper: row-normalised graph) or sum (raw edge weights)")
     ap.add_argument("--node-encoder", type=int, nargs="+", default=None,
-                    help="gcil: widths of a per-node MLP before the GCN (default: none, as in the paper)")
+                    help="gcil: widths of a per-node MLP before the GCN; nn-cil: of a per-slot MLP over "
+                         "[x_ego, x_i] before the concatenation (default: none, as in the paper)")
     ap.add_argument("--order", default=None, choices=["distance", "conflict"],
                     help="nn-cil with the conflict features: fill its agent slots by distance (default, the "
                          "paper) or with the agents that have a conflict zone first")
+    ap.add_argument("--nearest", type=int, default=None,
+                    help="nn-cil: how many agents it sees, in as many slots (default: the paper's 3)")
 
 
 @guarded

@@ -104,6 +104,12 @@ def test_collection_over_several_junctions_records_each_episodes_net(family, tmp
       "--random-scenes", "3", "--leader-prob", "2"], "--leader-prob"),
     ([sys.executable, "-m", "gcil.train", "--data", "x.npz", "--model", "gcil", "--features", "lanes",
       "--out", "x.pt"], "--features"),
+    ([sys.executable, "-m", "gcil.train", "--data", "x.npz", "--model", "nn-cil", "--nearest", "0",
+      "--out", "x.pt"], "--nearest"),
+    ([sys.executable, "-m", "gcil.train", "--data", "x.npz", "--model", "gcil", "--nearest", "6",
+      "--out", "x.pt"], "--nearest applies to nn-cil"),
+    ([sys.executable, "-m", "gcil.train", "--data", "x.npz", "--model", "set-cil", "--node-encoder", "8",
+      "--out", "x.pt"], "--node-encoder applies to gcil and nn-cil"),
 ])
 def test_bad_input_to_the_new_commands_is_one_line_and_exit_2(cmd, message):
     res = run(cmd)

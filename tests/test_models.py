@@ -272,3 +272,61 @@ def test_nn_cil_conflict_order_puts_agents_with_a_zone_first_in_every_backend():
     assert near[0, 0, 0] == 40.0 and near[0, 1, 0] == 5.0
     with pytest.raises(ConfigError, match="order"):
         make_model("nn-cil", "route", order="conflict")
+
+
+@pytest.mark.parametrize("order", ["distance", "conflict"])
+def test_nn_cil_with_more_slots_sees_its_sixth_agent_in_every_backend(order):
+    """nearest=6: a 6 + 6 x 13 input; the numba, numpy and torch paths agree with fewer and
+    more agents than slots, and the sixth-nearest agent changes the action (with 3 slots it
+    does not)."""
+    torch.manual_seed(5)
+    rng = np.random.default_rng(9)
+    six, three = make_model("nn-cil", "conflict", nearest=6, order=order), make_model("nn-cil", "conflict", order=order)
+    assert six.mlp[0].in_features == 6 + 6 * 13 and three.mlp[0].in_features == 6 + 3 * 13
+    x_ego = np.concatenate([rng.normal(0, 5, 6), rng.normal(0, 5, 10)])
+    for n in (2, 6, 9):
+        _, x_agents, pos = scene(n, seed=60 + n)
+        rows = np.hstack([x_agents, rng.normal(0, 10, (n, 6)), np.zeros((n, 1))])
+        pols = [LearnedPolicy(six.eval(), None, b) for b in ("numba", "numpy", "torch")]
+        want = pols[2].act_features(x_ego, rows, pos, "left")
+        np.testing.assert_allclose(pols[1].act_features(x_ego, rows, pos, "left"), want, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(pols[0].act_features(x_ego, rows, pos, "left"),
+                                   pols[1].act_features(x_ego, rows, pos, "left"), rtol=1e-9, atol=1e-10)
+    _, x_agents, pos = scene(6, seed=66)
+    rows = np.hstack([x_agents, np.zeros((6, 7))])
+    sixth = int(np.argsort(rows[:, 0], kind="stable")[5])
+    moved = rows.copy()
+    moved[sixth, 1:4] += 2.0  # the sixth-nearest agent moves and turns; its distance is kept
+    for m, seen in ((six, True), (three, False)):
+        pol = LearnedPolicy(m.eval(), None, "numpy")
+        assert (pol.act_features(x_ego, rows, pos, "left") != pol.act_features(x_ego, moved, pos, "left")) == seen
+
+
+@pytest.mark.parametrize("widths", [[32], [32, 16], [16, 16, 8]])
+def test_nn_cil_slot_encoder_agrees_in_every_backend_and_leaves_empty_slots_empty(widths):
+    """node_encoder for NN-CIL: [x_ego, x_i] of each filled slot through a shared MLP, empty
+    slots zero; numba (one kernel up to two layers, layer by layer deeper) = numpy = torch,
+    with fewer agents than slots, none, and more."""
+    from gcil.models import nearest_agents
+    torch.manual_seed(6)
+    rng = np.random.default_rng(10)
+    m = make_model("nn-cil", "conflict", node_encoder=widths, order="conflict")
+    assert m.mlp[0].in_features == 6 + 3 * widths[-1] and m.encoder[0].in_features == 6 + 13
+    x_ego = np.concatenate([rng.normal(0, 5, 6), rng.normal(0, 5, 10)])
+    pols = [LearnedPolicy(m.eval(), None, b) for b in ("numba", "numpy", "torch")]
+    for n in (0, 1, 3, 7):
+        _, x_agents, pos = scene(n, seed=70 + n)
+        rows = np.hstack([x_agents, rng.normal(0, 10, (n, 6)), rng.integers(0, 2, (n, 1)).astype(float)])
+        want = pols[2].act_features(x_ego, rows, pos, "forward")
+        np.testing.assert_allclose(pols[1].act_features(x_ego, rows, pos, "forward"), want, rtol=1e-5, atol=1e-6)
+        np.testing.assert_allclose(pols[0].act_features(x_ego, rows, pos, "forward"),
+                                   pols[1].act_features(x_ego, rows, pos, "forward"), rtol=1e-9, atol=1e-10)
+    # one agent: its slot is encoded, the other two stay exactly zero before the MLP
+    a = torch.tensor([[[5.0] + [1.0] * 12]])
+    near, filled = nearest_agents(a, torch.ones(1, 1, dtype=torch.bool), 3, with_mask=True)
+    assert filled.tolist() == [[True, False, False]] and float(near[0, 1:].abs().sum()) == 0.0
+    rows = torch.cat([torch.ones(1, 3, 6), near], dim=2)
+    with torch.no_grad():
+        raw = m.encoder(rows)
+        enc = raw * filled.unsqueeze(-1)
+    assert float(enc[0, 1:].abs().sum()) == 0.0 and float(raw[0, 1:].abs().sum()) > 0.0

@@ -191,6 +191,31 @@ lead50() { lead 0.5 50; }
 # seeds) but easy-left failed head-on more often (26 -> 64)
 lead20() { lead 0.2 20; }
 
+# (l) NN-CIL with six agent slots instead of the paper's three (gcil.train --nearest 6), by
+# distance and with the conflicting agents first, on the shipped lead20 data, seeds 0-2
+# against nn-cil-conflict-lead20 (three slots): sampled scenes hold up to nine agents, and on
+# validation NN-CIL trails G-CIL and Set-CIL, which see every agent, by about ten points
+nnslots() {
+  lead20 > /dev/null
+  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--nearest 6" \
+      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-near6 "--iterations 12000"
+  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--nearest 6 --order conflict" \
+      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-near6-order "--iterations 12000"
+}
+
+# (m) NN-CIL with a per-slot encoder (gcil.train --node-encoder 64 64 for nn-cil: [x_ego, x_i]
+# of each slot through one shared MLP before the concatenation), three and six slots, seeds
+# 0-2: (l) changed nothing (83.9 and 83.1 against 83.9), and the per-node encoder is what
+# took G-CIL past the other models in the second round; NN-CIL's held-out loss (0.036) is
+# above G-CIL's and Set-CIL's (0.028) on the same data
+nnenc() {
+  lead20 > /dev/null
+  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64" \
+      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc "--iterations 12000"
+  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64 --nearest 6" \
+      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc-near6 "--iterations 12000"
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
