@@ -128,6 +128,10 @@ def _recipe_options(args) -> list[str]:
         out += ["--aggregation", args.aggregation]
     if args.node_encoder is not None:
         out += ["--node-encoder", *map(str, args.node_encoder)]
+    if args.nearest is not None:
+        out += ["--nearest", str(args.nearest)]
+    if args.order is not None:
+        out += ["--order", args.order]
     if args.threads is not None:
         out += ["--threads", str(args.threads)]
     return out
@@ -234,6 +238,19 @@ def _plot(rows: list[dict], path: Path) -> None:
     plt.close(fig)
 
 
+def _model_options(ap: argparse.ArgumentParser) -> None:
+    """The model and its recipe options, passed on to every training (:func:`_recipe_options`)."""
+    ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
+    ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
+    ap.add_argument("--features", default="route", help="paper, route or conflict (default: route)")
+    ap.add_argument("--alpha-m", type=float, default=None, help="gcil.train --alpha-m for every training")
+    ap.add_argument("--aggregation", default=None, choices=["mean", "sum"], help="gcil.train --aggregation")
+    ap.add_argument("--node-encoder", type=int, nargs="+", default=None, help="gcil.train --node-encoder")
+    ap.add_argument("--nearest", type=int, default=None, help="gcil.train --nearest (nn-cil)")
+    ap.add_argument("--order", default=None, choices=["distance", "conflict"], help="gcil.train --order (nn-cil)")
+    ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
+
+
 @guarded
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
@@ -242,13 +259,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--net", nargs="+", required=True, help="training junctions for the rollouts")
     ap.add_argument("--val-net", nargs="+", required=True, help="validation junctions (never the test junction or skew)")
     ap.add_argument("--out", required=True, help="run folder")
-    ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
-    ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
-    ap.add_argument("--features", default="route", help="paper, route or conflict (default: route)")
-    ap.add_argument("--alpha-m", type=float, default=None, help="gcil.train --alpha-m for every training")
-    ap.add_argument("--aggregation", default=None, choices=["mean", "sum"], help="gcil.train --aggregation")
-    ap.add_argument("--node-encoder", type=int, nargs="+", default=None, help="gcil.train --node-encoder")
-    ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
+    _model_options(ap)
     ap.add_argument("--iterations", type=int, default=3, help="DAgger iterations after the first training (default: 3)")
     ap.add_argument("--beta", type=float, default=0.5, help="expert share at iteration i is beta**i (default: 0.5)")
     ap.add_argument("--scenes", nargs="+", default=["train-forward", "train-left", "train-right"])
@@ -274,6 +285,9 @@ def main(argv: list[str] | None = None) -> int:
     from .models import check_kind
     check_kind(args.model)
     check_feature_set(args.features)
+    from .train import _graph_hparams  # the recipe options, refused here as gcil.train would
+    _graph_hparams(argparse.Namespace(**{**vars(args), "graph": args.graph if args.model == "gcil" else None}),
+                   args.model)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
             or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta and --leader-prob "

@@ -93,6 +93,15 @@ def test_the_model_recipe_options_reach_every_training(demos, tmp_path):
     assert res.returncode == 0, res.stderr
     hp = C.read(out / "iter-0.pt")["hparams"]
     assert hp["node_encoder"] == [8] and hp["aggregation"] == "sum" and hp["alpha_m"] == 20.0
+    res = dagger(demos, tmp_path / "nn", "--iterations", "0", "--model", "nn-cil", "--nearest", "4", "--node-encoder",
+                 "8")
+    assert res.returncode == 0, res.stderr
+    hp = C.read(tmp_path / "nn" / "iter-0.pt")["hparams"]
+    assert hp["nearest"] == 4 and hp["node_encoder"] == [8]
+    # an option the model does not take is refused before any rollout, in one line
+    res = dagger(demos, tmp_path / "set", "--iterations", "0", "--model", "set-cil", "--node-encoder", "8")
+    assert res.returncode == 2 and "--node-encoder" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "set").exists()
 
 
 def test_the_mixture_drives_a_conflict_learner_on_its_own_inputs():
