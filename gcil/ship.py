@@ -69,8 +69,11 @@ FAMILY_FEATURES = "conflict"
 validation members over five seeds 91.9 % [85.7-94.4] against the route features' 82.7 [78-86])."""
 FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1"]
 FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
-                     "nn-cil": [], "set-cil": []}
-"""Per model kind: the recipe's model options (G-CIL: a per-node encoder, sum aggregation)."""
+                     "nn-cil": ["--node-encoder", "64", "64", "--nearest", "6"], "set-cil": []}
+"""Per model kind: the recipe's model options. G-CIL: a per-node encoder, sum aggregation, a
+25 m graph scale. NN-CIL: six slots, each through a shared per-slot encoder (on the
+validation members over five seeds 93.5 % [91.5-95.2] against 83.9 [80.3-86.7] over three
+for the paper's three plain slots; six plain slots 83.9, three encoded 86.1 [78.7-91.7])."""
 FAMILY_SEEDS = (0, 1, 2)
 VAL_TRIALS = 8
 

@@ -186,6 +186,11 @@ def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
         assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
         # the family set's demonstrations hold sampled scenes with a slower leader; the paper's none
         assert ("--leader-prob" in prov["dataset"]["command"]) == (checkpoint_set == "family")
+        # the family recipe's NN-CIL: six slots, each encoded; the paper's: three plain slots
+        if kind == "nn-cil":
+            family = checkpoint_set == "family"
+            assert model.hparams["nearest"] == (6 if family else 3)
+            assert list(model.hparams.get("node_encoder", [])) == ([64, 64] if family else [])
         if checkpoint_set == "family":  # the shipped seed is the best of its candidates on validation
             scores = [c["validation"]["val_success"] for c in p["candidates"]]
             assert len(scores) == 3 and p["validation"]["val_success"] == max(scores)

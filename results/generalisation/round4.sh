@@ -109,22 +109,25 @@ family60() {
   recipe "$WORK4/family60-any.npz" gcil-encsum-intent-family60-12k "--iterations 12000"
 }
 
-# (g) the shipped recipe's three G-CIL candidates (gcil.ship --set family; the shipped seed is
+# (g) the shipped recipe's three G-CIL candidates (HELDOUT_MODEL=nn-cil: NN-CIL's, in folders
+# named TAG-nn-cil-...) (gcil.ship --set family; the shipped seed is
 # chosen on validation only) on the held-out test junction and skew, and on the paper's
 # training scenes: reported with their spread over seeds, never used to choose
 # (HELDOUT_TAG names the folders: family33-12k for the route-feature recipe, family33-conflict
 # once the set was reshipped with the conflict features)
 HELDOUT_TAG=${HELDOUT_TAG:-family33-12k}
+HELDOUT_MODEL=${HELDOUT_MODEL:-gcil}  # the shipped checkpoint name whose candidates are played
 heldout() {
-  local s ck tag=$HELDOUT_TAG
+  local s ck m=$HELDOUT_MODEL tag=$HELDOUT_TAG
+  [ "$m" = gcil ] || tag="$tag-$m"
   for s in 0 1 2; do
-    ck="$WORK/gcil-s$s.pt"
+    ck="$WORK/$m-s$s.pt"
     rm -rf "$OUT/$tag-s$s" "$OUT/$tag-skew-s$s" "$OUT/$tag-trainscenes-s$s"
-    $PY evaluation/benchmark.py --quiet --density all --method gcil --checkpoint "$ck" --no-traces \
+    $PY evaluation/benchmark.py --quiet --density all --method "$m" --checkpoint "$ck" --no-traces \
         --out "$OUT/$tag-s$s" > /dev/null
-    $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method gcil \
+    $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method "$m" \
         --checkpoint "$ck" --no-traces --out "$OUT/$tag-skew-s$s" > /dev/null
-    $PY evaluation/benchmark.py --quiet --density train --method gcil --checkpoint "$ck" --no-traces \
+    $PY evaluation/benchmark.py --quiet --density train --method "$m" --checkpoint "$ck" --no-traces \
         --out "$OUT/$tag-trainscenes-s$s" > /dev/null
   done
   $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
@@ -207,12 +210,13 @@ nnslots() {
 # of each slot through one shared MLP before the concatenation), three and six slots, seeds
 # 0-2: (l) changed nothing (83.9 and 83.1 against 83.9), and the per-node encoder is what
 # took G-CIL past the other models in the second round; NN-CIL's held-out loss (0.036) is
-# above G-CIL's and Set-CIL's (0.028) on the same data
+# above G-CIL's and Set-CIL's (0.028) on the same data. Six slots with the encoder (the
+# better of the two over seeds 0-2) over five seeds
 nnenc() {
   lead20 > /dev/null
   SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64" \
       recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc "--iterations 12000"
-  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64 --nearest 6" \
+  SEEDS="0 1 2 3 4" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64 --nearest 6" \
       recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc-near6 "--iterations 12000"
 }
 
