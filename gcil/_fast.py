@@ -318,6 +318,33 @@ def gcil_act_encoded(ego, agents, extra, route, es, as_, code, alpha_m, nearest,
 
 
 @njit(cache=True)
+def nn_act(ego, agents, extra, route, es, as_, nearest, shift, n_enc, e1, f1, e2, f2, m1, n1, m2, n2, m3, n3,
+           t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+    """NN-CIL's whole step from raw state (:func:`gcil_act`'s counterpart): its slots
+    (``n_enc`` 0-2 slot-encoder layers), its MLP ``m``/``n``, the control branch."""
+    xe, xa, _ = scaled_inputs(ego, agents, extra, es, as_)
+    if n_enc == 0:
+        x = nn_input(xe, xa, nearest, shift)
+    else:
+        x = nn_encoded_input(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2)
+    p = mlp3(x, m1, n1, m2, n2, m3, n3)
+    if route.shape[0]:
+        p = np.concatenate((p, route / es[6:]))
+    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+
+
+@njit(cache=True)
+def set_act(ego, agents, extra, route, es, as_, m1, n1, m2, n2, m3, n3, t0, b0, t1, b1, t2, b2, t3, b3,
+            w1, c1, w2, c2):
+    """Set-CIL's whole step from raw state (:func:`gcil_act`'s counterpart)."""
+    xe, xa, _ = scaled_inputs(ego, agents, extra, es, as_)
+    p = set_sum(xe, xa, m1, n1, m2, n2, m3, n3)
+    if route.shape[0]:
+        p = np.concatenate((p, route / es[6:]))
+    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+
+
+@njit(cache=True)
 def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     """The padded agent rows (nearest first, stable), their mask and the graph over the
     ego and those rows: the Gymnasium env's observation arrays, in one call."""
@@ -342,6 +369,10 @@ def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     return agents, mask, adj
 
 
+_NO_LAYERS = (np.zeros((1, 1)), np.zeros(1), np.zeros((1, 1)), np.zeros(1))
+"""Placeholder weights of absent encoder layers (a kernel's arguments keep their types)."""
+
+
 class CompiledForward:
     """The forward pass of :class:`gcil.policy.NumpyForward`'s weights in the kernels above."""
 
@@ -358,7 +389,7 @@ class CompiledForward:
             self.normalise = ref.normalise
             self.fused = not self.encoder and self.normalise
             """The paper's G-CIL: the whole step in one call (:func:`gcil_act`)."""
-            empty = (np.zeros((1, 1)), np.zeros(1))  # an absent layer's placeholder weights
+            empty = _NO_LAYERS[:2]  # an absent layer's placeholder weights
             (e1, f1), (e2, f2) = (self.encoder + [empty, empty])[:2]
             self.encoded = None if len(self.encoder) > 2 else (self.normalise, len(self.encoder), e1, f1, e2, f2)
             """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
@@ -368,7 +399,7 @@ class CompiledForward:
             """Conflicting agents first (``order="conflict"``): the reference's shift."""
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
             self.encoder = [(c(w), c(b)) for w, b in ref.encoder]
-            (e1, f1), (e2, f2) = (self.encoder + [(np.zeros((1, 1)), np.zeros(1))] * 2)[:2]
+            (e1, f1), (e2, f2) = (self.encoder + [_NO_LAYERS[:2]] * 2)[:2]
             self.slot_encoder = (len(self.encoder), e1, f1, e2, f2) if 0 < len(self.encoder) <= 2 else None
             """A slot encoder of up to two layers for :func:`nn_encoded_input` (deeper ones: layer by layer)."""
         else:
@@ -378,13 +409,21 @@ class CompiledForward:
                 extra: np.ndarray = NO_EXTRA) -> np.ndarray:
         """(steer, throttle) from raw state (see :func:`observe`; ``extra``: the agents'
         conflict features, or (N, 0)): the closed loop's path, features included, in one
-        compiled call for G-CIL."""
+        compiled call for every model (:func:`gcil_act`, :func:`gcil_act_encoded`,
+        :func:`nn_act`, :func:`set_act`; G-CIL and NN-CIL encoders deeper than two layers
+        take the general path)."""
         if self.kind == "gcil" and self.fused:
             return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
                             *self.trunk, *self.branches[branch])
         if self.kind == "gcil" and self.encoded is not None:
             return gcil_act_encoded(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k,
                                     *self.encoded, *self.gcn, *self.trunk, *self.branches[branch])
+        if self.kind == "nn-cil" and (self.slot_encoder is not None or not self.encoder):
+            enc = self.slot_encoder or (0, *_NO_LAYERS)
+            return nn_act(ego, agents, extra, route, self.es, self.as_, self.nearest, self.shift, *enc, *self.mlp,
+                          *self.trunk, *self.branches[branch])
+        if self.kind == "set-cil":
+            return set_act(ego, agents, extra, route, self.es, self.as_, *self.phi, *self.trunk, *self.branches[branch])
         xe, xa, pos = observe(ego, agents)
         if extra.shape[1]:
             xa = np.hstack((xa, extra))
