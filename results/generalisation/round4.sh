@@ -198,12 +198,14 @@ lead20() { lead 0.2 20; }
 # distance and with the conflicting agents first, on the shipped lead20 data, seeds 0-2
 # against nn-cil-conflict-lead20 (three slots): sampled scenes hold up to nine agents, and on
 # validation NN-CIL trails G-CIL and Set-CIL, which see every agent, by about ten points
+# NN-CIL on the shipped lead20 data, 12,000 steps: the seeds $1, gcil.train options $2, named $3
+nnlead() {
+  SEEDS="$1" FEATURES=conflict MODEL=nn-cil OPTS="$2" recipe "$WORK4/family33c-lead20.npz" "$3" "--iterations 12000"
+}
 nnslots() {
   lead20 > /dev/null
-  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--nearest 6" \
-      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-near6 "--iterations 12000"
-  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--nearest 6 --order conflict" \
-      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-near6-order "--iterations 12000"
+  nnlead "0 1 2" "--nearest 6" nn-cil-conflict-lead20-near6
+  nnlead "0 1 2" "--nearest 6 --order conflict" nn-cil-conflict-lead20-near6-order
 }
 
 # (m) NN-CIL with a per-slot encoder (gcil.train --node-encoder 64 64 for nn-cil: [x_ego, x_i]
@@ -214,10 +216,8 @@ nnslots() {
 # better of the two over seeds 0-2) over five seeds
 nnenc() {
   lead20 > /dev/null
-  SEEDS="0 1 2" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64" \
-      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc "--iterations 12000"
-  SEEDS="0 1 2 3 4" FEATURES=conflict MODEL=nn-cil OPTS="--node-encoder 64 64 --nearest 6" \
-      recipe "$WORK4/family33c-lead20.npz" nn-cil-conflict-lead20-enc-near6 "--iterations 12000"
+  nnlead "0 1 2" "--node-encoder 64 64" nn-cil-conflict-lead20-enc
+  nnlead "0 1 2 3 4" "--node-encoder 64 64 --nearest 6" nn-cil-conflict-lead20-enc-near6
 }
 
 summary() {
