@@ -117,18 +117,32 @@ family60() {
 # once the set was reshipped with the conflict features)
 HELDOUT_TAG=${HELDOUT_TAG:-family33-12k}
 HELDOUT_MODEL=${HELDOUT_MODEL:-gcil}  # the shipped checkpoint name whose candidates are played
+# checkpoint CK (method M) on the test junction, skew and the training scenes, into PREFIX-s<S>,
+# PREFIX-skew-s<S> and PREFIX-trainscenes-s<S>.   play CK M PREFIX S
+play() {
+  local ck=$1 m=$2 pre=$3 s=$4
+  rm -rf "$pre-s$s" "$pre-skew-s$s" "$pre-trainscenes-s$s"
+  $PY evaluation/benchmark.py --quiet --density all --method "$m" --checkpoint "$ck" --no-traces \
+      --out "$pre-s$s" > /dev/null
+  $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method "$m" \
+      --checkpoint "$ck" --no-traces --out "$pre-skew-s$s" > /dev/null
+  $PY evaluation/benchmark.py --quiet --density train --method "$m" --checkpoint "$ck" --no-traces \
+      --out "$pre-trainscenes-s$s" > /dev/null
+}
 heldout() {
-  local s ck m=$HELDOUT_MODEL tag=$HELDOUT_TAG
+  local s m=$HELDOUT_MODEL tag=$HELDOUT_TAG
   [ "$m" = gcil ] || tag="$tag-$m"
-  for s in 0 1 2; do
-    ck="$WORK/$m-s$s.pt"
-    rm -rf "$OUT/$tag-s$s" "$OUT/$tag-skew-s$s" "$OUT/$tag-trainscenes-s$s"
-    $PY evaluation/benchmark.py --quiet --density all --method "$m" --checkpoint "$ck" --no-traces \
-        --out "$OUT/$tag-s$s" > /dev/null
-    $PY evaluation/benchmark.py --quiet --density all --net networks/skew/skew.net.xml --method "$m" \
-        --checkpoint "$ck" --no-traces --out "$OUT/$tag-skew-s$s" > /dev/null
-    $PY evaluation/benchmark.py --quiet --density train --method "$m" --checkpoint "$ck" --no-traces \
-        --out "$OUT/$tag-trainscenes-s$s" > /dev/null
+  for s in 0 1 2; do play "$WORK/$m-s$s.pt" "$m" "$OUT/$tag" "$s"; done
+  $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
+}
+# (g') seeds 3 and 4 of the shipped G-CIL and NN-CIL recipes (the lead20 and nnenc trainings
+# above: their seeds 0-2 are bit for bit gcil.ship's candidates), held out the same way, so the
+# spread over seeds is over five
+heldout_more() {
+  local s
+  for s in 3 4; do
+    play "$WORK4/gcil-encsum-intent-family33-12k-conflict-lead20-s$s.pt" gcil "$OUT/family33-lead20" "$s"
+    play "$WORK4/nn-cil-conflict-lead20-enc-near6-s$s.pt" nn-cil "$OUT/family33-lead20-nn-cil" "$s"
   done
   $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
 }
