@@ -61,6 +61,9 @@ class TrainConfig:
     states, the squared error learns their mean (a coasting ego that rolls into a zone it
     should yield at); the absolute error learns the more frequent of the two."""
     seed: int = 0
+    ema: float = 0.0
+    """Exponential moving average of the weights with this decay per update (0: none). With
+    it, validation and the kept best weights are the averaged ones."""
 
     def __post_init__(self) -> None:
         if self.iterations < 1:
@@ -69,6 +72,8 @@ class TrainConfig:
             raise ConfigError("--batch-size must be at least 3 (one sample per command)")
         if not (self.lr > 0):
             raise ConfigError("--lr must be positive")
+        if not (0.0 <= self.ema < 1.0):
+            raise ConfigError(f"--ema must be a decay in [0, 1), e.g. 0.999; got {self.ema}")
         if not (0.0 < self.val_fraction < 1.0):
             raise ConfigError("--val-fraction must be within (0, 1)")
         if self.eval_every < 1:
@@ -190,6 +195,10 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
     writer.writeheader()
     best = {"val_loss": math.inf}
     best_state = None
+    avg = None if not cfg.ema else torch.optim.swa_utils.AveragedModel(
+        model, multi_avg_fn=torch.optim.swa_utils.get_ema_multi_avg_fn(cfg.ema))
+    judged = model if avg is None else avg.module
+    """The weights validated and kept: the model's, or their moving average."""
     t0 = time.perf_counter()
     running, seen = 0.0, 0
     base, extra = divmod(cfg.batch_size, len(COMMANDS))
@@ -206,10 +215,12 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             loss.backward()
             opt.step()
             sched.step()
+            if avg is not None:
+                avg.update_parameters(model)
             running += loss.item()
             seen += 1
             if it % cfg.eval_every == 0 or it == cfg.iterations:
-                ev = evaluate(model, data, va, cfg.loss)
+                ev = evaluate(judged, data, va, cfg.loss)
                 row = {"iteration": it, "train_loss": running / seen, **ev,
                        "lr": opt.param_groups[0]["lr"], "wall_s": time.perf_counter() - t0}
                 writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
@@ -217,7 +228,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
                 running, seen = 0.0, 0
                 if ev["val_loss"] < best["val_loss"]:
                     best = {**ev, "iteration": it}
-                    best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
+                    best_state = {k: v.detach().clone() for k, v in judged.state_dict().items()}
                 bar.set_postfix(val=f"{ev['val_loss']:.4f}", best=f"{best['val_loss']:.4f}", refresh=False)
     finally:
         fh.close()
@@ -364,6 +375,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--loss", default=d.loss, help=f"{' or '.join(LOSSES)}: squared (the paper) or absolute "
                     f"action errors (default: {d.loss})")
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
+    ap.add_argument("--ema", type=float, default=d.ema, help="keep a moving average of the weights with this decay "
+                    "per update (e.g. 0.999) and validate and keep it (default: 0, none)")
     ap.add_argument("--threads", type=int, default=None,
                     help="torch threads (default: torch's, the cores); give 1 when trainings run side by side")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -376,7 +389,7 @@ def main(argv: list[str] | None = None) -> int:
     graph, hparams = _graph_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
-                      only_success=args.only_success, loss=args.loss, seed=args.seed)
+                      only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema)
     out = Path(args.out)
     if not out.parent.is_dir():
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")

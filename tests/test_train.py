@@ -66,6 +66,7 @@ def test_training_is_deterministic_for_a_seed(small_data, tmp_path):
     (["--model", "gcil", "--iterations", "0"], "--iterations must be at least 1"),
     (["--model", "gcil", "--data", "missing.npz"], "does not exist"),
     (["--model", "gcil", "--loss", "huber"], "unknown --loss 'huber'"),
+    (["--model", "gcil", "--ema", "1"], "--ema must be a decay in [0, 1)"),
 ])
 def test_train_bad_input_is_one_line_exit_2(small_data, tmp_path, args, needle):
     base = {"--data": str(small_data), "--out": str(tmp_path / "m.pt")}
@@ -140,3 +141,22 @@ def test_l1_loss_is_the_absolute_error_and_is_recorded(small_data, tmp_path):
     np.testing.assert_allclose(per_l1.numpy(), (pred - data["action"]).abs().sum(1).numpy(), rtol=1e-6)
     np.testing.assert_allclose(per_mse.numpy(), ((pred - data["action"]) ** 2).sum(1).numpy(), rtol=1e-6)
     assert not torch.allclose(per_l1, per_mse)
+
+
+def test_ema_keeps_the_moving_average_of_the_weights(small_data, tmp_path):
+    """--ema D: the kept weights are the moving average. With a vanishing decay the average
+    is the current weights, so the checkpoint equals the plain run's; with 0.9 the weights
+    (not the feature scales) differ, and the decay is recorded."""
+    import torch
+    base = ["--data", str(small_data), "--model", "nn-cil", "--iterations", "40", "--eval-every", "40",
+            "--batch-size", "48", "--seed", "2", "--quiet"]
+    for name, extra in (("plain.pt", []), ("tiny.pt", ["--ema", "1e-12"]), ("ema.pt", ["--ema", "0.9"])):
+        assert main(base + ["--out", str(tmp_path / name)] + extra) == 0
+    plain, tiny = C.load(tmp_path / "plain.pt")[0].state_dict(), C.load(tmp_path / "tiny.pt")[0].state_dict()
+    model, blob = C.load(tmp_path / "ema.pt")
+    avg = model.state_dict()
+    assert blob["meta"]["train_config"]["ema"] == 0.9
+    for k in plain:
+        torch.testing.assert_close(tiny[k], plain[k], rtol=1e-6, atol=1e-7)
+    moved = [k for k in plain if plain[k].dtype.is_floating_point and not torch.allclose(avg[k], plain[k])]
+    assert moved and all(k.endswith(("weight", "bias")) for k in moved)  # the scales are not averaged
