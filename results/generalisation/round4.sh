@@ -234,6 +234,18 @@ nnenc() {
   nnlead "0 1 2 3 4" "--node-encoder 64 64 --nearest 6" nn-cil-conflict-lead20-enc-near6
 }
 
+# (n) the shipped G-CIL and NN-CIL recipes with a moving average of the weights (gcil.train
+# --ema 0.999: validation and the kept weights are the average), five seeds each: on
+# validation G-CIL's seeds spread over 89.6-96.5 and NN-CIL's over 91.5-95.2, and single
+# seeds fail single scenes on the held-out junctions; averaging the weights is the usual
+# remedy for a run that ends in a sharp spot
+ema() {
+  lead20 > /dev/null
+  FEATURES=conflict recipe "$WORK4/family33c-lead20.npz" gcil-encsum-intent-family33-12k-conflict-lead20-ema \
+      "--iterations 12000 --ema 0.999"
+  nnlead "0 1 2 3 4" "--node-encoder 64 64 --nearest 6 --ema 0.999" nn-cil-conflict-lead20-enc-near6-ema
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
