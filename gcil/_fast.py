@@ -198,25 +198,37 @@ def nn_input(xe, xa, nearest, shift):
 
 
 @njit(cache=True)
-def nn_encoded_input(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2):
-    """:func:`nn_input` with NN-CIL's slot encoder of ``n_enc`` (1-2) layers ``(e1, f1)``,
-    ``(e2, f2)`` over ``[x_ego, x_i]`` of each filled slot; empty slots stay zero."""
-    w = xa.shape[1]
-    flat = nn_input(xe, xa, nearest, shift)
-    filled = min(nearest, xa.shape[0])
+def slot_rows(xe, flat, w, filled):
+    """``[x_ego, x_i]`` of the ``filled`` first slots of :func:`nn_input`'s ``flat`` (agent width ``w``)."""
     rows = np.zeros((filled, 6 + w))
     for slot in range(filled):
         rows[slot, :6] = xe
         rows[slot, 6:] = flat[6 + w * slot:6 + w * (slot + 1)]
-    h = relu_rows(rows, e1, f1)
-    if n_enc >= 2:
-        h = relu_rows(h, e2, f2)
-    width = e2.shape[1] if n_enc >= 2 else e1.shape[1]
+    return rows
+
+
+@njit(cache=True)
+def pack_slots(xe, h, nearest):
+    """``[x_ego, h_1 .. h_nearest]``: the encoded filled slots ``h``, zeros for the empty ones."""
+    width = h.shape[1]
     out = np.zeros(6 + width * nearest)
     out[:6] = xe
-    for slot in range(filled):
+    for slot in range(h.shape[0]):
         out[6 + width * slot:6 + width * (slot + 1)] = h[slot]
     return out
+
+
+@njit(cache=True)
+def nn_slots(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2):
+    """NN-CIL's MLP input: :func:`nn_input`, or with a slot encoder of ``n_enc`` (1-2) layers
+    ``(e1, f1)``, ``(e2, f2)`` each filled slot's ``[x_ego, x_i]`` encoded (empty slots zero)."""
+    flat = nn_input(xe, xa, nearest, shift)
+    if n_enc == 0:
+        return flat
+    h = relu_rows(slot_rows(xe, flat, xa.shape[1], min(nearest, xa.shape[0])), e1, f1)
+    if n_enc >= 2:
+        h = relu_rows(h, e2, f2)
+    return pack_slots(xe, h, nearest)
 
 
 @njit(cache=True)
@@ -323,11 +335,7 @@ def nn_act(ego, agents, extra, route, es, as_, nearest, shift, n_enc, e1, f1, e2
     """NN-CIL's whole step from raw state (:func:`gcil_act`'s counterpart): its slots
     (``n_enc`` 0-2 slot-encoder layers), its MLP ``m``/``n``, the control branch."""
     xe, xa, _ = scaled_inputs(ego, agents, extra, es, as_)
-    if n_enc == 0:
-        x = nn_input(xe, xa, nearest, shift)
-    else:
-        x = nn_encoded_input(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2)
-    p = mlp3(x, m1, n1, m2, n2, m3, n3)
+    p = mlp3(nn_slots(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2), m1, n1, m2, n2, m3, n3)
     if route.shape[0]:
         p = np.concatenate((p, route / es[6:]))
     return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
@@ -369,8 +377,12 @@ def pack_observation(x_agents, pos, n_max, code, alpha_m, nearest):
     return agents, mask, adj
 
 
-_NO_LAYERS = (np.zeros((1, 1)), np.zeros(1), np.zeros((1, 1)), np.zeros(1))
-"""Placeholder weights of absent encoder layers (a kernel's arguments keep their types)."""
+def _two_layers(encoder: list) -> tuple:
+    """``(e1, f1, e2, f2)`` of an encoder's first two layers, placeholder weights for absent
+    ones (a kernel's arguments keep their types)."""
+    empty = (np.zeros((1, 1)), np.zeros(1))
+    (e1, f1), (e2, f2) = (list(encoder) + [empty, empty])[:2]
+    return e1, f1, e2, f2
 
 
 class CompiledForward:
@@ -389,9 +401,8 @@ class CompiledForward:
             self.normalise = ref.normalise
             self.fused = not self.encoder and self.normalise
             """The paper's G-CIL: the whole step in one call (:func:`gcil_act`)."""
-            empty = _NO_LAYERS[:2]  # an absent layer's placeholder weights
-            (e1, f1), (e2, f2) = (self.encoder + [empty, empty])[:2]
-            self.encoded = None if len(self.encoder) > 2 else (self.normalise, len(self.encoder), e1, f1, e2, f2)
+            self.encoded = None if len(self.encoder) > 2 else \
+                (self.normalise, len(self.encoder), *_two_layers(self.encoder))
             """Encoder (up to two layers) and/or sum aggregation: one call too (:func:`gcil_act_encoded`)."""
         elif self.kind == "nn-cil":
             self.nearest = ref.nearest
@@ -399,9 +410,8 @@ class CompiledForward:
             """Conflicting agents first (``order="conflict"``): the reference's shift."""
             self.mlp = tuple(c(x) for wb in ref.mlp for x in wb)
             self.encoder = [(c(w), c(b)) for w, b in ref.encoder]
-            (e1, f1), (e2, f2) = (self.encoder + [_NO_LAYERS[:2]] * 2)[:2]
-            self.slot_encoder = (len(self.encoder), e1, f1, e2, f2) if 0 < len(self.encoder) <= 2 else None
-            """A slot encoder of up to two layers for :func:`nn_encoded_input` (deeper ones: layer by layer)."""
+            self.slots = (len(self.encoder), *_two_layers(self.encoder)) if len(self.encoder) <= 2 else None
+            """:func:`nn_slots`'s encoder arguments (None: a deeper slot encoder, layer by layer)."""
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
 
@@ -410,18 +420,17 @@ class CompiledForward:
         """(steer, throttle) from raw state (see :func:`observe`; ``extra``: the agents'
         conflict features, or (N, 0)): the closed loop's path, features included, in one
         compiled call for every model (:func:`gcil_act`, :func:`gcil_act_encoded`,
-        :func:`nn_act`, :func:`set_act`; G-CIL and NN-CIL encoders deeper than two layers
-        take the general path)."""
+        :func:`nn_act`, :func:`set_act`; encoders deeper than two layers take the general
+        path)."""
         if self.kind == "gcil" and self.fused:
             return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
                             *self.trunk, *self.branches[branch])
         if self.kind == "gcil" and self.encoded is not None:
             return gcil_act_encoded(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k,
                                     *self.encoded, *self.gcn, *self.trunk, *self.branches[branch])
-        if self.kind == "nn-cil" and (self.slot_encoder is not None or not self.encoder):
-            enc = self.slot_encoder or (0, *_NO_LAYERS)
-            return nn_act(ego, agents, extra, route, self.es, self.as_, self.nearest, self.shift, *enc, *self.mlp,
-                          *self.trunk, *self.branches[branch])
+        if self.kind == "nn-cil" and self.slots is not None:
+            return nn_act(ego, agents, extra, route, self.es, self.as_, self.nearest, self.shift, *self.slots,
+                          *self.mlp, *self.trunk, *self.branches[branch])
         if self.kind == "set-cil":
             return set_act(ego, agents, extra, route, self.es, self.as_, *self.phi, *self.trunk, *self.branches[branch])
         xe, xa, pos = observe(ego, agents)
@@ -431,18 +440,12 @@ class CompiledForward:
             xe = np.concatenate((xe, route))
         return self(xe, xa, pos, branch)
 
-    def _encode_slots(self, flat: np.ndarray, xe: np.ndarray, n_agents: int) -> np.ndarray:
-        """NN-CIL's slot encoder deeper than :func:`nn_encoded_input` takes, layer by layer."""
-        w, filled = len(self.as_), min(self.nearest, n_agents)
-        h = np.zeros((filled, 6 + w))
-        h[:, :6] = xe
-        h[:, 6:] = flat[6:6 + w * filled].reshape(filled, w)
+    def _deep_slots(self, xe: np.ndarray, xa: np.ndarray) -> np.ndarray:
+        """:func:`nn_slots` for a slot encoder deeper than two layers, layer by layer."""
+        h = slot_rows(xe, nn_input(xe, xa, self.nearest, self.shift), xa.shape[1], min(self.nearest, len(xa)))
         for wt, b in self.encoder:
             h = relu_rows(h, wt, b)
-        out = np.zeros(6 + self.encoder[-1][0].shape[1] * self.nearest)
-        out[:6] = xe
-        out[6:6 + h.size] = h.ravel()
-        return out
+        return pack_slots(xe, h, self.nearest)
 
     def __call__(self, x_ego, x_agents, positions, branch: int) -> np.ndarray:
         xe_all = np.ascontiguousarray(x_ego, dtype=np.float64) / self.es
@@ -459,12 +462,9 @@ class CompiledForward:
             else:
                 p = gcil_perception(xe, xa, adj, *self.gcn)
         elif self.kind == "nn-cil":
-            if self.slot_encoder is not None:
-                p = mlp3(nn_encoded_input(xe, xa, self.nearest, self.shift, *self.slot_encoder), *self.mlp)
-            elif self.encoder:
-                p = mlp3(self._encode_slots(nn_input(xe, xa, self.nearest, self.shift), xe, len(xa)), *self.mlp)
-            else:
-                p = mlp3(nn_input(xe, xa, self.nearest, self.shift), *self.mlp)
+            x = self._deep_slots(xe, xa) if self.slots is None else nn_slots(xe, xa, self.nearest, self.shift,
+                                                                                  *self.slots)
+            p = mlp3(x, *self.mlp)
         else:
             p = set_sum(xe, xa, *self.phi)
         if len(xe_all) > 6:

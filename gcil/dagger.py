@@ -285,8 +285,8 @@ def main(argv: list[str] | None = None) -> int:
     from .models import check_kind
     check_kind(args.model)
     check_feature_set(args.features)
-    from .train import _graph_hparams  # the recipe options, refused here as gcil.train would
-    _graph_hparams(argparse.Namespace(**{**vars(args), "graph": args.graph if args.model == "gcil" else None}),
+    from .train import recipe_hparams  # the recipe options, refused here as gcil.train would
+    recipe_hparams(argparse.Namespace(**{**vars(args), "graph": args.graph if args.model == "gcil" else None}),
                    args.model)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
             or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0:

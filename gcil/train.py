@@ -197,8 +197,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
     best_state = None
     avg = None if not cfg.ema else torch.optim.swa_utils.AveragedModel(
         model, multi_avg_fn=torch.optim.swa_utils.get_ema_multi_avg_fn(cfg.ema))
-    judged = model if avg is None else avg.module
-    """The weights validated and kept: the model's, or their moving average."""
+    judged = model if avg is None else avg.module  # the weights validated and kept
     t0 = time.perf_counter()
     running, seen = 0.0, 0
     base, extra = divmod(cfg.batch_size, len(COMMANDS))
@@ -297,7 +296,7 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
     plt.close(fig)
 
 
-def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
+def recipe_hparams(args, kind: str) -> tuple[str | None, dict]:
     """(graph strategy, model hparams) from --graph and the recipe options (gcil: --alpha-m,
     --aggregation, --node-encoder; nn-cil: --order, --nearest)."""
     if kind == "gcil":
@@ -336,7 +335,7 @@ def _graph_hparams(args, kind: str) -> tuple[str | None, dict]:
 
 
 def _model_options(ap: argparse.ArgumentParser) -> None:
-    """The model's recipe options (read by :func:`_graph_hparams`)."""
+    """The model's recipe options (read by :func:`recipe_hparams`)."""
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--alpha-m", type=float, default=None,
@@ -386,7 +385,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.threads < 1:
             raise ConfigError("--threads must be at least 1")
         torch.set_num_threads(args.threads)
-    graph, hparams = _graph_hparams(args, kind)
+    graph, hparams = recipe_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema)
