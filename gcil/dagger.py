@@ -4,8 +4,12 @@
                           [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
                           [--episodes 10] [--random-scenes 30] [--leader-prob 0] [--train-iterations 6000]
                           [--val-trials 10] [--seed 0] [--resume] [--workers 2] [--executor ray]
+                          [--init CKPT] [--eval-every N]
 
-Iteration 0 trains on ``--data`` (expert demonstrations). Iteration ``i >= 1`` drives
+Iteration 0 trains on ``--data`` (expert demonstrations), or is ``--init CKPT``, a
+checkpoint ``gcil.train`` made from that very file with this model recipe (checked: the
+dataset's SHA-256, the model kind, feature set, graph and recipe options), so DAgger can
+continue a shipped recipe's training instead of repeating it. Iteration ``i >= 1`` drives
 every training episode with the mixture ``pi_i``: at each step the expert with
 probability ``beta ** i``, else the policy of iteration ``i - 1``; every visited state is
 labelled with the expert's action there (the expert acts on the current observation
@@ -137,10 +141,37 @@ def _recipe_options(args) -> list[str]:
     return out
 
 
+def eval_every(args) -> int:
+    """Optimiser steps between a training's held-out evaluations (and so between the weights
+    it may keep): ``--eval-every``, else a twelfth of the training."""
+    return args.eval_every or max(1, args.train_iterations // 12)
+
+
+def check_init(args) -> float:
+    """Refuse an ``--init`` checkpoint that is not iteration 0 of this run (another
+    dataset, model kind, feature set, graph or recipe option); its held-out loss."""
+    from .checkpoint import read
+    from .train import recipe_hparams
+    ck = read(args.init)
+    graph, hparams = recipe_hparams(args, args.model)
+    given = {"model": ck["kind"], "features": ck["feature_set"], "graph": ck["graph"],
+             **{k: ck["hparams"].get(k) for k in hparams}}
+    wanted = {"model": args.model, "features": args.features, "graph": graph, **hparams}
+    for k, v in wanted.items():
+        if given[k] != v:
+            raise ConfigError(f"--init {args.init} has {k} {given[k]!r}, this run trains {v!r}; give the "
+                              "checkpoint of this recipe or drop --init")
+    meta = ck["meta"]
+    if meta.get("dataset", {}).get("sha256") != D.file_hash(args.data):
+        raise ConfigError(f"--init {args.init} was not trained on --data {args.data} (another SHA-256); give the "
+                          "demonstrations it was trained on")
+    return float(meta["metrics"]["best"]["val_loss"])
+
+
 def _train(args, data_path: Path, ckpt: Path) -> float:
     from . import train as T
     cmd = ["--data", str(data_path), "--model", args.model, "--features", args.features, "--seed", str(args.seed),
-           "--iterations", str(args.train_iterations), "--eval-every", str(max(1, args.train_iterations // 12)),
+           "--iterations", str(args.train_iterations), "--eval-every", str(eval_every(args)),
            "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.model == "gcil" else []) \
         + _recipe_options(args)
     if T.main(cmd) != 0:
@@ -205,7 +236,11 @@ def run(args, argv: list[str]) -> list[dict]:
             arrays = base.arrays if i == 0 else concat([base.arrays, fresh])
             meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i}
             D.save(out / f"data-{i}.npz", arrays, meta)
-            loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
+            if i == 0 and args.init:
+                shutil.copyfile(args.init, out / "iter-0.pt")
+                loss = check_init(args)
+            else:
+                loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
             val = validate(out / f"iter-{i}.pt", args.val_net, args.val_trials, args.seed)
             row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
                    "new_steps": len(fresh.get("command", [])), **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
@@ -267,6 +302,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--random-scenes", type=int, default=30, help="sampled scenes per net per iteration (default: 30)")
     ap.add_argument("--leader-prob", type=float, default=0.0, help="gcil.collect --leader-prob (default: 0)")
     ap.add_argument("--train-iterations", type=int, default=6000, help="optimiser steps per training (default: 6000)")
+    ap.add_argument("--eval-every", type=int, default=None, help="gcil.train --eval-every of every training "
+                    "(default: a twelfth of --train-iterations)")
+    ap.add_argument("--init", default=None, metavar="CKPT", help="iteration 0: this checkpoint, trained by gcil.train "
+                    "on --data with this recipe, instead of a new training")
     ap.add_argument("--val-trials", type=int, default=10, help="validation seeds per scene and net (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="seeds training, mixture draws and trial seeds (default: 0)")
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
@@ -289,9 +328,10 @@ def main(argv: list[str] | None = None) -> int:
     recipe_hparams(argparse.Namespace(**{**vars(args), "graph": args.graph if args.model == "gcil" else None}),
                    args.model)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
-            or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0:
+            or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0 \
+            or (args.eval_every is not None and args.eval_every < 1):
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta and --leader-prob "
-                          "within [0, 1], --train-iterations and --val-trials >= 1")
+                          "within [0, 1], --train-iterations, --eval-every and --val-trials >= 1")
     check_held_out(args.net + args.val_net)
     from .parallel import check_executor
     check_executor(args.executor, args.workers)
@@ -302,6 +342,8 @@ def main(argv: list[str] | None = None) -> int:
     for net in args.net + args.val_net:
         Junction.from_net(net)
     D.load(args.data)
+    if args.init:
+        check_init(args)  # before any rollout
     try:
         run(args, argv)
     except OSError as exc:

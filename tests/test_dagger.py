@@ -127,3 +127,40 @@ def test_the_mixture_drives_a_conflict_learner_on_its_own_inputs():
     assert learned and got == want
     assert MixtureRecorder(None, learner, 1.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents, route,
                                                           conflict) == ((0.1, 0.2), False)
+
+
+def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tmp_path):
+    """--init: iteration 0 is that checkpoint itself (not trained again), the rollouts are
+    driven by it; a checkpoint of another feature set or other demonstrations is refused in
+    one line before any rollout."""
+    from gcil import checkpoint as C
+    init = tmp_path / "init.pt"
+    res = run("gcil.train", "--data", str(demos), "--model", "gcil", "--features", "route", "--iterations", "30",
+              "--eval-every", "10", "--seed", "3", "--out", str(init), "--quiet")
+    assert res.returncode == 0, res.stderr
+    out = tmp_path / "run"
+    res = dagger(demos, out, "--iterations", "1", "--init", str(init), "--beta", "0", "--eval-every", "15")
+    assert res.returncode == 0, res.stderr
+    assert (out / "iter-0.pt").read_bytes() == init.read_bytes()
+    with open(out / "dagger.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert float(rows[0]["train_val_loss"]) == pytest.approx(C.read(init)["meta"]["metrics"]["best"]["val_loss"],
+                                                             abs=1e-5)
+    d1 = D.load(out / "data-1.npz")
+    n0 = D.load(demos).num_steps
+    assert d1["noisy"][n0:].all() and rows[1]["beta"] == "0.0"  # beta 0: the learner drove every new step
+    meta = C.read(out / "iter-1.pt")["meta"]
+    assert meta["train_config"]["eval_every"] == 15
+    # another feature set than the checkpoint's
+    res = dagger(demos, tmp_path / "paper", "--iterations", "1", "--init", str(init), "--features", "paper")
+    assert res.returncode == 2 and "features 'route'" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "paper").exists()
+    # other demonstrations than the checkpoint was trained on
+    other = tmp_path / "other.npz"
+    ds = D.load(demos)
+    D.save(other, ds.arrays, {**ds.meta, "made_by": "another collection"})
+    res = run("gcil.dagger", "--data", str(other), "--net", TRAIN, "--val-net", TEE, "--out", str(tmp_path / "o"),
+              "--init", str(init), "--quiet")
+    assert res.returncode == 2 and "not trained on --data" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    res = dagger(demos, tmp_path / "e", "--eval-every", "0")
+    assert res.returncode == 2 and "--eval-every" in res.stderr
