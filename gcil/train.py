@@ -61,6 +61,12 @@ class TrainConfig:
     states, the squared error learns their mean (a coasting ego that rolls into a zone it
     should yield at); the absolute error learns the more frequent of the two."""
     seed: int = 0
+    brake_weight: float = 1.0
+    """Weight of the throttle error where the prediction is above the expert's throttle
+    (accelerates more or brakes less than the label); 1 is the plain loss. Above 1, where the
+    labels of like states split between braking and going on, the learner leans to braking:
+    the minimiser is an expectile of the labels (a quantile with ``l1``) instead of their
+    mean, so a late, soft brake into a conflict zone costs more than an early one."""
     ema: float = 0.0
     """Exponential moving average of the weights with this decay per update (0: none). With
     it, validation and the kept best weights are the averaged ones."""
@@ -80,6 +86,8 @@ class TrainConfig:
             raise ConfigError("--eval-every must be at least 1")
         if self.seed < 0:
             raise ConfigError("--seed must be a non-negative integer")
+        if not (1.0 <= self.brake_weight <= 100.0):
+            raise ConfigError(f"--brake-weight must be within [1, 100] (1: the plain loss), got {self.brake_weight}")
         if self.loss not in LOSSES:
             raise ConfigError(f"unknown --loss {self.loss!r}; known: {', '.join(LOSSES)}")
 
@@ -151,22 +159,27 @@ def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "pap
     return out
 
 
-def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse") -> tuple[torch.Tensor, torch.Tensor]:
-    """(mean loss, per-sample loss) on the command branch (``loss``: see :data:`LOSSES`)."""
+def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse",
+          brake_weight: float = 1.0) -> tuple[torch.Tensor, torch.Tensor]:
+    """(mean loss, per-sample loss) on the command branch (``loss``: see :data:`LOSSES`;
+    ``brake_weight``: see :class:`TrainConfig`)."""
     out = model(data["x_ego"][idx], data["agents"][idx], data["mask"][idx],
                 data["adj"][idx] if "adj" in data else None)
     pred = out[torch.arange(len(idx)), data["command"][idx]]
     err = pred - data["action"][idx]
-    per = (err.abs() if loss == "l1" else err ** 2).sum(1)
+    per = err.abs() if loss == "l1" else err ** 2
+    if brake_weight != 1.0:  # the throttle column, where the learner would go more than the expert
+        per = torch.stack([per[:, 0], torch.where(err[:, 1] > 0, brake_weight * per[:, 1], per[:, 1])], 1)
+    per = per.sum(1)
     return per.mean(), per
 
 
-def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse") -> dict:
+def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse", brake_weight: float = 1.0) -> dict:
     model.eval()
     per_all = []
     with torch.inference_mode():
         for lo in range(0, len(idx), 8192):
-            per_all.append(_loss(model, data, idx[lo:lo + 8192], loss)[1])
+            per_all.append(_loss(model, data, idx[lo:lo + 8192], loss, brake_weight)[1])
     model.train()
     per = torch.cat(per_all)
     cmd = data["command"][idx]
@@ -209,7 +222,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             for c, buf in enumerate(buffers):
                 n = base + (1 if (c - it) % len(COMMANDS) < extra else 0)
                 parts.append(buf[torch.randint(len(buf), (n,), generator=gen)])
-            loss, _ = _loss(model, data, torch.cat(parts), cfg.loss)
+            loss, _ = _loss(model, data, torch.cat(parts), cfg.loss, cfg.brake_weight)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()
@@ -219,7 +232,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             running += loss.item()
             seen += 1
             if it % cfg.eval_every == 0 or it == cfg.iterations:
-                ev = evaluate(judged, data, va, cfg.loss)
+                ev = evaluate(judged, data, va, cfg.loss, cfg.brake_weight)
                 row = {"iteration": it, "train_loss": running / seen, **ev,
                        "lr": opt.param_groups[0]["lr"], "wall_s": time.perf_counter() - t0}
                 writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
@@ -373,6 +386,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only-success", action="store_true", help="drop failed expert episodes")
     ap.add_argument("--loss", default=d.loss, help=f"{' or '.join(LOSSES)}: squared (the paper) or absolute "
                     f"action errors (default: {d.loss})")
+    ap.add_argument("--brake-weight", type=float, default=d.brake_weight, help="weight of the throttle error where "
+                    "the learner goes more than the expert (default: 1, the plain loss; see TrainConfig)")
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
     ap.add_argument("--ema", type=float, default=d.ema, help="keep a moving average of the weights with this decay "
                     "per update (e.g. 0.999) and validate and keep it (default: 0, none)")
@@ -388,7 +403,8 @@ def main(argv: list[str] | None = None) -> int:
     graph, hparams = recipe_hparams(args, kind)
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
-                      only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema)
+                      only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema,
+                      brake_weight=args.brake_weight)
     out = Path(args.out)
     if not out.parent.is_dir():
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")

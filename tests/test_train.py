@@ -67,6 +67,7 @@ def test_training_is_deterministic_for_a_seed(small_data, tmp_path):
     (["--model", "gcil", "--data", "missing.npz"], "does not exist"),
     (["--model", "gcil", "--loss", "huber"], "unknown --loss 'huber'"),
     (["--model", "gcil", "--ema", "1"], "--ema must be a decay in [0, 1)"),
+    (["--model", "gcil", "--brake-weight", "0.5"], "--brake-weight must be within [1, 100]"),
 ])
 def test_train_bad_input_is_one_line_exit_2(small_data, tmp_path, args, needle):
     base = {"--data": str(small_data), "--out": str(tmp_path / "m.pt")}
@@ -160,3 +161,26 @@ def test_ema_keeps_the_moving_average_of_the_weights(small_data, tmp_path):
         torch.testing.assert_close(tiny[k], plain[k], rtol=1e-6, atol=1e-7)
     moved = [k for k in plain if plain[k].dtype.is_floating_point and not torch.allclose(avg[k], plain[k])]
     assert moved and all(k.endswith(("weight", "bias")) for k in moved)  # the scales are not averaged
+
+
+def test_brake_weight_weighs_the_throttle_error_where_the_learner_goes_more():
+    """Hand computation: steer errors stay as they are; a throttle above the label counts
+    ``brake_weight`` times, one below it once, for both losses; 1 is the plain loss."""
+    import torch
+
+    from gcil.train import _loss
+    pred = torch.tensor([[[0.1, 0.5]], [[-0.2, -0.5]], [[0.0, 0.0]]])  # (sample, command, action)
+    data = {"x_ego": torch.zeros(3, 1), "agents": torch.zeros(3, 1), "mask": torch.zeros(3, 1), "command": torch.zeros(3, dtype=torch.long),
+            "action": torch.tensor([[0.0, 0.0], [0.0, 0.0], [0.3, -0.4]])}
+
+    def model(x_ego, agents, mask, adj):
+        return pred
+    idx = torch.arange(3)
+    _, mse = _loss(model, data, idx, "mse", 3.0)
+    # sample 0 goes 0.5 more than the expert: 3 x 0.25; sample 1 brakes more: 0.25 once;
+    # sample 2 goes 0.4 more: 3 x 0.16, and steers 0.3 short: 0.09
+    torch.testing.assert_close(mse, torch.tensor([0.01 + 0.75, 0.04 + 0.25, 0.09 + 0.48]))
+    _, l1 = _loss(model, data, idx, "l1", 3.0)
+    torch.testing.assert_close(l1, torch.tensor([0.1 + 1.5, 0.2 + 0.5, 0.3 + 1.2]))
+    _, plain = _loss(model, data, idx, "mse", 1.0)
+    torch.testing.assert_close(plain, torch.tensor([0.26, 0.29, 0.25]))
