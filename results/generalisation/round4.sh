@@ -246,6 +246,74 @@ ema() {
   nnlead "0 1 2 3 4" "--node-encoder 64 64 --nearest 6 --ema 0.999" nn-cil-conflict-lead20-enc-near6-ema
 }
 
+# The shipped G-CIL recipe (lead20) on demonstrations collected with the gcil.collect options
+# COLLECT (a quoted string, replacing lead20's sampled-scene count and noise rate) into
+# $WORK4/family33c-lead20-TAG.npz, five seeds, scored on validation.   variant "COLLECT" TAG
+variant() {
+  local data="$WORK4/family33c-lead20-$2.npz"
+  lead20 > /dev/null
+  # shellcheck disable=SC2046,SC2086
+  [ -f "$data" ] || $PY -m gcil.collect --out "$data" --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --episodes 30 \
+      $1 --noise-max 0.3 --seed 0 --expert-intent any --workers 2 --leader-prob 0.2 --quiet > /dev/null
+  FEATURES=conflict recipe "$data" "gcil-encsum-intent-family33-12k-conflict-lead20-$2" "--iterations 12000"
+}
+# (o) three times the sampled scenes per member (--random-scenes 180 instead of 60): collection
+# is the recipe's cheap stage (145 s of a G-CIL checkpoint's 12 minutes) and training costs the
+# same steps whatever the data; on validation the failures left over five seeds are mostly gap
+# choices (head-on on the left turns: 85 of the 191 failed trials) and side collisions,
+# situations the sampler makes by chance
+more() { variant "--random-scenes 180 --noise-prob 0.3" r180; }
+# (p) twice the noise stretches (--noise-prob 0.6 per simulated second instead of 0.3): each
+# stretch pushes steering and throttle off the expert's (up to 0.3 for 0.5-1.5 s) while the
+# label stays the expert's, so an ego nudged into a conflict zone is shown braking out of it.
+# (o) fell to 91.2 [86.1-96.6] against 93.9 (easy-left head-on 35 -> 89 over five seeds)
+noisier() { variant "--random-scenes 60 --noise-prob 0.6" n06; }
+# (q) the other way from (o) and (p), which both lost (91.2 and 87.7 against 93.9): half the
+# noise stretches, and half the sampled scenes
+quieter() { variant "--random-scenes 60 --noise-prob 0.15" n015; }
+fewer() { variant "--random-scenes 30 --noise-prob 0.3" r30; }
+
+# (r) DAgger on the shipped recipe with the learner driving (gcil.dagger --beta 0: the
+# expert labels every state, the learner of iteration 0 executes every step), one
+# iteration, starting from the lead20 checkpoints themselves (--init), retrained from
+# scratch on the aggregate with the recipe's own steps and evaluation interval; each
+# iteration 1 scored on the shared validation trials like every recipe. The earlier DAgger
+# rounds let the expert drive 80 % of the steps. Stepping the learner's failing validation
+# trials beside the expert's label (easy-left, seed 3, head-on): the learner brakes late
+# and softly (throttle about 0 where the expert brakes at -0.3 to -0.5, 16 m before the
+# entry), stops 5-10 m inside the junction, where the expert would drive on (+1) out of the
+# oncoming lane, and stays there: states no demonstration holds. Run for seeds 0-3
+# (SEEDS="0 1 2 3"; seed 4 was stopped for time): 94.2 -> 84.9, 96.0 -> 86.7, 96.2 -> 79.5,
+# 88.5 -> 92.0 on each seed's own trials (dagger0-s*.csv)
+dagger0() {
+  local s n=0 tag=gcil-encsum-intent-family33-12k-conflict-lead20-dagger0
+  lead20 > /dev/null
+  for s in $SEEDS; do
+    # shellcheck disable=SC2046
+    [ -f "$WORK4/$tag-s$s.pt" ] || { $PY -m gcil.dagger --data "$WORK4/family33c-lead20.npz" \
+        --init "$WORK4/gcil-encsum-intent-family33-12k-conflict-lead20-s$s.pt" \
+        --net $(fam 0 1 2 3 4 5 6 7 8 $(seq 12 35)) --val-net $VAL --out "$WORK4/dagger0-s$s" --model gcil \
+        --features conflict $OPTS --threads 1 --iterations 1 --beta 0 --episodes 10 --random-scenes 30 \
+        --leader-prob 0.2 --expert-intent any --train-iterations 12000 --eval-every 500 --val-trials 8 --seed "$s" \
+        --quiet --resume > /dev/null && cp "$WORK4/dagger0-s$s/iter-1.pt" "$WORK4/$tag-s$s.pt"; } &
+    n=$((n + 1)); [ $((n % 2)) = 0 ] && wait
+  done
+  wait
+  for s in $SEEDS; do cp "$WORK4/dagger0-s$s/dagger.csv" "$OUT/dagger0-s$s.csv"; done
+  FEATURES=conflict recipe "$WORK4/family33c-lead20.npz" "$tag" ""  # scores the copies (trains nothing)
+}
+
+# (s) the throttle error weighted 3 times where the learner goes more than the expert
+# (gcil.train --brake-weight 3: the minimiser is an expectile of like states' labels instead
+# of their mean): stepped beside the expert, the learner's failing validation trials brake
+# late and softly (throttle about 0 where the expert's label is -0.3 to -0.5), the mean of
+# labels that split between going on at speed (throttle about 0) and braking. Shipped
+brake() {
+  lead20 > /dev/null
+  FEATURES=conflict recipe "$WORK4/family33c-lead20.npz" gcil-encsum-intent-family33-12k-conflict-lead20-bw3 \
+      "--iterations 12000 --brake-weight 3"
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
