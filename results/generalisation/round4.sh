@@ -314,6 +314,16 @@ brake() {
       "--iterations 12000 --brake-weight 3"
 }
 
+# (s') the five --brake-weight 3 seeds (the shipped recipe since; seeds 0-2 equal gcil.ship's
+# candidates) held out as in (g): the test junction, skew and the training scenes
+heldout_bw3() {
+  local s
+  for s in 0 1 2 3 4; do
+    play "$WORK4/gcil-encsum-intent-family33-12k-conflict-lead20-bw3-s$s.pt" gcil "$OUT/family33-bw3" "$s"
+  done
+  $PY evaluation/tables.py "$OUT"/*-s?/ --out "$OUT/README.md"
+}
+
 summary() {
   $PY -m gcil.validate --summary "$OUT"/validation-*.csv --out "$OUT/validation.md"
 }
