@@ -138,6 +138,8 @@ def _recipe_options(args) -> list[str]:
         out += ["--order", args.order]
     if args.threads is not None:
         out += ["--threads", str(args.threads)]
+    if args.brake_weight is not None:
+        out += ["--brake-weight", repr(args.brake_weight)]
     return out
 
 
@@ -284,6 +286,7 @@ def _model_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--nearest", type=int, default=None, help="gcil.train --nearest (nn-cil)")
     ap.add_argument("--order", default=None, choices=["distance", "conflict"], help="gcil.train --order (nn-cil)")
     ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
+    ap.add_argument("--brake-weight", type=float, default=None, help="gcil.train --brake-weight for every training")
 
 
 @guarded
@@ -342,6 +345,9 @@ def main(argv: list[str] | None = None) -> int:
     for net in args.net + args.val_net:
         Junction.from_net(net)
     D.load(args.data)
+    if args.brake_weight is not None:
+        from .train import TrainConfig
+        TrainConfig(brake_weight=args.brake_weight)  # refused here as gcil.train would
     if args.init:
         check_init(args)  # before any rollout
     try:
