@@ -67,7 +67,12 @@ FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "
 FAMILY_FEATURES = "conflict"
 """The recipe's feature set: the route features and each agent's conflict features (on the
 validation members over five seeds 91.9 % [85.7-94.4] against the route features' 82.7 [78-86])."""
-FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1"]
+FAMILY_BRAKE_WEIGHT = 3.0
+"""``gcil.train --brake-weight``: the throttle error counts three times where the learner goes
+more than the expert (on the validation members over five seeds 98.8 [97.9-99.5] against 93.9
+[89.6-96.5] for the plain loss: the left turns' late, soft braking into the oncoming car gone)."""
+FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1",
+                     "--brake-weight", repr(FAMILY_BRAKE_WEIGHT)]
 FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
                      "nn-cil": ["--node-encoder", "64", "64", "--nearest", "6"], "set-cil": []}
 """Per model kind: the recipe's model options. G-CIL: a per-node encoder, sum aggregation, a

@@ -191,6 +191,8 @@ def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
             family = checkpoint_set == "family"
             assert model.hparams["nearest"] == (6 if family else 3)
             assert list(model.hparams.get("node_encoder", [])) == ([64, 64] if family else [])
+        # the family recipe weighs the throttle error where the learner goes more (3); the paper's does not
+        assert blob["meta"]["train_config"].get("brake_weight", 1.0) == (3.0 if checkpoint_set == "family" else 1.0)
         if checkpoint_set == "family":  # the shipped seed is the best of its candidates on validation
             scores = [c["validation"]["val_success"] for c in p["candidates"]]
             assert len(scores) == 3 and p["validation"]["val_success"] == max(scores)
