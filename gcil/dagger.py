@@ -320,6 +320,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     args = ap.parse_args(argv)
+    check_args(args)
+    try:
+        run(args, argv)
+    except OSError as exc:
+        raise ConfigError(f"cannot write to {args.out}: {exc.strerror or exc}; finished iterations are kept, "
+                          "continue with --resume") from None
+    return 0
+
+
+def check_args(args) -> None:
+    """Every refusal before the first rollout: one line naming the option."""
     from sumo_bridge.features import check_feature_set
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene
@@ -349,13 +360,7 @@ def main(argv: list[str] | None = None) -> int:
         from .train import TrainConfig
         TrainConfig(brake_weight=args.brake_weight)  # refused here as gcil.train would
     if args.init:
-        check_init(args)  # before any rollout
-    try:
-        run(args, argv)
-    except OSError as exc:
-        raise ConfigError(f"cannot write to {args.out}: {exc.strerror or exc}; finished iterations are kept, "
-                          "continue with --resume") from None
-    return 0
+        check_init(args)
 
 
 if __name__ == "__main__":
