@@ -43,6 +43,7 @@ from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError, GcilError
 
 from . import dataset as D
+from .checkpoint import read as read_checkpoint
 from .collect import Recorder
 from .policy import LearnedPolicy
 from .validate import check_held_out, validate
@@ -149,12 +150,11 @@ def eval_every(args) -> int:
     return args.eval_every or max(1, args.train_iterations // 12)
 
 
-def check_init(args) -> float:
+def check_init(args) -> None:
     """Refuse an ``--init`` checkpoint that is not iteration 0 of this run (another
-    dataset, model kind, feature set, graph or recipe option); its held-out loss."""
-    from .checkpoint import read
+    dataset, model kind, feature set, graph or recipe option)."""
     from .train import recipe_hparams
-    ck = read(args.init)
+    ck = read_checkpoint(args.init)
     graph, hparams = recipe_hparams(args, args.model)
     given = {"model": ck["kind"], "features": ck["feature_set"], "graph": ck["graph"],
              **{k: ck["hparams"].get(k) for k in hparams}}
@@ -167,7 +167,6 @@ def check_init(args) -> float:
     if meta.get("dataset", {}).get("sha256") != D.file_hash(args.data):
         raise ConfigError(f"--init {args.init} was not trained on --data {args.data} (another SHA-256); give the "
                           "demonstrations it was trained on")
-    return float(meta["metrics"]["best"]["val_loss"])
 
 
 def _train(args, data_path: Path, ckpt: Path) -> float:
@@ -178,8 +177,7 @@ def _train(args, data_path: Path, ckpt: Path) -> float:
         + _recipe_options(args)
     if T.main(cmd) != 0:
         raise GcilError(f"training iteration {ckpt.stem} failed")
-    from .checkpoint import read
-    return float(read(ckpt)["meta"]["metrics"]["best"]["val_loss"])
+    return float(read_checkpoint(ckpt)["meta"]["metrics"]["best"]["val_loss"])
 
 
 def _done_rows(path: Path) -> list[dict]:
@@ -239,8 +237,8 @@ def run(args, argv: list[str]) -> list[dict]:
             meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i}
             D.save(out / f"data-{i}.npz", arrays, meta)
             if i == 0 and args.init:
-                shutil.copyfile(args.init, out / "iter-0.pt")
-                loss = check_init(args)
+                shutil.copyfile(args.init, out / "iter-0.pt")  # checked by check_args (not hashed again)
+                loss = float(read_checkpoint(args.init)["meta"]["metrics"]["best"]["val_loss"])
             else:
                 loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
             val = validate(out / f"iter-{i}.pt", args.val_net, args.val_trials, args.seed)
