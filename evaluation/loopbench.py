@@ -2,14 +2,18 @@
 
     python -m evaluation.loopbench [--scene hard-forward] [--trials 20] [--policy blind gcil] [--json]
     python -m evaluation.loopbench --agents 3 7 15 31 [--policy gcil]       # cost growth
+    python -m evaluation.loopbench --checkpoint-set paper --policy gcil      # the paper's checkpoints
 
 For each trial seed the scene is spawned three times in the same SUMO process: driven by
 each policy through :func:`~sumo_bridge.episode.run_trial` (observe, act, bicycle model,
 moveToXY, step, read agents, collision check); stepped bare (the same vehicles, the ego
 left to SUMO, nothing read) for the same number of steps; and with the ego moved along
 its path by moveToXY at its start speed, nothing read ("moved ego"): SUMO's own cost of
-an externally placed vehicle, the floor under any closed loop. Resets are timed apart
-and excluded. Figures are medians over trials; ratios are to bare. The machine is
+an externally placed vehicle, the floor under any closed loop. Each policy's trial is
+also played again with its own actions replayed (the same trajectory, the same SUMO
+work, everything of the loop but the policy): the loop's cost splits into the bridge's
+along that trajectory and the policy's own (loop minus replay, per step). Resets are
+timed apart and excluded. Figures are medians over trials; ratios are to bare. The machine is
 noisy: compare ratios of one run.
 
 ``--agents N...`` measures cost growth on a synthetic crowd instead of a preset: N
@@ -25,11 +29,12 @@ import statistics
 import sys
 import time
 
+from gcil.shipped import CHECKPOINT_SETS, DEFAULT_SET
 from sumo_bridge import shipped_net
 from sumo_bridge.cli import guarded
-from sumo_bridge.errors import ConfigError
+from sumo_bridge.errors import ConfigError, SimulationError
 
-from .methods import METHODS, make_policy
+from .methods import LEARNED, METHODS, make_policy
 
 
 def crowd_scene(n_agents: int):
@@ -83,10 +88,38 @@ def _moved_rate(sim, spec, n_steps: int) -> float:
     return n_steps / (time.perf_counter() - t0)
 
 
+class Replay:
+    """A policy that plays back recorded ``(steer, throttle)`` actions, one per step."""
+
+    def __init__(self, actions) -> None:
+        self.actions = [(float(a), float(b)) for a, b in actions]
+        self._next = iter(self.actions).__next__
+
+    def act(self, obs, command: str) -> tuple[float, float]:
+        try:
+            return self._next()
+        except StopIteration:
+            raise SimulationError("the replayed trial outlasted its recorded actions: the loop is not "
+                                  "deterministic for this policy") from None
+
+
+def _loop_and_replay(sim, spec, policy) -> tuple[float, float, int]:
+    """(loop steps/s, replay steps/s, steps) of ``spec`` with ``policy``: an untimed run
+    records its actions, then the loop and the replay of those actions are timed, each
+    right after a run of the same trial (caches alike). Raises if the three runs differ."""
+    from sumo_bridge.episode import run_trial
+    rec = run_trial(sim, spec, policy, record=True)
+    res = run_trial(sim, spec, policy, record=False)
+    rep = run_trial(sim, spec, Replay(rec.log[:, 1:3]), record=False)
+    if not rec.steps == res.steps == rep.steps or not rec.outcome == res.outcome == rep.outcome:
+        raise SimulationError(f"trial seed {spec.seed}: {rec.steps} steps recorded, {res.steps} timed and "
+                              f"{rep.steps} replayed: the loop is not deterministic for this policy")
+    return res.steps / res.loop_wall_s, rep.steps / rep.loop_wall_s, res.steps
+
+
 def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
             policies: tuple[str, ...] = ("blind",), backend: str = "libsumo", net: str | None = None,
-            agents: int | None = None) -> dict:
-    from sumo_bridge.episode import run_trial
+            agents: int | None = None, checkpoint_set: str | None = None) -> dict:
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene, make_trial
     from sumo_bridge.sim import Simulation
@@ -94,9 +127,11 @@ def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
     preset = crowd_scene(agents) if agents is not None else get_scene(scene)
     net_file = net or shipped_net("test" if agents is not None else preset.net)
     junction = Junction.from_net(net_file)
-    built = {name: make_policy(name) for name in policies}
+    built = {name: make_policy(name, checkpoint_set=checkpoint_set) if name in LEARNED else make_policy(name)
+             for name in policies}
     bare_rates, moved_rates, resets, n_agents = [], [], [], []
     loop_rates: dict[str, list[float]] = {name: [] for name in policies}
+    replay_rates: dict[str, list[float]] = {name: [] for name in policies}
     steps_per_trial = []
     with Simulation(net_file, backend=backend) as sim:
         for i in range(trials):
@@ -104,9 +139,10 @@ def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
             n_agents.append(len(spec.agents))
             n_steps = None
             for name, pol in built.items():
-                res = run_trial(sim, spec, pol, record=False)
-                loop_rates[name].append(res.steps / res.loop_wall_s)
-                n_steps = n_steps or res.steps
+                loop_rate, replay_rate, steps = _loop_and_replay(sim, spec, pol)
+                loop_rates[name].append(loop_rate)
+                replay_rates[name].append(replay_rate)
+                n_steps = n_steps or steps
             rate, reset_s = _bare_rate(sim, spec, n_steps)
             bare_rates.append(rate)
             resets.append(reset_s)
@@ -114,6 +150,9 @@ def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
             steps_per_trial.append(n_steps)
     bare, moved = statistics.median(bare_rates), statistics.median(moved_rates)
     loop = {name: statistics.median(r) for name, r in loop_rates.items()}
+    replay = {name: statistics.median(r) for name, r in replay_rates.items()}
+    policy_us = {name: statistics.median(1e6 / a - 1e6 / b for a, b in zip(loop_rates[name], replay_rates[name]))
+                 for name in policies}
     return {
         "scene": preset.name, "net": str(net_file), "backend": backend, "trials": trials, "seed": seed,
         "agents": statistics.median(n_agents), "median_steps_per_trial": statistics.median(steps_per_trial),
@@ -121,6 +160,10 @@ def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
         "ratio_moved_ego_to_bare": round(moved / bare, 3),
         "loop_steps_per_s": {k: round(v, 1) for k, v in loop.items()},
         "ratio_loop_to_bare": {k: round(v / bare, 3) for k, v in loop.items()},
+        "replay_steps_per_s": {k: round(v, 1) for k, v in replay.items()},
+        "ratio_replay_to_bare": {k: round(v / bare, 3) for k, v in replay.items()},
+        "policy_us_per_step": {k: round(v, 2) for k, v in policy_us.items()},
+        "checkpoint_set": checkpoint_set or DEFAULT_SET,
         "reset_ms_median": round(1e3 * statistics.median(resets), 2),
     }
 
@@ -159,6 +202,9 @@ def format_table(r: dict) -> str:
              f"{'moved ego, nothing read':24s}{r['moved_ego_steps_per_s']:>10.0f}{r['ratio_moved_ego_to_bare']:>8.2f}"]
     for name, v in r["loop_steps_per_s"].items():
         lines.append(f"{'closed loop: ' + name:24s}{v:>10.0f}{r['ratio_loop_to_bare'][name]:>8.2f}")
+        lines.append(f"{'  its actions replayed':24s}{r['replay_steps_per_s'][name]:>10.0f}"
+                     f"{r['ratio_replay_to_bare'][name]:>8.2f}   (the policy: {r['policy_us_per_step'][name]:.1f} us "
+                     "per step)")
     lines.append(f"reset (load + spawn): {r['reset_ms_median']:.2f} ms median, excluded above")
     return "\n".join(lines)
 
@@ -172,6 +218,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--policy", nargs="+", default=["blind", "gcil"],
                     help=f"policies in the loop (default: blind gcil; known: {', '.join(METHODS)})")
     ap.add_argument("--backend", default="libsumo", choices=["libsumo", "traci"])
+    ap.add_argument("--checkpoint-set", default=None,
+                    help=f"shipped checkpoints of the learned policies (default: {DEFAULT_SET}; known: "
+                         f"{', '.join(CHECKPOINT_SETS)})")
     ap.add_argument("--agents", type=int, nargs="+", default=None,
                     help="cost growth: synthetic crowds of these many agents (e.g. 3 7 15 31)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
@@ -187,7 +236,10 @@ def main(argv: list[str] | None = None) -> int:
         g = growth(args.agents, args.trials, args.seed, tuple(args.policy))
         print(json.dumps(g) if args.json else format_growth(g))
         return 0
-    r = measure(args.scene, args.trials, args.seed, tuple(args.policy), args.backend)
+    if args.checkpoint_set is not None and args.checkpoint_set not in CHECKPOINT_SETS:
+        raise ConfigError(f"unknown checkpoint set {args.checkpoint_set!r}; known: {', '.join(CHECKPOINT_SETS)}")
+    r = measure(args.scene, args.trials, args.seed, tuple(args.policy), args.backend,
+                checkpoint_set=args.checkpoint_set)
     print(json.dumps(r) if args.json else format_table(r))
     return 0
 

@@ -297,59 +297,94 @@ def scaled_inputs(ego, agents, extra, es, as_):
 
 
 @njit(cache=True)
-def gcil_act(ego, agents, extra, route, es, as_, code, alpha_m, nearest, g1, g2, g3,
-             t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
-    """G-CIL's whole step from raw state: features, graph, forward pass of one branch
-    (its weights ``w1, c1, w2, c2``); ``route`` is empty for the paper's features,
-    ``extra`` (N, 0) without the conflict features."""
-    xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
-    adj = adjacency(pos, code, alpha_m, nearest)
-    p = gcil_perception(xe, xa, adj, g1, g2, g3)
-    if route.shape[0]:
-        p = np.concatenate((p, route / es[6:]))
-    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+def _m(W, offs, k):
+    """Matrix ``k`` of a :func:`pack`-ed weight array (a view)."""
+    o, r, c = offs[k, 0], offs[k, 1], offs[k, 2]
+    return W[o:o + r * c].reshape((r, c))
 
 
 @njit(cache=True)
-def gcil_act_encoded(ego, agents, extra, route, es, as_, code, alpha_m, nearest, normalise, n_enc, e1, f1, e2,
-                     f2, g1, g2, g3, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+def _v(W, offs, k):
+    """Vector ``k`` of a :func:`pack`-ed weight array (a view)."""
+    o = offs[k, 0]
+    return W[o:o + offs[k, 1]]
+
+
+def pack(arrays) -> tuple[np.ndarray, np.ndarray]:
+    """Weight arrays as one flat float64 array and a (k, 3) table of (start, rows, columns;
+    0 columns for a vector): a kernel takes two arguments instead of ~30 (numba unboxes
+    each array argument, about 0.1 us apiece per call) and views them back with
+    :func:`_m` / :func:`_v`; the values, hence the arithmetic, are the same."""
+    offs, start = [], 0
+    for a in arrays:
+        offs.append((start, a.shape[0], a.shape[1] if a.ndim == 2 else 0))
+        start += a.size
+    flat = np.concatenate([np.ascontiguousarray(a, dtype=np.float64).ravel() for a in arrays])
+    return flat, np.array(offs, dtype=np.int64).reshape(-1, 3)
+
+
+@njit(cache=True)
+def _control_packed(p, W, offs, t, b):
+    """:func:`control` with the trunk's four layers packed from index ``t`` and the
+    branch's two from index ``b``."""
+    return control(p, _m(W, offs, t), _v(W, offs, t + 1), _m(W, offs, t + 2), _v(W, offs, t + 3),
+                   _m(W, offs, t + 4), _v(W, offs, t + 5), _m(W, offs, t + 6), _v(W, offs, t + 7),
+                   _m(W, offs, b), _v(W, offs, b + 1), _m(W, offs, b + 2), _v(W, offs, b + 3))
+
+
+@njit(cache=True)
+def _with_route(p, route, es):
+    """The perception's output, then the scaled route features (when the model takes them)."""
+    if route.shape[0]:
+        return np.concatenate((p, route / es[6:]))
+    return p
+
+
+@njit(cache=True)
+def gcil_act(ego, agents, extra, route, es, as_, code, alpha_m, nearest, W, offs, branch):
+    """G-CIL's whole step from raw state: features, graph, forward pass of one branch;
+    ``route`` is empty for the paper's features, ``extra`` (N, 0) without the conflict
+    features. ``W``, ``offs``: :func:`pack` of the GCN's three weights, the trunk and the
+    three branches (see :class:`CompiledForward`)."""
+    xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
+    adj = adjacency(pos, code, alpha_m, nearest)
+    p = gcil_perception(xe, xa, adj, _m(W, offs, 0), _m(W, offs, 1), _m(W, offs, 2))
+    return _control_packed(_with_route(p, route, es), W, offs, 3, 11 + 4 * branch)
+
+
+@njit(cache=True)
+def gcil_act_encoded(ego, agents, extra, route, es, as_, code, alpha_m, nearest, normalise, n_enc, W, offs, branch):
     """:func:`gcil_act` for G-CIL with the recipe options: a node encoder of ``n_enc`` (0-2)
-    layers ``(e1, f1)``, ``(e2, f2)`` before the GCN, and mean (``normalise``) or sum
-    aggregation. The arithmetic of :meth:`CompiledForward.__call__`, in one call."""
+    layers (packed first, two placeholders when absent) before the GCN, and mean
+    (``normalise``) or sum aggregation. The arithmetic of :meth:`CompiledForward.__call__`."""
     xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
     adj = adjacency(pos, code, alpha_m, nearest) if normalise else adjacency_raw(pos, code, alpha_m, nearest)
     h = node_matrix(xe, xa)
     if n_enc >= 1:
-        h = relu_rows(h, e1, f1)
+        h = relu_rows(h, _m(W, offs, 0), _v(W, offs, 1))
     if n_enc >= 2:
-        h = relu_rows(h, e2, f2)
-    p = gcil_perception_h(h, xe, adj, g1, g2, g3)
-    if route.shape[0]:
-        p = np.concatenate((p, route / es[6:]))
-    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+        h = relu_rows(h, _m(W, offs, 2), _v(W, offs, 3))
+    p = gcil_perception_h(h, xe, adj, _m(W, offs, 4), _m(W, offs, 5), _m(W, offs, 6))
+    return _control_packed(_with_route(p, route, es), W, offs, 7, 15 + 4 * branch)
 
 
 @njit(cache=True)
-def nn_act(ego, agents, extra, route, es, as_, nearest, shift, n_enc, e1, f1, e2, f2, m1, n1, m2, n2, m3, n3,
-           t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2):
+def nn_act(ego, agents, extra, route, es, as_, nearest, shift, n_enc, W, offs, branch):
     """NN-CIL's whole step from raw state (:func:`gcil_act`'s counterpart): its slots
-    (``n_enc`` 0-2 slot-encoder layers), its MLP ``m``/``n``, the control branch."""
+    (``n_enc`` 0-2 slot-encoder layers, packed first), its MLP, the control branch."""
     xe, xa, _ = scaled_inputs(ego, agents, extra, es, as_)
-    p = mlp3(nn_slots(xe, xa, nearest, shift, n_enc, e1, f1, e2, f2), m1, n1, m2, n2, m3, n3)
-    if route.shape[0]:
-        p = np.concatenate((p, route / es[6:]))
-    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+    x = nn_slots(xe, xa, nearest, shift, n_enc, _m(W, offs, 0), _v(W, offs, 1), _m(W, offs, 2), _v(W, offs, 3))
+    p = mlp3(x, _m(W, offs, 4), _v(W, offs, 5), _m(W, offs, 6), _v(W, offs, 7), _m(W, offs, 8), _v(W, offs, 9))
+    return _control_packed(_with_route(p, route, es), W, offs, 10, 18 + 4 * branch)
 
 
 @njit(cache=True)
-def set_act(ego, agents, extra, route, es, as_, m1, n1, m2, n2, m3, n3, t0, b0, t1, b1, t2, b2, t3, b3,
-            w1, c1, w2, c2):
+def set_act(ego, agents, extra, route, es, as_, W, offs, branch):
     """Set-CIL's whole step from raw state (:func:`gcil_act`'s counterpart)."""
     xe, xa, _ = scaled_inputs(ego, agents, extra, es, as_)
-    p = set_sum(xe, xa, m1, n1, m2, n2, m3, n3)
-    if route.shape[0]:
-        p = np.concatenate((p, route / es[6:]))
-    return control(p, t0, b0, t1, b1, t2, b2, t3, b3, w1, c1, w2, c2)
+    p = set_sum(xe, xa, _m(W, offs, 0), _v(W, offs, 1), _m(W, offs, 2), _v(W, offs, 3), _m(W, offs, 4),
+                _v(W, offs, 5))
+    return _control_packed(_with_route(p, route, es), W, offs, 6, 14 + 4 * branch)
 
 
 @njit(cache=True)
@@ -414,6 +449,21 @@ class CompiledForward:
             """:func:`nn_slots`'s encoder arguments (None: a deeper slot encoder, layer by layer)."""
         else:
             self.phi = tuple(c(x) for wb in ref.phi for x in wb)
+        self.packed = self._pack()
+        """``(W, offs)`` of the one-call step's weights (:func:`pack`), or None: the general path."""
+
+    def _pack(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The weights :meth:`act_raw`'s kernel takes, in its order: the perception's (the
+        encoder's two layers first where the kernel has them), the trunk, then every branch."""
+        if self.kind == "gcil":
+            head = self.gcn if self.fused else (None if self.encoded is None else self.encoded[2:] + self.gcn)
+        elif self.kind == "nn-cil":
+            head = None if self.slots is None else self.slots[1:] + self.mlp
+        else:
+            head = self.phi
+        if head is None:
+            return None
+        return pack(list(head) + list(self.trunk) + [x for br in self.branches for x in br])
 
     def act_raw(self, ego: np.ndarray, agents: np.ndarray, route: np.ndarray, branch: int,
                 extra: np.ndarray = NO_EXTRA) -> np.ndarray:
@@ -422,17 +472,18 @@ class CompiledForward:
         compiled call for every model (:func:`gcil_act`, :func:`gcil_act_encoded`,
         :func:`nn_act`, :func:`set_act`; encoders deeper than two layers take the general
         path)."""
-        if self.kind == "gcil" and self.fused:
-            return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, *self.gcn,
-                            *self.trunk, *self.branches[branch])
-        if self.kind == "gcil" and self.encoded is not None:
-            return gcil_act_encoded(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k,
-                                    *self.encoded, *self.gcn, *self.trunk, *self.branches[branch])
-        if self.kind == "nn-cil" and self.slots is not None:
-            return nn_act(ego, agents, extra, route, self.es, self.as_, self.nearest, self.shift, *self.slots,
-                          *self.mlp, *self.trunk, *self.branches[branch])
-        if self.kind == "set-cil":
-            return set_act(ego, agents, extra, route, self.es, self.as_, *self.phi, *self.trunk, *self.branches[branch])
+        if self.packed is not None:
+            W, offs = self.packed
+            if self.kind == "gcil" and self.fused:
+                return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, W, offs,
+                                branch)
+            if self.kind == "gcil":
+                return gcil_act_encoded(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k,
+                                        self.encoded[0], self.encoded[1], W, offs, branch)
+            if self.kind == "nn-cil":
+                return nn_act(ego, agents, extra, route, self.es, self.as_, self.nearest, self.shift, self.slots[0], W,
+                              offs, branch)
+            return set_act(ego, agents, extra, route, self.es, self.as_, W, offs, branch)
         xe, xa, pos = observe(ego, agents)
         if extra.shape[1]:
             xa = np.hstack((xa, extra))

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from operator import attrgetter
 from typing import NamedTuple
 
 import numpy as np
@@ -191,6 +192,9 @@ def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
     return (vmax - v0) / accel + (d - d_acc) / vmax
 
 
+_AGENT_ID = attrgetter("id")
+
+
 class _TrialTable:
     """One trial's static facts for the compiled decision, filled as agents appear: per
     planned agent its length, width, top speed and candidate movements (each: its path's
@@ -203,6 +207,8 @@ class _TrialTable:
         self._sizes, self._cand_of, self._pts, self._sl, self._cinfo, self._zones = [], [], [], [], [], []
         self._n_pts = self._n_zones = 0
         self._arrays = None
+        self._ids: tuple | None = None
+        self._idx = np.zeros(0, dtype=np.int64)
 
     def _add(self, a) -> int:
         plan, cfg = self.plans[a.id], self.expert.cfg
@@ -222,10 +228,16 @@ class _TrialTable:
         return k
 
     def indices(self, agents) -> np.ndarray:
-        """Each agent's row (-1: no plan), adding the agents seen for the first time."""
-        index, plans = self.index, self.plans
-        return np.array([index[a.id] if a.id in index else (self._add(a) if a.id in plans else -1) for a in agents],
-                        dtype=np.int64)
+        """Each agent's row (-1: no plan), adding the agents seen for the first time. An
+        agent's row never changes, so the array is kept while the ids are the same (most
+        steps); it is shared: read only."""
+        ids = tuple(map(_AGENT_ID, agents))
+        if ids != self._ids:
+            index, plans = self.index, self.plans
+            self._idx = np.array([index[a.id] if a.id in index else (self._add(a) if a.id in plans else -1)
+                                  for a in agents], dtype=np.int64)
+            self._ids = ids
+        return self._idx
 
     def arrays(self) -> tuple:
         if self._arrays is None:

@@ -2,6 +2,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from gcil.shipped import shipped_checkpoint
@@ -16,12 +17,54 @@ def test_bench_json_reports_bare_and_loop_rates_from_one_run():
     assert r["loop_steps_per_s"]["gcil"] > 0  # the shipped G-CIL is in the default loop
     # the ratio is of the two rates printed beside it (rounding aside)
     assert abs(r["ratio_loop_to_bare"]["blind"] - r["loop_steps_per_s"]["blind"] / r["bare_steps_per_s"]) < 2e-3
+    # each loop beside its own actions replayed: the bridge's share and the policy's
+    for name in ("blind", "gcil"):
+        assert r["replay_steps_per_s"][name] > 0
+        assert abs(r["ratio_replay_to_bare"][name] - r["replay_steps_per_s"][name] / r["bare_steps_per_s"]) < 2e-3
+        assert isinstance(r["policy_us_per_step"][name], float)
+    assert r["checkpoint_set"] == "family"
 
 
 def test_bench_bad_input_exit_2():
     res = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--scene", "nowhere"],
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 2 and "unknown scene" in res.stderr and "Traceback" not in res.stderr
+    res = subprocess.run([sys.executable, "-m", "evaluation.loopbench", "--checkpoint-set", "nowhere"],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and "unknown checkpoint set" in res.stderr and "Traceback" not in res.stderr
+
+
+def test_replay_plays_back_its_actions_then_refuses_to_invent_more():
+    from evaluation.loopbench import Replay
+    from sumo_bridge.errors import SimulationError
+    rep = Replay(np.array([[0.1, -0.5], [0.0, 1.0]]))
+    assert rep.act(None, "forward") == (0.1, -0.5) and rep.act(None, "forward") == (0.0, 1.0)
+    with pytest.raises(SimulationError, match="outlasted its recorded actions"):
+        rep.act(None, "forward")
+
+
+def test_loop_and_replay_refuses_a_policy_that_does_not_repeat_itself(sim, test_junction):
+    """The replay's figures stand for the policy's own trajectory only if the runs agree:
+    a policy that drives on in one run and brakes in the next is refused, not timed."""
+    from evaluation.loopbench import _loop_and_replay
+    from sumo_bridge.errors import SimulationError
+    from sumo_bridge.scenes import get_scene, make_trial
+
+    class Fickle:
+        runs = 0
+
+        def reset(self, spec):
+            self.runs += 1
+
+        def act(self, obs, command):
+            return 0.0, (1.0 if self.runs == 1 else -1.0)
+
+    spec = make_trial(get_scene("easy-forward"), test_junction, 0)
+    with pytest.raises(SimulationError, match="not deterministic"):
+        _loop_and_replay(sim, spec, Fickle())
+    from sumo_bridge.policies import BlindPolicy
+    loop_rate, replay_rate, steps = _loop_and_replay(sim, spec, BlindPolicy())
+    assert loop_rate > 0 and replay_rate > 0 and steps > 10
 
 
 def test_inference_bench_times_both_backends_of_a_checkpoint():

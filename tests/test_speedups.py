@@ -215,3 +215,44 @@ def test_compiled_conflict_zones_equal_the_python_reference(test_junction):
                     pairs += 1
                     zones += len(want)
     assert pairs > 500 and zones > 200
+
+
+def test_packed_weights_view_back_every_array_exactly():
+    from gcil._fast import _m, _v, pack
+    rng = np.random.default_rng(4)
+    arrays = [rng.normal(size=(19, 64)), rng.normal(size=64), rng.normal(size=(64, 2)), rng.normal(size=2),
+              np.zeros((1, 1)), np.zeros(1)]
+    flat, offs = pack(arrays)
+    assert flat.dtype == np.float64 and flat.shape == (sum(a.size for a in arrays),) and offs.shape == (6, 3)
+    for k, a in enumerate(arrays):
+        got = _m(flat, offs, k) if a.ndim == 2 else _v(flat, offs, k)
+        assert got.shape == a.shape and np.array_equal(got, a)
+
+
+def test_trial_table_rows_and_agent_array_stay_exact_as_agents_come_and_go(sim, test_junction):
+    """The trial table keeps its rows array while the agents' ids stay the same: every
+    step it names each agent's own row (-1 for none), through the steps where agents
+    leave; the agent array holds the agents' own floats, (0, 4) without agents."""
+    import dataclasses
+    from sumo_bridge.conflict import _MAP
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy, _TrialTable
+    from sumo_bridge.scenes import get_scene, make_trial
+    expert, changes = ExpertPolicy(), 0
+    for scene in ("hard-left", "middle-forward"):
+        loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 1, TrialConfig()), record=False)
+        obs, last = loop.observation, None
+        table = _TrialTable(_MAP, obs.plans, obs.movement)
+        while obs is not None:
+            ids = [a.id for a in obs.agents]
+            changes += last is not None and ids != last
+            got = table.indices(obs.agents)
+            assert got.tolist() == [table.index.get(i, -1) for i in ids]
+            assert all((k >= 0) == (i in obs.plans) for k, i in zip(got, ids))
+            want = np.array([(a.x, a.y, a.yaw, a.speed) for a in obs.agents], dtype=float).reshape(-1, 4)
+            assert obs.agent_array().shape == want.shape and np.array_equal(obs.agent_array(), want)
+            last = ids
+            obs = loop.advance(*expert.act(obs, loop.spec.command))
+    assert changes >= 2  # agents left during the trials
+    assert dataclasses.replace(loop.last, agents=()).agent_array().shape == (0, 4)
