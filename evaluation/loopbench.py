@@ -168,11 +168,13 @@ def measure(scene: str = "hard-forward", trials: int = 20, seed: int = 0,
     }
 
 
-def growth(counts: list[int], trials: int, seed: int, policies: tuple[str, ...]) -> dict:
+def growth(counts: list[int], trials: int, seed: int, policies: tuple[str, ...],
+           checkpoint_set: str | None = None) -> dict:
     """Per-step cost (us) of bare SUMO, the moved ego and each loop for each agent count,
     and the least-squares slope (us per agent)."""
     import numpy as np
-    rows = [measure(trials=trials, seed=seed, policies=policies, agents=n) for n in counts]
+    rows = [measure(trials=trials, seed=seed, policies=policies, agents=n, checkpoint_set=checkpoint_set)
+            for n in counts]
     us = lambda rate: 1e6 / rate  # noqa: E731
     table = [{"agents": r["agents"], "bare_us": round(us(r["bare_steps_per_s"]), 2),
               "moved_ego_us": round(us(r["moved_ego_steps_per_s"]), 2),
@@ -180,7 +182,8 @@ def growth(counts: list[int], trials: int, seed: int, policies: tuple[str, ...])
     n = np.array([t["agents"] for t in table], dtype=float)
     cols = ["bare_us", "moved_ego_us"] + [f"{k}_us" for k in policies]
     slope = {c: round(float(np.polyfit(n, [t[c] for t in table], 1)[0]), 3) for c in cols}
-    return {"trials": trials, "seed": seed, "rows": table, "slope_us_per_agent": slope}
+    return {"trials": trials, "seed": seed, "checkpoint_set": checkpoint_set or DEFAULT_SET, "rows": table,
+            "slope_us_per_agent": slope}
 
 
 def format_growth(g: dict) -> str:
@@ -230,14 +233,14 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.policy:
         if name not in METHODS:
             raise ConfigError(f"unknown policy {name!r}; known: {', '.join(METHODS)}")
+    if args.checkpoint_set is not None and args.checkpoint_set not in CHECKPOINT_SETS:
+        raise ConfigError(f"unknown checkpoint set {args.checkpoint_set!r}; known: {', '.join(CHECKPOINT_SETS)}")
     if args.agents is not None:
         if len(args.agents) < 2 or min(args.agents) < 1 or max(args.agents) > 31:
             raise ConfigError("--agents needs at least two counts between 1 and 31 (the test junction's arms hold 31)")
-        g = growth(args.agents, args.trials, args.seed, tuple(args.policy))
+        g = growth(args.agents, args.trials, args.seed, tuple(args.policy), args.checkpoint_set)
         print(json.dumps(g) if args.json else format_growth(g))
         return 0
-    if args.checkpoint_set is not None and args.checkpoint_set not in CHECKPOINT_SETS:
-        raise ConfigError(f"unknown checkpoint set {args.checkpoint_set!r}; known: {', '.join(CHECKPOINT_SETS)}")
     r = measure(args.scene, args.trials, args.seed, tuple(args.policy), args.backend,
                 checkpoint_set=args.checkpoint_set)
     print(json.dumps(r) if args.json else format_table(r))
