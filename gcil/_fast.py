@@ -473,6 +473,8 @@ class CompiledForward:
         :func:`nn_act`, :func:`set_act`; encoders deeper than two layers take the general
         path)."""
         if self.packed is not None:
+            if not 0 <= branch < len(self.branches):  # the kernels index the packed table unchecked
+                raise IndexError(f"branch {branch} out of range: the model has {len(self.branches)} command branches")
             W, offs = self.packed
             if self.kind == "gcil" and self.fused:
                 return gcil_act(ego, agents, extra, route, self.es, self.as_, self.code, self.alpha, self.k, W, offs,

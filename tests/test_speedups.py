@@ -256,3 +256,13 @@ def test_trial_table_rows_and_agent_array_stay_exact_as_agents_come_and_go(sim, 
             obs = loop.advance(*expert.act(obs, loop.spec.command))
     assert changes >= 2  # agents left during the trials
     assert dataclasses.replace(loop.last, agents=()).agent_array().shape == (0, 4)
+
+
+def test_a_branch_out_of_range_is_refused_before_the_packed_kernel_reads_it():
+    pol = make_policy("gcil")
+    ego, agents = np.array([0.0, 0.0, 0.0, 5.0, 0.0, 30.0, 0.0, 8.0]), np.zeros((0, 4))
+    route, extra = np.zeros(10), np.zeros((0, 7))
+    assert pol._fast.act_raw(ego, agents, route, 2, extra).shape == (2,)
+    for bad in (3, -1):
+        with pytest.raises(IndexError, match="out of range"):
+            pol._fast.act_raw(ego, agents, route, bad, extra)
