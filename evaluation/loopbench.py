@@ -29,7 +29,7 @@ import statistics
 import sys
 import time
 
-from gcil.shipped import CHECKPOINT_SETS, DEFAULT_SET
+from gcil.shipped import CHECKPOINT_SETS, DEFAULT_SET, check_set
 from sumo_bridge import shipped_net
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError, SimulationError
@@ -233,8 +233,8 @@ def main(argv: list[str] | None = None) -> int:
     for name in args.policy:
         if name not in METHODS:
             raise ConfigError(f"unknown policy {name!r}; known: {', '.join(METHODS)}")
-    if args.checkpoint_set is not None and args.checkpoint_set not in CHECKPOINT_SETS:
-        raise ConfigError(f"unknown checkpoint set {args.checkpoint_set!r}; known: {', '.join(CHECKPOINT_SETS)}")
+    if args.checkpoint_set is not None:
+        check_set(args.checkpoint_set)
     if args.agents is not None:
         if len(args.agents) < 2 or min(args.agents) < 1 or max(args.agents) > 31:
             raise ConfigError("--agents needs at least two counts between 1 and 31 (the test junction's arms hold 31)")
