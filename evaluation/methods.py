@@ -18,7 +18,13 @@ from typing import Callable
 
 from sumo_bridge.errors import ConfigError
 
-LEARNED = ("gcil", "nn-cil", "set-cil")
+def _learned() -> tuple[str, ...]:
+    from gcil.kinds import names
+    return names()
+
+
+LEARNED = _learned()
+"""The learned methods: every registered model kind (``gcil.kinds``)."""
 
 
 def _blind(**kwargs):
@@ -163,6 +169,7 @@ def resolve(names: list[str], overrides: list[str] | None = None,
     ``graphs``: run gcil once per strategy (the ablation)."""
     from gcil.checkpoint import read
     from gcil.graphs import STRATEGIES
+    from gcil.kinds import get_kind
     from gcil.shipped import DEFAULT_SET, check_set, graph_checkpoint, shipped_checkpoint
 
     cset = check_set(checkpoint_set or DEFAULT_SET)
@@ -171,9 +178,9 @@ def resolve(names: list[str], overrides: list[str] | None = None,
     for n in check_methods(names):
         if n not in LEARNED:
             specs.append(MethodSpec(n))
-        elif n == "gcil":
-            wanted = graphs or tuple(g for g in STRATEGIES if ("gcil", g) in chosen) or ("n-close",)
-            specs += [MethodSpec("gcil", g, chosen.get(("gcil", g)) or str(graph_checkpoint(g, cset))) for g in wanted]
+        elif get_kind(n).graph:
+            wanted = graphs or tuple(g for g in STRATEGIES if (n, g) in chosen) or ("n-close",)
+            specs += [MethodSpec(n, g, chosen.get((n, g)) or str(graph_checkpoint(g, cset))) for g in wanted]
         else:
             specs.append(MethodSpec(n, "", chosen.get((n, "")) or str(shipped_checkpoint(n, cset))))
     for (k, g) in chosen:

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from sumo_bridge import features as F
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
 
@@ -26,38 +27,32 @@ from .policy import BACKENDS, LearnedPolicy
 from .shipped import SHIPPED, shipped_checkpoint
 
 
-def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, route: bool = False,
-           conflict: bool = False) -> list:
-    """``(x_ego, x_agents, positions, command)`` tuples; ``route``: ``x_ego`` carries the
-    route features too, ``conflict``: each agent row its conflict features (recorded ones
-    with ``data``, random ones otherwise)."""
+def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, features: str = "paper") -> list:
+    """``(x_ego, x_agents, positions, command)`` tuples with the rows of feature set
+    ``features`` (recorded ones with ``data``, random ones otherwise)."""
+    fs = F.feature_set(features)
     rng = np.random.default_rng(seed)
     cmds = ("forward", "left", "right")
     if data:
         from .dataset import load
         ds = load(data)
+        missing = fs.missing(ds.arrays)
+        if missing:
+            raise GcilError(f"{data} has no {missing[0].replace('_', ' ')}; give a dataset from the current gcil.collect")
+        ego, rows = fs.ego_inputs(ds.arrays), fs.agent_inputs(ds.arrays)
+        o = ds["agent_offsets"]
         out = []
         for t in rng.choice(ds.num_steps, size=n_states, replace=ds.num_steps < n_states):
-            f, p = ds.agents_at(int(t))
-            pos = np.vstack([ds["ego_positions"][t][None], p]).astype(float)
-            x_ego = ds["ego_features"][t].astype(float)
-            if route:
-                if "route_features" not in ds.arrays:
-                    raise GcilError(f"{data} has no route features; give a dataset from the current gcil.collect")
-                x_ego = np.concatenate([x_ego, ds["route_features"][t].astype(float)])
-            if conflict:
-                if "conflict_features" not in ds.arrays:
-                    raise GcilError(f"{data} has no conflict features; give a dataset from the current gcil.collect")
-                o = ds["agent_offsets"]
-                f = np.hstack([f, ds["conflict_features"][o[t]:o[t + 1]]])
-            out.append((x_ego, f.astype(float), pos, cmds[int(ds["command"][t])]))
+            t = int(t)
+            pos = np.vstack([ds["ego_positions"][t][None], ds["agent_positions"][o[t]:o[t + 1]]]).astype(float)
+            out.append((ego[t].astype(float), rows[o[t]:o[t + 1]].astype(float), pos, cmds[int(ds["command"][t])]))
         return out
     out = []
     for i in range(n_states):
         pos = rng.uniform(-40, 40, (agents + 1, 2))
         rel = pos[1:] - pos[0]
-        xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, 3 + 7 * conflict))])
-        out.append((rng.normal(0, 10, 16 if route else 6), xa, pos, cmds[i % 3]))
+        xa = np.column_stack([np.hypot(rel[:, 0], rel[:, 1]), rel, rng.normal(0, 3, (agents, fs.agent_width - 3))])
+        out.append((rng.normal(0, 10, fs.ego_width), xa, pos, cmds[i % 3]))
     return out
 
 
@@ -87,15 +82,15 @@ def main(argv: list[str] | None = None) -> int:
     if args.agents < 0 or args.calls < 15:
         raise GcilError("--agents must be >= 0 and --calls >= 15")
     paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
-    obs = {(False, False): states(1000, args.agents, data=args.data)}
+    obs: dict[str, list] = {}
     rows = []
     for p in paths:
         us = {}
         for backend in BACKENDS:
             pol = LearnedPolicy.from_checkpoint(p, backend=backend)
-            key = (pol.route, pol.conflict)
-            if key not in obs:  # a route (conflict) checkpoint: the same states with those features
-                obs[key] = states(1000, args.agents, data=args.data, route=pol.route, conflict=pol.conflict)
+            key = pol.feature_set
+            if key not in obs:  # the same states (the same seed) with this feature set's rows
+                obs[key] = states(1000, args.agents, data=args.data, features=key)
             us[backend] = time_policy(pol, obs[key], args.calls)
         rows.append({"checkpoint": Path(p).name, "kind": pol.model.kind, "graph": pol.graph,
                      "features": pol.model.feature_set,

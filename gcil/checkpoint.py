@@ -17,7 +17,8 @@ import torch
 from sumo_bridge import features as F
 from sumo_bridge.errors import GcilError
 
-from .models import COMMANDS, KINDS, CILModel, make_model
+from .kinds import KINDS
+from .models import COMMANDS, CILModel, make_model
 
 FORMAT = "gcil-checkpoint"
 VERSION = 1
@@ -30,9 +31,7 @@ class CheckpointError(GcilError):
 def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> None:
     path = Path(path)
     blob = {"format": FORMAT, "version": VERSION, "kind": model.kind, "graph": graph,
-            "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES),
-            **({"feature_set": model.feature_set, "route_features": list(F.ROUTE_FEATURES)} if model.route_dim else {}),
-            **({"conflict_features": list(F.CONFLICT_FEATURES)} if model.conflict_dim else {}),
+            "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES), **model.features.checkpoint_fields(),
             "agent_features": list(F.AGENT_FEATURES), "commands": list(COMMANDS),
             "state_dict": {k: v.detach().clone() for k, v in model.state_dict().items()}, "meta": meta}
     tmp = path.with_name(path.name + ".part")
@@ -68,9 +67,9 @@ def read(path: str | Path) -> dict:
         raise CheckpointError(f"{path} holds an unknown model kind {blob.get('kind')!r}")
     if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
         raise CheckpointError(f"{path} was trained on other features than this version computes")
-    fs = blob.get("feature_set", "paper")
-    if fs not in F.FEATURE_SETS or (F.uses_route(fs) and blob.get("route_features") != list(F.ROUTE_FEATURES)) \
-            or (fs == "conflict" and blob.get("conflict_features") != list(F.CONFLICT_FEATURES)):
+    name = blob.get("feature_set", "paper")
+    fs = F.FEATURE_SETS.get(name) if isinstance(name, str) else None
+    if fs is None or not fs.matches(blob):
         raise CheckpointError(f"{path} was trained on a feature set this version does not compute "
                               f"({blob.get('feature_set')!r})")
     return blob

@@ -27,7 +27,7 @@ import numpy as np
 
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
-from sumo_bridge.features import CONFLICT_FEATURES, ROUTE_FEATURES
+from sumo_bridge.features import all_blocks
 from sumo_bridge.vocabulary import COMMANDS
 
 from . import dataset as D
@@ -44,19 +44,20 @@ class Recorder:
     def reset(self, spec) -> None:
         self.rows = []
 
-    def drive(self, obs, command: str, label: tuple[float, float], x_ego, x_agents, route, conflict
+    def drive(self, obs, command: str, label: tuple[float, float], x_ego, x_agents, extras: dict
               ) -> tuple[tuple[float, float], bool]:
         """(the action to execute, whether it is not the expert's own); the state's features
-        are given, computed once for the record and for a learner that drives."""
+        (``extras``: every feature block by key) are given, computed once for the record and
+        for a learner that drives."""
         return label, False
 
     def act(self, obs, command):
         label = self.expert.act(obs, command)
         x_ego, x_agents = obs.features()
-        route, conflict = obs.route_features(), obs.conflict_features()
-        executed, other = self.drive(obs, command, label, x_ego, x_agents, route, conflict)
+        extras = {b.key: b.of(obs) for b in _BLOCKS}
+        executed, other = self.drive(obs, command, label, x_ego, x_agents, extras)
         self.rows.append((obs.t_s, x_ego, x_agents, (obs.ego.x, obs.ego.y), [(a.x, a.y) for a in obs.agents],
-                          label, executed, other, route, conflict))
+                          label, executed, other, extras))
         return executed
 
 
@@ -93,8 +94,11 @@ class NoisyExpert(Recorder):
         return (max(-1.0, min(1.0, steer + ds)), max(-1.0, min(1.0, throttle + dt))), ds != 0.0 or dt != 0.0
 
 
+_EGO_BLOCKS, _AGENT_BLOCKS = all_blocks()
+_BLOCKS = _EGO_BLOCKS + _AGENT_BLOCKS
+"""Every registered feature set's blocks: one dataset trains any of the sets."""
 _STEP_COLUMNS = ("ego_features", "agent_features", "ego_positions", "agent_positions", "command", "action",
-                 "executed_action", "noisy", "episode", "t_s", "route_features", "conflict_features")
+                 "executed_action", "noisy", "episode", "t_s") + tuple(b.key for b in _BLOCKS)
 
 
 class _Columns:
@@ -107,7 +111,7 @@ class _Columns:
 
     def add_episode(self, rows, cmd_index: int, scene: str, outcome: str, seed: int, net: str) -> None:
         cols, e = self.cols, len(self.episodes["seed"])
-        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy, route, conflict in rows:
+        for t_s, x_ego, x_agents, ego_xy, agent_xy, label, executed, noisy, extras in rows:
             cols["ego_features"].append(x_ego)
             cols["agent_features"].append(x_agents)
             cols["ego_positions"].append(ego_xy)
@@ -118,8 +122,8 @@ class _Columns:
             cols["noisy"].append(noisy)
             cols["episode"].append(e)
             cols["t_s"].append(t_s)
-            cols["route_features"].append(route)
-            cols["conflict_features"].append(conflict)
+            for key, block in extras.items():
+                cols[key].append(block)
             self.offsets.append(self.offsets[-1] + len(x_agents))
         for k, v in (("scene", scene), ("outcome", outcome), ("seed", seed), ("steps", len(rows)), ("net", net)):
             self.episodes[k].append(v)
@@ -129,7 +133,7 @@ class _Columns:
 
         def stacked(key: str, width: int) -> np.ndarray:
             return (np.concatenate(cols[key]).astype(f32) if cols[key] else np.zeros((0, width), f32)).reshape(-1, width)
-        return {
+        out = {
             "ego_features": np.asarray(cols["ego_features"], dtype=f32).reshape(-1, 6),
             "agent_features": stacked("agent_features", 6),
             "agent_offsets": np.asarray(self.offsets, dtype=np.int64),
@@ -145,10 +149,11 @@ class _Columns:
             "episode_outcome": np.asarray(ep["outcome"], dtype=str),
             "episode_seed": np.asarray(ep["seed"], dtype=np.int64),
             "episode_steps": np.asarray(ep["steps"], dtype=np.int64),
-            "route_features": np.asarray(cols["route_features"], dtype=f32).reshape(-1, len(ROUTE_FEATURES)),
-            "episode_net": np.asarray(ep["net"], dtype=str),
-            "conflict_features": stacked("conflict_features", len(CONFLICT_FEATURES)),
-        }
+        }  # the key order is the file's entry order: ego blocks, the nets, then agent blocks
+        out.update({b.key: np.asarray(cols[b.key], dtype=f32).reshape(-1, len(b.columns)) for b in _EGO_BLOCKS})
+        out["episode_net"] = np.asarray(ep["net"], dtype=str)
+        out.update({b.key: stacked(b.key, len(b.columns)) for b in _AGENT_BLOCKS})
+        return out
 
 
 def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_scenes: int,
@@ -310,7 +315,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
             "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob,
             "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
-            "route_features": list(F.ROUTE_FEATURES), "conflict_features": list(F.CONFLICT_FEATURES),
+            **{b.key: list(b.columns) for b in _BLOCKS},
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
             "expert_config": asdict(expert_cfg)}
     digest = D.save(out, arrays, meta)

@@ -60,13 +60,14 @@ class MixtureRecorder(Recorder):
         super().__init__(expert)
         self.learner, self.beta, self.rng = learner, beta, rng
 
-    def drive(self, obs, command, label, x_ego, x_agents, route, conflict):
+    def drive(self, obs, command, label, x_ego, x_agents, extras):
         if self.beta >= 1.0 or self.rng.random() < self.beta:
             return label, False
-        if self.learner.route:
-            x_ego = np.concatenate([x_ego, route])
-        if self.learner.conflict:
-            x_agents = np.hstack([x_agents, conflict])
+        fs = self.learner.features
+        if fs.ego_blocks:
+            x_ego = np.concatenate([x_ego] + [extras[b.key] for b in fs.ego_blocks])
+        if fs.agent_blocks:
+            x_agents = np.hstack([x_agents] + [extras[b.key] for b in fs.agent_blocks])
         return self.learner.act_features(x_ego, x_agents, obs.positions(), command), True
 
 
@@ -173,7 +174,7 @@ def _train(args, data_path: Path, ckpt: Path) -> float:
     from . import train as T
     cmd = ["--data", str(data_path), "--model", args.model, "--features", args.features, "--seed", str(args.seed),
            "--iterations", str(args.train_iterations), "--eval-every", str(eval_every(args)),
-           "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.model == "gcil" else []) \
+           "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.graph else []) \
         + _recipe_options(args)
     if T.main(cmd) != 0:
         raise GcilError(f"training iteration {ckpt.stem} failed")
@@ -275,14 +276,8 @@ def _plot(rows: list[dict], path: Path) -> None:
 
 def _model_options(ap: argparse.ArgumentParser) -> None:
     """The model and its recipe options, passed on to every training (:func:`_recipe_options`)."""
-    ap.add_argument("--model", default="gcil", help="gcil, nn-cil or set-cil (default: gcil)")
-    ap.add_argument("--graph", default="n-close", help="graph strategy for gcil (default: n-close)")
-    ap.add_argument("--features", default="route", help="paper, route or conflict (default: route)")
-    ap.add_argument("--alpha-m", type=float, default=None, help="gcil.train --alpha-m for every training")
-    ap.add_argument("--aggregation", default=None, choices=["mean", "sum"], help="gcil.train --aggregation")
-    ap.add_argument("--node-encoder", type=int, nargs="+", default=None, help="gcil.train --node-encoder")
-    ap.add_argument("--nearest", type=int, default=None, help="gcil.train --nearest (nn-cil)")
-    ap.add_argument("--order", default=None, choices=["distance", "conflict"], help="gcil.train --order (nn-cil)")
+    from .train import add_model_options
+    add_model_options(ap, model_default="gcil", features_default="route")
     ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
     ap.add_argument("--brake-weight", type=float, default=None, help="gcil.train --brake-weight for every training")
 
@@ -333,12 +328,10 @@ def check_args(args) -> None:
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene
 
-    from .models import check_kind
-    check_kind(args.model)
-    check_feature_set(args.features)
+    from .kinds import get_kind
     from .train import recipe_hparams  # the recipe options, refused here as gcil.train would
-    recipe_hparams(argparse.Namespace(**{**vars(args), "graph": args.graph if args.model == "gcil" else None}),
-                   args.model)
+    check_feature_set(args.features)
+    recipe_hparams(args, get_kind(args.model).name)
     if args.iterations < 0 or not 0.0 <= args.beta <= 1.0 or args.episodes < 0 or args.random_scenes < 0 \
             or args.train_iterations < 1 or args.val_trials < 1 or args.seed < 0 or not 0.0 <= args.leader_prob <= 1.0 \
             or (args.eval_every is not None and args.eval_every < 1):

@@ -73,7 +73,7 @@ from gymnasium import spaces
 
 from sumo_bridge.config import EgoConfig, TrialConfig, check_agent_mode
 from sumo_bridge.errors import ConfigError, SceneError
-from sumo_bridge.features import EGO_FEATURES, ROUTE_FEATURES, agent_width, check_feature_set, uses_route
+from sumo_bridge.features import check_feature_set, feature_set
 from sumo_bridge.sim import check_gui
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
@@ -115,10 +115,11 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
     # two compiled calls (the kernels of the learned policies' loop): the features of
     # sumo_bridge.features, then padding, nearest first, and the graph of gcil.graphs (tested)
     x_ego, x_agents, pos = observe(obs.ego_array(), obs.agent_array())
-    if uses_route(features):
-        x_ego = np.concatenate([x_ego, obs.route_features()])
-    if features == "conflict":
-        x_agents = np.hstack([x_agents, obs.conflict_features()])
+    fs = feature_set(features)
+    if fs.ego_blocks:
+        x_ego = np.concatenate([x_ego, fs.ego_extra(obs)])
+    if fs.agent_blocks:
+        x_agents = np.hstack([x_agents, fs.agent_extra(obs)])
     agents, mask, adj = pack_observation(x_agents, pos, max_agents, STRATEGY_CODES[graph], ALPHA_M, NEAREST)
     return {"ego": x_ego.astype(np.float32), "agents": agents, "mask": mask, "adjacency": adj,
             "command": COMMANDS.index(obs.command)}
@@ -174,11 +175,11 @@ class JunctionEnv(gym.Env):
         if expert:
             from sumo_bridge.expert import ExpertPolicy
             self._expert = ExpertPolicy(self.ego_cfg)
-        ego_dim = len(EGO_FEATURES) + (len(ROUTE_FEATURES) if uses_route(self.features) else 0)
+        fs = feature_set(self.features)
         n = max_agents
         self.observation_space = spaces.Dict({
-            "ego": spaces.Box(-np.inf, np.inf, (ego_dim,), np.float32),
-            "agents": spaces.Box(-np.inf, np.inf, (n, agent_width(self.features)), np.float32),
+            "ego": spaces.Box(-np.inf, np.inf, (fs.ego_width,), np.float32),
+            "agents": spaces.Box(-np.inf, np.inf, (n, fs.agent_width), np.float32),
             "mask": spaces.MultiBinary(n),
             "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
             "command": spaces.Discrete(len(COMMANDS)),

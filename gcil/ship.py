@@ -41,6 +41,7 @@ from sumo_bridge.errors import ConfigError, GcilError
 
 from . import train
 from . import dataset as D
+from .kinds import KINDS
 from .shipped import CHECKPOINT_SETS, SHIPPED, check_set, set_dir
 
 PAPER_COLLECT = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3", "--agent-mode", "paper"]
@@ -73,12 +74,10 @@ more than the expert (on the validation members over five seeds 98.8 [97.9-99.5]
 [89.6-96.5] for the plain loss: the left turns' late, soft braking into the oncoming car gone)."""
 FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1",
                      "--brake-weight", repr(FAMILY_BRAKE_WEIGHT)]
-FAMILY_MODEL_ARGS = {"gcil": ["--node-encoder", "64", "64", "--aggregation", "sum", "--alpha-m", "25"],
-                     "nn-cil": ["--node-encoder", "64", "64", "--nearest", "6"], "set-cil": []}
-"""Per model kind: the recipe's model options. G-CIL: a per-node encoder, sum aggregation, a
-25 m graph scale. NN-CIL: six slots, each through a shared per-slot encoder (on the
-validation members over five seeds 93.5 % [91.5-95.2] against 83.9 [80.3-86.7] over three
-for the paper's three plain slots; six plain slots 83.9, three encoded 86.1 [78.7-91.7])."""
+FAMILY_MODEL_ARGS = {k.name: list(k.family_args) for k in KINDS.values()}
+"""Per model kind: the recipe's model options, each kind's ``family_args`` (``gcil.kinds``).
+G-CIL: a per-node encoder, sum aggregation, a 25 m graph scale. NN-CIL: six slots, each
+through a shared per-slot encoder (the recipe figures: results/README.md)."""
 FAMILY_SEEDS = (0, 1, 2)
 VAL_TRIALS = 8
 

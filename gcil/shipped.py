@@ -30,15 +30,20 @@ CHECKPOINT_SETS: dict[str, str] = {
 
 DEFAULT_SET = "family"
 
-SHIPPED: dict[str, tuple[str, str | None]] = {
-    "gcil": ("gcil", "n-close"),
-    "nn-cil": ("nn-cil", None),
-    "set-cil": ("set-cil", None),
-    "gcil-fully-connected": ("gcil", "fully-connected"),
-    "gcil-star": ("gcil", "star"),
-    "gcil-unweighted": ("gcil", "unweighted"),
-}
-"""checkpoint name -> (model kind, graph strategy)."""
+ABLATION_GRAPHS = ("fully-connected", "star", "unweighted")
+"""The graph strategies beside the paper's n-close that each graph-building kind ships for the ablation."""
+
+
+def _shipped() -> dict[str, tuple[str, str | None]]:
+    from .kinds import KINDS
+    names = {k.name: (k.name, "n-close" if k.graph else None) for k in KINDS.values()}
+    names.update({f"{k.name}-{g}": (k.name, g) for k in KINDS.values() if k.graph for g in ABLATION_GRAPHS})
+    return names
+
+
+SHIPPED: dict[str, tuple[str, str | None]] = _shipped()
+"""checkpoint name -> (model kind, graph strategy): every registered kind (a graph-building
+kind with the paper's n-close graph), then each graph-building kind with every ablation graph."""
 
 
 def check_set(checkpoint_set: str) -> str:
@@ -61,6 +66,6 @@ def shipped_checkpoint(name: str, checkpoint_set: str = DEFAULT_SET, folder: Pat
 def graph_checkpoint(graph: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None) -> Path:
     """The shipped G-CIL checkpoint trained with ``graph``."""
     for name, (kind, g) in SHIPPED.items():
-        if kind == "gcil" and g == graph:
+        if kind == "gcil" and g == graph:  # the ablation is G-CIL's
             return shipped_checkpoint(name, checkpoint_set, folder)
     raise ConfigError(f"no shipped gcil checkpoint for graph {graph!r}")

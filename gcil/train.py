@@ -34,7 +34,8 @@ from . import checkpoint as C
 from . import dataset as D
 from .batching import pad_steps, with_adjacency
 from .graphs import ALPHA_M, STRATEGIES, check_strategy
-from .models import COMMANDS, KINDS, check_kind, make_model
+from .kinds import KINDS, get_kind
+from .models import COMMANDS, make_model
 
 
 @dataclass(frozen=True)
@@ -120,28 +121,24 @@ def split_episodes(ds: D.Dataset, val_fraction: float, rng: np.random.Generator,
 
 def check_features(ds: D.Dataset, feature_set: str) -> None:
     """A one-line error if the dataset lacks a column ``feature_set`` needs."""
-    for key, older in (("route_features", "paper"), ("conflict_features", "route")):
-        needed = F.uses_route(feature_set) if key == "route_features" else feature_set == "conflict"
-        if needed and key not in ds.arrays:
-            raise GcilError(f"the dataset has no {key.replace('_', ' ')} (collected by an older gcil.collect); "
-                            f"collect it again or train with --features {older}")
+    missing = F.feature_set(feature_set).missing(ds.arrays)
+    if missing:
+        have = [fs.name for fs in F.FEATURE_SETS.values() if not fs.missing(ds.arrays)]
+        raise GcilError(f"the dataset has no {missing[0].replace('_', ' ')} (collected by an older gcil.collect); "
+                        f"collect it again or train with --features {have[-1]}")
 
 
 def ego_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
     """``x_ego`` as the model takes it: (T, 6), or (T, 16) with the route features."""
     check_features(ds, feature_set)
-    if not F.uses_route(feature_set):
-        return ds["ego_features"]
-    return np.concatenate([ds["ego_features"], ds["route_features"]], axis=1)
+    return F.feature_set(feature_set).ego_inputs(ds.arrays)
 
 
 def agent_inputs(ds: D.Dataset, feature_set: str) -> np.ndarray:
     """Every agent's row as the model takes it: ``x_i`` (A, 6), or ``[x_i, c_i]`` (A, 13)
     with the conflict features."""
     check_features(ds, feature_set)
-    if feature_set != "conflict":
-        return ds["agent_features"]
-    return np.concatenate([ds["agent_features"], ds["conflict_features"]], axis=1)
+    return F.feature_set(feature_set).agent_inputs(ds.arrays)
 
 
 def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "paper", alpha_m: float = ALPHA_M,
@@ -151,7 +148,7 @@ def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "pap
     agents = agent_inputs(ds, feature_set) if agents is None else agents
     b = pad_steps(ego_inputs(ds, feature_set), agents, ds["agent_offsets"], ds["ego_positions"],
                   ds["agent_positions"], slots=max(1, int(np.diff(ds["agent_offsets"]).max(initial=0))))
-    if kind == "gcil":
+    if get_kind(kind).graph:
         b = with_adjacency(b, graph, alpha_m, normalise)
     out = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
     out["command"] = torch.from_numpy(ds["command"].astype(np.int64))
@@ -309,28 +306,38 @@ def plot_curve(csv_path: Path, png_path: Path, title: str) -> None:
     plt.close(fig)
 
 
+RECIPE_OPTIONS = {"alpha_m": "--alpha-m", "aggregation": "--aggregation", "node_encoder": "--node-encoder",
+                  "order": "--order", "nearest": "--nearest"}
+"""Recipe hyper-parameter -> its ``gcil.train`` option; a kind accepts those in its ``options``."""
+
+
+def _refuse_foreign_options(args, kind: str) -> None:
+    """One line for a recipe option (or ``--graph``) the kind does not take."""
+    spec = get_kind(kind)
+    if args.graph is not None and not spec.graph:
+        raise ConfigError(f"--graph applies to {_kinds_with(lambda k: k.graph)}; {kind} builds no graph")
+    for hp, flag in RECIPE_OPTIONS.items():
+        if getattr(args, hp) is not None and hp not in spec.options:
+            raise ConfigError(f"{flag} applies to {_kinds_with(lambda k: hp in k.options)}; {kind} does not take it")
+
+
+def _kinds_with(test) -> str:
+    names = [k.name for k in KINDS.values() if test(k)]
+    return (" and ".join(names) if len(names) > 1 else f"{names[0]} only") if names else "no model kind"
+
+
 def recipe_hparams(args, kind: str) -> tuple[str | None, dict]:
-    """(graph strategy, model hparams) from --graph and the recipe options (gcil: --alpha-m,
-    --aggregation, --node-encoder; nn-cil: --order, --nearest)."""
-    if kind == "gcil":
-        graph = check_strategy(args.graph or "n-close")
-    elif args.graph is not None:
-        raise ConfigError(f"--graph applies to gcil only; {kind} builds no graph")
-    else:
-        graph = None
+    """(graph strategy, model hparams) from --graph and the recipe options the kind takes
+    (:data:`RECIPE_OPTIONS`; gcil: --alpha-m, --aggregation, --node-encoder; nn-cil:
+    --node-encoder, --order, --nearest)."""
+    _refuse_foreign_options(args, kind)
+    graph = check_strategy(args.graph or "n-close") if get_kind(kind).graph else None
     hparams: dict = {}
-    given = [o for o, v in (("--alpha-m", args.alpha_m), ("--aggregation", args.aggregation)) if v is not None]
-    if given and kind != "gcil":
-        raise ConfigError(f"{given[0]} applies to gcil only; {kind} builds no graph")
-    if args.node_encoder is not None and kind == "set-cil":
-        raise ConfigError("--node-encoder applies to gcil and nn-cil; set-cil's shared MLP is its encoder")
     if args.order is not None:
-        if kind != "nn-cil" or args.features != "conflict":
+        if F.CONFLICT not in F.feature_set(args.features).agent_blocks:
             raise ConfigError("--order applies to nn-cil with --features conflict only")
         hparams["order"] = args.order
     if args.nearest is not None:
-        if kind != "nn-cil":
-            raise ConfigError(f"--nearest applies to nn-cil only; {kind} has no agent slots")
         if not 1 <= args.nearest <= MAX_NEAREST:
             raise ConfigError(f"--nearest must be 1-{MAX_NEAREST} agent slots, got {args.nearest}")
         hparams["nearest"] = int(args.nearest)
@@ -347,8 +354,17 @@ def recipe_hparams(args, kind: str) -> tuple[str | None, dict]:
     return graph, hparams
 
 
-def _model_options(ap: argparse.ArgumentParser) -> None:
-    """The model's recipe options (read by :func:`recipe_hparams`)."""
+def add_model_options(ap: argparse.ArgumentParser, model_default: str | None = None,
+                      features_default: str = "paper") -> None:
+    """``--model``, ``--features``, ``--graph`` and the recipe options (read by
+    :func:`recipe_hparams`): declared once for ``gcil.train`` and ``gcil.dagger``, which
+    passes them on to every training. ``model_default`` None: ``--model`` is required."""
+    ap.add_argument("--model", required=model_default is None, default=model_default,
+                    help=f"model kind: {', '.join(KINDS)}" + (f" (default: {model_default})" if model_default else ""))
+    ap.add_argument("--features", default=features_default,
+                    help=f"feature set: {', '.join(F.FEATURE_SETS)} (default: {features_default}; route adds the "
+                         "route features, sumo_bridge.features.ROUTE_FEATURES; conflict the route features and "
+                         "each agent's conflict features, sumo_bridge.features.CONFLICT_FEATURES)")
     ap.add_argument("--graph", default=None,
                     help=f"graph strategy for gcil: {', '.join(STRATEGIES)} (default: n-close)")
     ap.add_argument("--alpha-m", type=float, default=None,
@@ -370,12 +386,7 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
     ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
-    ap.add_argument("--model", required=True, help=f"model kind: {', '.join(KINDS)}")
-    ap.add_argument("--features", default="paper", choices=None,
-                    help="feature set: paper (default), route (adds the route features, "
-                         "sumo_bridge.features.ROUTE_FEATURES) or conflict (route, and each agent's "
-                         "conflict features, sumo_bridge.features.CONFLICT_FEATURES)")
-    _model_options(ap)
+    add_model_options(ap)
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
     ap.add_argument("--iterations", type=int, default=d.iterations, help=f"default: {d.iterations}")
@@ -395,7 +406,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="torch threads (default: torch's, the cores); give 1 when trainings run side by side")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
-    kind = check_kind(args.model)
+    kind = get_kind(args.model).name
     if args.threads is not None:
         if args.threads < 1:
             raise ConfigError("--threads must be at least 1")

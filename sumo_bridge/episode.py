@@ -121,11 +121,11 @@ class Observation:
             cached = self.__dict__["_conflict"] = conflict_features(self)
         return cached
 
-    def agent_inputs(self, feature_set: str) -> np.ndarray:
-        """The agents' rows as a model with ``feature_set`` takes them: ``x_i`` (N, 6), or
+    def agent_inputs(self, feature_set) -> np.ndarray:
+        """The agents' rows as a model with ``feature_set`` (a name or a
+        :class:`~sumo_bridge.features.FeatureSet`) takes them: ``x_i`` (N, 6), or
         ``[x_i, c_i]`` (N, 13) for ``conflict``."""
-        x_agents = self.features()[1]
-        return np.hstack([x_agents, self.conflict_features()]) if feature_set == "conflict" else x_agents
+        return F.feature_set(feature_set).agent_rows(self)
 
     def route_features_reference(self) -> np.ndarray:
         """:meth:`route_features` through :meth:`Polyline.point_at` and

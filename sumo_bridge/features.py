@@ -17,6 +17,7 @@ Shapes: ``agents`` is (N, 4) ``[x, y, yaw, speed]`` with world centres; results 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -62,30 +63,9 @@ def node_features(x_ego: np.ndarray, x_agents: np.ndarray) -> np.ndarray:
     return nodes
 
 
-# --- the route feature set ------------------------------------------------------------
-FEATURE_SETS = ("paper", "route", "conflict")
-"""``paper``: ``x_ego`` and ``x_i`` as above. ``route``: the same, plus :data:`ROUTE_FEATURES`.
-``conflict``: ``route``, and each agent's ``x_i`` extended by :data:`CONFLICT_FEATURES`
-(where its possible paths meet the ego's: :mod:`sumo_bridge.conflict`)."""
+# --- feature sets ---------------------------------------------------------------------
 CONFLICT_FEATURES = ("path_s", "path_lat", "zone_ego", "zone_agent", "t_ego", "t_agent", "has_zone")
 """Per-agent conflict features (``c_i``, 7-d), defined in :mod:`sumo_bridge.conflict`."""
-
-
-def agent_width(feature_set: str) -> int:
-    """Width of an agent's row in ``feature_set``: ``x_i`` (6), with ``c_i`` (13) for ``conflict``."""
-    return len(AGENT_FEATURES) + (len(CONFLICT_FEATURES) if feature_set == "conflict" else 0)
-
-
-def uses_route(feature_set: str) -> bool:
-    """Whether ``feature_set`` appends :data:`ROUTE_FEATURES` to ``x_ego``."""
-    return feature_set in ("route", "conflict")
-
-
-def check_feature_set(name: str) -> str:
-    """``name`` if it is one of :data:`FEATURE_SETS`; a one-line error naming them otherwise."""
-    if name not in FEATURE_SETS:
-        raise ConfigError(f"unknown feature set {name!r} (--features); known: {', '.join(FEATURE_SETS)}")
-    return name
 
 
 LOOKAHEAD_M = (5.0, 10.0, 20.0)
@@ -158,3 +138,171 @@ def route_features_path(pts, sl, s_m, x, y, yaw, lateral_m, to_entry_m, to_exit_
 
 
 LOOKAHEAD_ARRAY = np.array(LOOKAHEAD_M)
+
+NO_EGO_EXTRA = np.zeros(0)
+"""The ego's extra columns of a feature set without any."""
+NO_AGENT_EXTRA = np.zeros((0, 0))
+"""The agents' extra columns of a feature set without any (the kernels test ``shape[1]``)."""
+
+
+@dataclass(frozen=True)
+class FeatureBlock:
+    """Columns a feature set appends to the ego's row or to every agent's row.
+
+    ``key`` names both the dataset column that stores the block (``gcil.dataset``) and the
+    :class:`~sumo_bridge.episode.Observation` method that computes it for one step (cached
+    there, compiled where it runs every step): ``(len(columns),)`` for an ego block,
+    ``(N, len(columns))`` for an agent block."""
+
+    key: str
+    columns: tuple[str, ...]
+
+    def of(self, obs) -> np.ndarray:
+        return getattr(obs, self.key)()
+
+
+ROUTE = FeatureBlock("route_features", ROUTE_FEATURES)
+CONFLICT = FeatureBlock("conflict_features", CONFLICT_FEATURES)
+
+
+@dataclass(frozen=True)
+class FeatureSet:
+    """What a model sees: ``x_ego`` then its ``ego_blocks``; per agent ``x_i`` then its
+    ``agent_blocks``. The one place a feature set is defined; every tool asks it (widths,
+    dataset columns, a step's rows, what a checkpoint records) instead of its name."""
+
+    name: str
+    ego_blocks: tuple[FeatureBlock, ...] = ()
+    agent_blocks: tuple[FeatureBlock, ...] = ()
+    doc: str = ""
+
+    @property
+    def blocks(self) -> tuple[FeatureBlock, ...]:
+        return self.ego_blocks + self.agent_blocks
+
+    @property
+    def ego_extra_width(self) -> int:
+        return sum(len(b.columns) for b in self.ego_blocks)
+
+    @property
+    def agent_extra_width(self) -> int:
+        return sum(len(b.columns) for b in self.agent_blocks)
+
+    @property
+    def ego_width(self) -> int:
+        """Width of the ego's row: ``x_ego`` (6) and the ego blocks (16 with the route features)."""
+        return len(EGO_FEATURES) + self.ego_extra_width
+
+    @property
+    def agent_width(self) -> int:
+        """Width of an agent's row: ``x_i`` (6) and the agent blocks (13 with the conflict features)."""
+        return len(AGENT_FEATURES) + self.agent_extra_width
+
+    # one step, from a bridge Observation
+    def ego_extra(self, obs) -> np.ndarray:
+        """The ego blocks of one step, (ego_extra_width,)."""
+        if not self.ego_blocks:
+            return NO_EGO_EXTRA
+        if len(self.ego_blocks) == 1:
+            return self.ego_blocks[0].of(obs)
+        return np.concatenate([b.of(obs) for b in self.ego_blocks])
+
+    def agent_extra(self, obs) -> np.ndarray:
+        """The agent blocks of one step, (N, agent_extra_width), or (0, 0) without any."""
+        if not self.agent_blocks:
+            return NO_AGENT_EXTRA
+        if len(self.agent_blocks) == 1:
+            return self.agent_blocks[0].of(obs)
+        return np.hstack([b.of(obs) for b in self.agent_blocks])
+
+    def ego_row(self, obs) -> np.ndarray:
+        x_ego = obs.features()[0]
+        return np.concatenate([x_ego, self.ego_extra(obs)]) if self.ego_blocks else x_ego
+
+    def agent_rows(self, obs) -> np.ndarray:
+        x_agents = obs.features()[1]
+        return np.hstack([x_agents, self.agent_extra(obs)]) if self.agent_blocks else x_agents
+
+    # datasets (a mapping of column name -> array, gcil.dataset's schema)
+    def missing(self, columns) -> list[str]:
+        """The dataset columns this set needs that ``columns`` lacks."""
+        return [b.key for b in self.blocks if b.key not in columns]
+
+    def ego_inputs(self, arrays) -> np.ndarray:
+        """(T, ego_width): every step's ego row from a dataset's columns."""
+        if not self.ego_blocks:
+            return arrays["ego_features"]
+        return np.concatenate([arrays["ego_features"]] + [arrays[b.key] for b in self.ego_blocks], axis=1)
+
+    def agent_inputs(self, arrays) -> np.ndarray:
+        """(A, agent_width): every agent row from a dataset's columns."""
+        if not self.agent_blocks:
+            return arrays["agent_features"]
+        return np.concatenate([arrays["agent_features"]] + [arrays[b.key] for b in self.agent_blocks], axis=1)
+
+    # checkpoints
+    def checkpoint_fields(self) -> dict:
+        """What a checkpoint records of this set (the paper's set: nothing, as before sets existed)."""
+        if not self.blocks:
+            return {}
+        return {"feature_set": self.name, **{b.key: list(b.columns) for b in self.blocks}}
+
+    def matches(self, blob: dict) -> bool:
+        """Whether a checkpoint's recorded columns are the ones this version computes."""
+        return all(blob.get(b.key) == list(b.columns) for b in self.blocks)
+
+
+FEATURE_SETS: dict[str, FeatureSet] = {}
+"""Registered feature sets by name (:func:`register_feature_set`)."""
+
+
+def register_feature_set(fs: FeatureSet) -> FeatureSet:
+    """Make ``fs`` known to every tool. Its extra widths must differ from every other set's:
+    a model records them (``route_dim``, ``conflict_dim``) and is matched to its set by them."""
+    if fs.name in FEATURE_SETS:
+        raise ConfigError(f"feature set {fs.name!r} is registered twice")
+    for other in FEATURE_SETS.values():
+        if (other.ego_extra_width, other.agent_extra_width) == (fs.ego_extra_width, fs.agent_extra_width):
+            raise ConfigError(f"feature set {fs.name!r} has the widths of {other.name!r}; give it other columns")
+    FEATURE_SETS[fs.name] = fs
+    return fs
+
+
+def feature_set(name: "str | FeatureSet") -> FeatureSet:
+    """The registered set called ``name`` (a set passes through); a one-line error naming them otherwise."""
+    if isinstance(name, FeatureSet):
+        return name
+    fs = FEATURE_SETS.get(name) if isinstance(name, str) else None
+    if fs is None:
+        raise ConfigError(f"unknown feature set {name!r} (--features); known: {', '.join(FEATURE_SETS)}")
+    return fs
+
+
+def check_feature_set(name: str) -> str:
+    """``name`` if it is a registered feature set; a one-line error naming them otherwise."""
+    return feature_set(name).name
+
+
+def by_widths(ego_extra: int, agent_extra: int) -> FeatureSet:
+    """The registered set with these extra widths (a model's ``route_dim`` / ``conflict_dim``)."""
+    for fs in FEATURE_SETS.values():
+        if (fs.ego_extra_width, fs.agent_extra_width) == (ego_extra, agent_extra):
+            return fs
+    raise ConfigError(f"no feature set adds {ego_extra} ego and {agent_extra} agent columns; "
+                      f"known: {', '.join(FEATURE_SETS)}")
+
+
+def all_blocks() -> tuple[tuple[FeatureBlock, ...], tuple[FeatureBlock, ...]]:
+    """(ego blocks, agent blocks) of every registered set, each once, in registration
+    order: what the collector records so that one dataset trains any feature set."""
+    ego = dict.fromkeys(b for fs in FEATURE_SETS.values() for b in fs.ego_blocks)
+    agent = dict.fromkeys(b for fs in FEATURE_SETS.values() for b in fs.agent_blocks)
+    return tuple(ego), tuple(agent)
+
+
+PAPER = register_feature_set(FeatureSet("paper", doc="``x_ego`` and ``x_i`` as defined above (the paper's)."))
+register_feature_set(FeatureSet("route", (ROUTE,), doc="``paper``, ``x_ego`` extended by :data:`ROUTE_FEATURES`."))
+register_feature_set(FeatureSet(
+    "conflict", (ROUTE,), (CONFLICT,),
+    doc="``route``, each agent's ``x_i`` extended by :data:`CONFLICT_FEATURES` (where its possible "
+        "paths meet the ego's: :mod:`sumo_bridge.conflict`)."))

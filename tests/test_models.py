@@ -6,7 +6,10 @@ import torch
 from gcil import checkpoint as C
 from gcil.batching import pad_steps, with_adjacency
 from gcil.graphs import STRATEGIES, adjacency
-from gcil.models import GCIL, KINDS, make_model, nearest_agents
+from gcil.kinds import KINDS
+from gcil.kinds.gcil import GCIL
+from gcil.kinds.nn_cil import nearest_agents
+from gcil.models import make_model
 from gcil.policy import LearnedPolicy
 from sumo_bridge.errors import ConfigError
 
@@ -258,7 +261,7 @@ def test_conflict_models_widen_every_agent_row_and_answer_to_it(tmp_path):
 def test_nn_cil_conflict_order_puts_agents_with_a_zone_first_in_every_backend():
     """order="conflict": the slots hold the agents with a conflict zone first (each group
     by distance); the numba, numpy and torch paths agree, and the order changes the input."""
-    from gcil.models import nearest_agents
+    from gcil.kinds.nn_cil import nearest_agents
     torch.manual_seed(4)
     rng = np.random.default_rng(8)
     m = make_model("nn-cil", "conflict", order="conflict")
@@ -314,7 +317,7 @@ def test_nn_cil_slot_encoder_agrees_in_every_backend_and_leaves_empty_slots_empt
     """node_encoder for NN-CIL: [x_ego, x_i] of each filled slot through a shared MLP, empty
     slots zero; numba (one kernel up to two layers, layer by layer deeper) = numpy = torch,
     with fewer agents than slots, none, and more."""
-    from gcil.models import nearest_agents
+    from gcil.kinds.nn_cil import nearest_agents
     torch.manual_seed(6)
     rng = np.random.default_rng(10)
     m = make_model("nn-cil", "conflict", node_encoder=widths, order="conflict")

@@ -78,20 +78,21 @@ def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
     sum aggregation and the conflict features (gcil_act_encoded), NN-CIL and Set-CIL."""
     from gcil._fast import NO_EXTRA, observe
     pol = make_policy(kind, checkpoint_set=checkpoint_set)
-    assert pol.route == pol.conflict == (checkpoint_set == "family")
+    route_on, conflict_on = bool(pol.features.ego_blocks), bool(pol.features.agent_blocks)
+    assert route_on == conflict_on == (checkpoint_set == "family")
     if kind == "gcil":
-        assert (pol._fast.encoded is not None and not pol._fast.fused) == (checkpoint_set == "family")
+        assert (pol._fast.perception.encoded is not None and not pol._fast.perception.fused) == (checkpoint_set == "family")
     rng = np.random.default_rng(2)
     for n in (0, 1, 5, 9):
         ego = np.array([rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-math.pi, math.pi), rng.uniform(0, 9),
                         rng.uniform(-0.2, 0.2), rng.uniform(-40, 40), rng.uniform(-40, 40), 8.0])
         agents = np.column_stack([rng.uniform(-40, 40, (n, 2)), rng.uniform(-math.pi, math.pi, n), rng.uniform(0, 12, n)])
-        route = rng.uniform(-20, 20, 10) if pol.route else np.zeros(0)
-        extra = rng.uniform(-20, 20, (n, 7)) if pol.conflict else NO_EXTRA
+        route = rng.uniform(-20, 20, 10) if route_on else np.zeros(0)
+        extra = rng.uniform(-20, 20, (n, 7)) if conflict_on else NO_EXTRA
         xe, xa, pos = observe(ego, agents)
         np.testing.assert_allclose(xe, F.ego_features(*ego[:5], tuple(ego[5:7]), ego[7]), rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(xa, F.agent_features(*ego[:5], agents), rtol=1e-12, atol=1e-12)
-        rows = np.hstack([xa, extra]) if pol.conflict else xa
+        rows = np.hstack([xa, extra]) if conflict_on else xa
         for branch, command in enumerate(("forward", "left", "right")):
             fused = pol._fast.act_raw(ego, agents, route, branch, extra)
             ref = pol._np(*pol_inputs(pol, np.concatenate([xe, route]), rows, pos), branch)
@@ -100,7 +101,7 @@ def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
 
 def pol_inputs(pol, xe, xa, pos):
     from gcil.graphs import adjacency
-    adj = adjacency(pos, strategy=pol.graph, alpha_m=pol.alpha_m, normalise=pol.normalise) if pol._gcil else None
+    adj = adjacency(pos, strategy=pol.graph, alpha_m=pol.alpha_m, normalise=pol.normalise) if pol._graph else None
     return xe, xa, adj
 
 
