@@ -24,7 +24,7 @@ features give each agent node that relation directly, from the junction's map on
 Conflict zones are the expert's (:func:`sumo_bridge.expert.conflict_zones`: where the
 two centrelines come closer than half the summed widths plus a margin). Pure numpy and
 numba: no SUMO here. The per-step call is compiled (:func:`_conflict_kernel`) and
-tested equal to the plain-Python :func:`conflict_features_reference`.
+tested equal to the plain-Python computation in the tests' oracles.
 """
 from __future__ import annotations
 
@@ -120,26 +120,3 @@ def conflict_features(obs) -> np.ndarray:
     path = obs.path
     return _conflict_kernel(obs.agent_array(), table.indices(obs.agents), path._pts, path._s, *table.arrays(),
                             obs.path_s_m, obs.ego.speed, _HALF_EGO_M, _LANE_MATCH_M)
-
-
-def conflict_features_reference(obs) -> np.ndarray:
-    """:func:`conflict_features` in plain Python, through the expert's own movement choice
-    (:meth:`ExpertPolicy._agent_moves`) and zones (the reference the kernel is tested against)."""
-    out = np.zeros((len(obs.agents), len(CONFLICT_FEATURES)))
-    half_e, s_e, v_e = 0.5 * _MAP.ego_cfg.length_m, obs.path_s_m, obs.ego.speed
-    for i, a in enumerate(obs.agents):
-        p = obs.path.project(a.x, a.y)
-        out[i, :6] = (_clip(p.s_m - s_e, -CLIP_M, CLIP_M), _clip(p.lateral_m, -LAT_CLIP_M, LAT_CLIP_M),
-                      CLIP_M, CLIP_M, T_CLIP_S, T_CLIP_S)
-        plan = obs.plans.get(a.id)
-        if plan is None:
-            continue
-        live = [(max(z.a0 - pa.s_m, 0.0) / max(a.speed, MIN_SPEED_MPS), z.e0 - s_e, z.a0 - pa.s_m)
-                for m, pa in _MAP._agent_moves(a, plan) for z in _MAP._zones_of(obs.movement, m, a.width)
-                if not (s_e - half_e > z.e1 or pa.s_m - 0.5 * a.length > z.a1)]
-        if live:
-            _, d_e, d_a = min(live, key=lambda r: (r[0], r[1]))
-            out[i, 2:] = (_clip(d_e, -CLIP_M, CLIP_M), _clip(d_a, -CLIP_M, CLIP_M),
-                          _clip(d_e / max(v_e, MIN_SPEED_MPS), 0.0, T_CLIP_S),
-                          _clip(d_a / max(a.speed, MIN_SPEED_MPS), 0.0, T_CLIP_S), 1.0)
-    return out

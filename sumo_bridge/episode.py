@@ -127,14 +127,6 @@ class Observation:
         ``[x_i, c_i]`` (N, 13) for ``conflict``."""
         return F.feature_set(feature_set).agent_rows(self)
 
-    def route_features_reference(self) -> np.ndarray:
-        """:meth:`route_features` through :meth:`Polyline.point_at` and
-        :func:`sumo_bridge.features.route_features` (the plain-Python reference)."""
-        e, path, s, move = self.ego, self.path, self.path_s_m, self.movement
-        ahead = [path.point_at(s + d)[:2] for d in F.LOOKAHEAD_M]
-        return F.route_features(e.x, e.y, e.yaw, self.lateral_m, path.point_at(s)[2], ahead, move.entry_s_m - s,
-                                move.exit_s_m - s)
-
     def node_features(self) -> np.ndarray:
         return F.node_features(*self.features())
 

@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from operator import attrgetter
-from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -100,17 +99,6 @@ class ExpertConfig:
 INTENTS = ("known", "any")
 
 
-class _Crossing(NamedTuple):
-    """A crossing agent as the expert sees it this step."""
-
-    agent: object
-    s_m: float
-    """The agent's progress along its own path (m)."""
-    top_mps: float
-    accel_mps2: float
-    zones: tuple
-
-
 @dataclass(frozen=True)
 class Zone:
     """A conflict zone: ego arc lengths [e0, e1] and agent arc lengths [a0, a1] (m)."""
@@ -126,8 +114,8 @@ def conflict_zones(ego_move, agent_move, ego_width: float, agent_width: float,
                    margin: float, step_m: float = 0.5) -> tuple[Zone, ...]:
     """Stretches where the two movements' centrelines are closer than the clearance: the
     ego path sampled every ``step_m``, each sample projected onto the agent's path, in one
-    compiled call (:func:`_zone_runs`; the arithmetic of :func:`conflict_zones_reference`,
-    tested equal)."""
+    compiled call (:func:`_zone_runs`; tested equal to the plain-Python scan in the
+    tests' oracles)."""
     ego, agent = ego_move.path, agent_move.path
     clearance = 0.5 * (ego_width + agent_width) + margin
     runs = _zone_runs(ego._pts, ego._s, agent._pts, agent._s, np.arange(0.0, ego.length, step_m), clearance)
@@ -157,25 +145,17 @@ def _zone_runs(ep, es, ap, asl, samples, clearance):
     return out[:k + 1] if inside else out[:k]
 
 
-def conflict_zones_reference(ego_move, agent_move, ego_width: float, agent_width: float,
-                             margin: float, step_m: float = 0.5) -> tuple[Zone, ...]:
-    """:func:`conflict_zones` in plain Python (the reference the compiled runs are tested against)."""
-    ego, agent = ego_move.path, agent_move.path
-    clearance = 0.5 * (ego_width + agent_width) + margin
-    samples = np.arange(0.0, ego.length, step_m)
-    zones, run = [], []
-    for s in samples:
-        x, y, _ = ego.point_at(float(s))
-        p = agent.project(x, y)
-        ax, ay, _ = agent.point_at(p.s_m)
-        if math.hypot(ax - x, ay - y) < clearance:
-            run.append((float(s), p.s_m))
-        elif run:
-            zones.append(run)
-            run = []
-    if run:
-        zones.append(run)
-    return tuple(Zone(r[0][0], r[-1][0], min(a for _, a in r), max(a for _, a in r)) for r in zones)
+PARAMS = (("expert", "margin_s"), ("expert", "pressed_margin_s"), ("expert", "zone_margin_m"),
+          ("expert", "stop_buffer_m"), ("expert", "merge_clear_m"), ("expert", "startup_delay_s"),
+          ("expert", "stopped_mps"), ("expert", "committed_mps"), ("expert", "min_gap_m"), ("ego", "max_accel_mps2"),
+          ("ego", "length_m"), ("expert", "comfort_brake_mps2"), ("ego", "width_m"), ("expert", "headway_s"),
+          ("expert", "follower_horizon_s"), ("expert", "lane_match_m"), ("expert", "agent_accel_mps2"))
+"""The parameter record the compiled decision reads (``p``): (config, field) of
+:class:`ExpertConfig` (``expert``) and :class:`~sumo_bridge.config.EgoConfig` (``ego``), in
+order; the kernels index it by the names below (compile-time constants), never by a
+bare position. A flat float array rather than a named tuple: numba unboxes an array
+argument in one step, a tuple field by field, and the decision runs every step."""
+(MARGIN_S, PRESSED_MARGIN_S, ZONE_MARGIN_M, STOP_BUFFER_M, MERGE_CLEAR_M, STARTUP_DELAY_S, STOPPED_MPS, COMMITTED_MPS, MIN_GAP_M, EGO_ACCEL_MPS2, EGO_LENGTH_M, COMFORT_BRAKE_MPS2, EGO_WIDTH_M, HEADWAY_S, FOLLOWER_HORIZON_S, LANE_MATCH_M, AGENT_ACCEL_MPS2) = range(len(PARAMS))
 
 
 @njit(cache=True)
@@ -279,14 +259,10 @@ class ExpertPolicy:
         return hit[3] if packed else hit[0]
 
     def _params(self) -> np.ndarray:
-        """The configuration the compiled decision (:func:`_decide`) reads, in its order."""
+        """The configuration the compiled decision reads, as the record :data:`PARAMS` names."""
         if self._packed_params is None:
-            c, e = self.cfg, self.ego_cfg
-            self._packed_params = np.array([
-                c.margin_s, c.pressed_margin_s, c.zone_margin_m, c.stop_buffer_m, c.merge_clear_m,
-                c.startup_delay_s, c.stopped_mps, c.committed_mps, c.min_gap_m, e.max_accel_mps2,
-                e.length_m, c.comfort_brake_mps2, e.width_m, c.headway_s, c.follower_horizon_s, c.lane_match_m,
-                c.agent_accel_mps2], dtype=float)
+            src = {"expert": self.cfg, "ego": self.ego_cfg}
+            self._packed_params = np.array([getattr(src[where], field) for where, field in PARAMS], dtype=float)
         return self._packed_params
 
     # -- the decision -----------------------------------------------------------
@@ -294,8 +270,8 @@ class ExpertPolicy:
         """(target speed m/s, distance the ego centre must stop within m or inf, whether a
         follower is about to reach the ego). One compiled call (:func:`_decide_all`) over
         the trial's table of agents, their candidate paths and conflict zones
-        (:class:`_TrialTable`): the same arithmetic as :meth:`target_speed_reference`,
-        tested equal."""
+        (:class:`_TrialTable`): tested equal to the plain-Python decision in the tests'
+        oracles (``tests/oracles.py``)."""
         if not obs.agents:
             return obs.preferred_speed_mps, math.inf, False
         table = self._table
@@ -308,188 +284,11 @@ class ExpertPolicy:
             obs.ego.speed, obs.preferred_speed_mps, self._params())
         return target, must_stop_at, close
 
-    def target_speed_reference(self, obs) -> tuple[float, float, bool]:
-        """:meth:`target_speed` in plain Python (the reference the compiled path is tested against)."""
-        target, followers_close, crossing = self._leaders_and_followers(obs)
-        crossing = self._crossing_zones(obs, crossing)
-        v_go = self._go_speed(obs, target, crossing)
-        must_stop_at = self._stop_distance(obs, crossing, v_go, followers_close)
-        if must_stop_at < math.inf:
-            must_stop_at = self._back_off(obs, crossing, must_stop_at)
-            d = max(0.0, must_stop_at)
-            target = min(target, math.sqrt(2.0 * self.cfg.comfort_brake_mps2 * d))
-        return target, must_stop_at, followers_close
-
-    def _leaders_and_followers(self, obs) -> tuple[float, bool, list]:
-        """Agents on the ego's own stretch: leaders cap the speed, followers press it.
-        Returns (speed the leaders allow, a follower is about to reach the ego, the other
-        agents with their plans)."""
-        cfg, ego_cfg, e = self.cfg, self.ego_cfg, obs.ego
-        s_e, half_e = obs.path_s_m, 0.5 * ego_cfg.length_m
-        target = obs.preferred_speed_mps
-        followers_close = False
-        crossing = []
-        # where each agent is relative to the ego's path (one compiled call for all)
-        projections = obs.path.project_all(obs.agent_array()) if obs.agents else ()
-        for a, pe in zip(obs.agents, projections):
-            plan = obs.plans.get(a.id)
-            if plan is None:
-                continue
-            aligned = math.cos(a.yaw - pe.heading) > 0.7
-            on_path = abs(pe.lateral_m) < 0.5 * (ego_cfg.width_m + a.width) + 0.3 and aligned
-            if on_path and pe.s_m > s_e:
-                # leader: keep a gap and a headway
-                gap = pe.s_m - s_e - half_e - 0.5 * a.length - cfg.min_gap_m
-                # min/max written out (each exactly the builtin's choice): this runs per agent and step
-                headway = 1e-3 if 1e-3 > cfg.headway_s else cfg.headway_s
-                v_follow = a.speed + (gap - cfg.headway_s * e.speed) / headway
-                room = 2.0 * cfg.comfort_brake_mps2 * (0.0 if 0.0 > gap else gap)
-                v_safe = math.sqrt((room if room > 0.0 else 0.0) + a.speed * a.speed)
-                v = v_safe if v_safe < v_follow else v_follow
-                v = v if v > 0.0 else 0.0
-                target = v if v < target else target
-            elif on_path:
-                # follower on our stretch: would it reach a stopped ego soon?
-                gap = s_e - pe.s_m - half_e - 0.5 * a.length
-                if gap < cfg.follower_horizon_s * a.speed:
-                    followers_close = True
-            else:
-                crossing.append((a, plan))
-        return target, followers_close, crossing
-
     def _candidates(self, plan) -> tuple:
         """The movements an agent with ``plan`` may be on: its own, the lane-level
         alternatives between the same edges, and with ``intent="any"`` those to its
         approach's other exits."""
         return (plan.movement,) + plan.alternatives + (plan.possible if self.cfg.intent == "any" else ())
-
-    def _agent_moves(self, a, plan) -> list:
-        """The movements agent ``a`` may be on now, each with its projection onto it."""
-        cfg = self.cfg
-        cands = self._candidates(plan)
-        if len(cands) == 1:
-            return [(plan.movement, plan.movement.path.project(a.x, a.y))]
-        moves = [(m, m.path.project(a.x, a.y)) for m in cands]
-        m0, p0 = min(moves, key=lambda mp: abs(mp[1].lateral_m))
-        if p0.s_m > m0.entry_s_m:
-            moves = [(m, p) for m, p in moves if abs(p.lateral_m) <= max(abs(p0.lateral_m), cfg.lane_match_m)]
-        return moves
-
-    def _crossing_zones(self, obs, crossing) -> list:
-        """Per crossing agent and movement it may be on, once: (agent, its progress on that
-        path, top speed, acceleration, zones). On a multi-lane road the agent may be on
-        another lane than planned: SUMO changes lanes from one step to the next, so before
-        its junction entry every lane-level movement between its edges counts; inside the
-        junction the nearest one and any within ``lane_match_m``. With ``intent="any"`` the
-        movements to the agent's other exits count the same way."""
-        cfg, ego_move = self.cfg, obs.movement
-        out = []
-        for a, plan in crossing:
-            top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
-            out += [_Crossing(a, p.s_m, top, cfg.agent_accel_mps2, self._zones_of(ego_move, m, a.width))
-                    for m, p in self._agent_moves(a, plan)]
-        return out
-
-    def _go_speed(self, obs, target: float, crossing) -> float:
-        """Going on means at most what the leaders allow: the zones are timed with that
-        speed; an agent that will merge in ahead of the ego caps it as well."""
-        cfg, e = self.cfg, obs.ego
-        s_e, half_e, goal_s = obs.path_s_m, 0.5 * self.ego_cfg.length_m, obs.goal_s_m
-        v_go = max(min(obs.preferred_speed_mps, target), 1.0)
-        for a, s_a, top, accel, zones in crossing:
-            for z in zones:
-                if self._is_merge(z) and z.e0 < goal_s \
-                        and z.a0 + 0.5 * a.length >= s_a and z.e0 + half_e > s_e:
-                    if not self._stays_ahead(e.speed, v_go, s_e - z.e0, a.speed, a.speed if a.speed > top else top, accel,
-                                             s_a - z.a0, half_e + 0.5 * a.length, goal_s - z.e0,
-                                             cfg.startup_delay_s if a.speed < cfg.stopped_mps else 0.0):
-                        v_go = max(min(v_go, max(a.speed, min(top, 4.0))), 1.0)
-        return v_go
-
-    def _stop_distance(self, obs, crossing, v_go: float, followers_close: bool) -> float:
-        """Gap acceptance over every zone ahead: the distance (ego centre) within which the
-        ego must stop to yield, or inf when it can go."""
-        must_stop_at = math.inf
-        margin = self.cfg.pressed_margin_s if followers_close else self.cfg.margin_s
-        for c in crossing:
-            for z in c.zones:
-                if self._must_yield(obs, c, z, v_go, margin):
-                    d_in = z.e0 - 0.5 * self.ego_cfg.length_m - obs.path_s_m
-                    must_stop_at = min(must_stop_at, d_in - self.cfg.stop_buffer_m)
-        return must_stop_at
-
-    def _must_yield(self, obs, c: "_Crossing", z: Zone, v_go: float, margin: float) -> bool:
-        """Whether the ego, going now at up to ``v_go``, would meet agent ``c`` in zone ``z``."""
-        cfg, ego_cfg, e = self.cfg, self.ego_cfg, obs.ego
-        a, s_a, top = c.agent, c.s_m, c.top_mps
-        s_e, half_e, goal_s = obs.path_s_m, 0.5 * ego_cfg.length_m, obs.goal_s_m
-        half_a = 0.5 * a.length
-        stopped = a.speed < cfg.stopped_mps
-        e0 = z.e0
-        e1 = goal_s if goal_s < z.e1 else z.e1  # min/max written out here: per zone and step
-        if e0 > goal_s:
-            return False
-        d_in = e0 - half_e - s_e
-        d_out = e1 + half_e - s_e
-        if d_out <= 0.0:
-            return False  # the ego is past this zone
-        a_in = z.a0 - half_a - s_a
-        # the agent has cleared a zone once its rear is past it, or, where the
-        # paths merge into one lane, past the merge point (then it leads the ego)
-        a_clear = z.a0 + cfg.merge_clear_m
-        a_out = (a_clear if a_clear < z.a1 else z.a1) + half_a - s_a
-        if a_out <= 0.0:
-            return False  # the agent is past this zone
-        top = a.speed if a.speed > top else top
-        t_a_in = _time_to_cover(a_in, a.speed, c.accel_mps2, top)
-        if stopped and a_in > 0.0:
-            t_a_in += cfg.startup_delay_s
-        t_a_out = a_out / a.speed if a.speed > 0.3 else math.inf
-        if d_in <= 0.0:
-            if e.speed > cfg.committed_mps or d_in < -cfg.zone_margin_m:
-                return False  # committed: the ego's front is inside the zone
-            d_in = 0.0  # barely inside and slow: hold here unless the gap allows going
-        t_go_in = _time_to_cover(d_in, e.speed, ego_cfg.max_accel_mps2, v_go)
-        t_go_out = _time_to_cover(d_out, e.speed, ego_cfg.max_accel_mps2, v_go)
-        if self._is_merge(z):
-            # a shared lane from here on: going first is fine if the agent, which
-            # ignores the ego, never closes in on it before the ego's goal
-            if self._stays_ahead(e.speed, v_go, s_e - e0, a.speed, top, c.accel_mps2,
-                                 s_a - z.a0, half_e + half_a, goal_s - e0,
-                                 cfg.startup_delay_s if stopped and a_in > 0 else 0.0):
-                return False
-        elif t_go_out + margin <= t_a_in:
-            return False  # clears the zone before the agent arrives
-        if t_go_in >= t_a_out + margin:
-            return False  # arrives after the agent has left
-        return True
-
-    def _back_off(self, obs, crossing, must_stop_at: float) -> float:
-        """Never stop with the front inside another conflict zone: back off before it."""
-        half_e, s_e, buf = 0.5 * self.ego_cfg.length_m, obs.path_s_m, self.cfg.stop_buffer_m
-        spans = sorted({(z.e0, z.e1) for c in crossing for z in c.zones})
-        moved = True
-        while moved:
-            moved = False
-            front = s_e + must_stop_at + half_e
-            for e0, e1 in spans:
-                if e0 < front <= e1 + self.ego_cfg.length_m and e0 - half_e - s_e - buf > -half_e:
-                    new = e0 - half_e - s_e - buf
-                    if new < must_stop_at - 1e-6:
-                        must_stop_at, moved = new, True
-        return must_stop_at
-
-    def _is_merge(self, z: Zone) -> bool:
-        """A long zone: the two paths share a lane from the merge point on."""
-        return z.e1 - z.e0 > 2.0 * self.cfg.merge_clear_m
-
-    def _stays_ahead(self, v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay) -> bool:
-        """Simulate ego (going now) and agent along a shared lane, positions relative to
-        the merge point; True if the agent stays ``min_gap_m`` behind until the ego's goal
-        (:func:`_stays_ahead_sim`, compiled)."""
-        return _stays_ahead_sim(float(v_e), float(v_pref), float(u_e), float(v_a), float(v_top), float(accel_a),
-                                float(u_a), float(half_sum), float(u_goal), float(delay), self.cfg.min_gap_m,
-                                self.ego_cfg.max_accel_mps2)
 
     def act(self, obs, command: str) -> tuple[float, float]:
         steer = pursuit_steer(obs, self.ego_cfg, self.pursuit)
@@ -559,10 +358,11 @@ def _leaders(s, lat, head, agents, dims, s_e, half_e, ego_w, ego_speed, v_pref, 
 
 @njit(cache=True)
 def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, ego_speed, v_go, margin, p):
-    """:meth:`ExpertPolicy._must_yield` for one zone ``e0, e1, a0, a1`` and one agent
-    (``p``: :meth:`ExpertPolicy._params`); the same arithmetic in the same order."""
-    zone_margin, merge_clear, startup, stopped_mps, committed = p[2], p[4], p[5], p[6], p[7]
-    ego_accel, half_e = p[9], 0.5 * p[10]
+    """The oracle's ``_must_yield`` (tests/oracles.py) for one zone ``e0, e1, a0, a1`` and one agent
+    (``p``: the record :data:`PARAMS`); the oracle's arithmetic in the same order."""
+    zone_margin, merge_clear, startup = p[ZONE_MARGIN_M], p[MERGE_CLEAR_M], p[STARTUP_DELAY_S]
+    stopped_mps, committed = p[STOPPED_MPS], p[COMMITTED_MPS]
+    ego_accel, half_e = p[EGO_ACCEL_MPS2], 0.5 * p[EGO_LENGTH_M]
     half_a = 0.5 * a_len
     stopped = a_speed < stopped_mps
     e1c = goal_s if goal_s < e1 else e1
@@ -590,7 +390,7 @@ def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, 
     t_go_out = _time_to_cover(d_out, ego_speed, ego_accel, v_go)
     if e1 - e0 > 2.0 * merge_clear:  # a merge: going first is fine if the agent never closes in
         if _stays_ahead_sim(ego_speed, v_go, s_e - e0, a_speed, top, accel, s_a - a0, half_e + half_a,
-                            goal_s - e0, startup if stopped and a_in > 0 else 0.0, p[8], ego_accel):
+                            goal_s - e0, startup if stopped and a_in > 0 else 0.0, p[MIN_GAP_M], ego_accel):
             return False
     elif t_go_out + margin <= t_a_in:
         return False  # clears the zone before the agent arrives
@@ -606,8 +406,9 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
     (M, 4) ``e0, e1, a0, a1`` of every crossing movement in turn, ``rows`` one per such
     movement ``s_a, speed, length, top, accel, its zone count``. Returns (target speed,
     stop distance or inf)."""
-    margin_s, pressed, stop_buffer, merge_clear, startup, stopped_mps = p[0], p[1], p[3], p[4], p[5], p[6]
-    min_gap, ego_accel, ego_len, brake = p[8], p[9], p[10], p[11]
+    margin_s, pressed, stop_buffer = p[MARGIN_S], p[PRESSED_MARGIN_S], p[STOP_BUFFER_M]
+    merge_clear, startup, stopped_mps = p[MERGE_CLEAR_M], p[STARTUP_DELAY_S], p[STOPPED_MPS]
+    min_gap, ego_accel, ego_len, brake = p[MIN_GAP_M], p[EGO_ACCEL_MPS2], p[EGO_LENGTH_M], p[COMFORT_BRAKE_MPS2]
     half_e = 0.5 * ego_len
     m = zones.shape[0]
     owner = np.empty(m, np.int64)
@@ -665,7 +466,7 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
 def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep):
     """Which of an agent's ``nc`` candidate movements (table rows ``c0``...) it may be on
     (``keep``) and its progress along each (``s_c``; ``lat_c`` its offsets, both buffers
-    of at least ``nc``), as :meth:`ExpertPolicy._agent_moves` picks them: the nearest path
+    of at least ``nc``), as the oracle's ``_agent_moves`` picks them: the nearest path
     (the first of equals) and, once past its junction entry, any within ``lane_match`` or
     its distance; before it, all."""
     best = 0
@@ -684,10 +485,10 @@ def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep):
 @njit(cache=True)
 def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
     """The crossing agents' movements as :func:`_decide` takes them (``zones``, ``rows``):
-    :meth:`ExpertPolicy._agent_moves` over the trial table. An agent with several
+    the oracle's ``_agent_moves`` over the trial table. An agent with several
     candidate movements is on the nearest (the first of equals) and, once past its
     junction entry, on any within ``lane_match_m`` or its distance; before it, on all."""
-    lane_match, accel = p[15], p[16]
+    lane_match, accel = p[LANE_MATCH_M], p[AGENT_ACCEL_MPS2]
     n_rows, n_zones = 0, 0
     for i in range(agents.shape[0]):
         if cross[i]:
@@ -733,8 +534,8 @@ def _decide_all(agents, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall,
         head[i] = eh[j]
         if idx[i] >= 0:
             dims[i, 0], dims[i, 1], dims[i, 2] = sizes[idx[i], 0], sizes[idx[i], 1], 1.0
-    target, close, cross = _leaders(s, lat, head, agents, dims, s_e, 0.5 * p[10], p[12], ego_speed, v_pref, p[8],
-                                    p[13], p[11], p[14])
+    target, close, cross = _leaders(s, lat, head, agents, dims, s_e, 0.5 * p[EGO_LENGTH_M], p[EGO_WIDTH_M], ego_speed,
+                                    v_pref, p[MIN_GAP_M], p[HEADWAY_S], p[COMFORT_BRAKE_MPS2], p[FOLLOWER_HORIZON_S])
     zones, rows = _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p)
     target, must = _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, close, p)
     return target, must, close

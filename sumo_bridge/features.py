@@ -88,30 +88,12 @@ ROUTE_FEATURES = ("lateral", "heading_err") + tuple(f"ahead{int(d)}_{ax}" for d 
 """
 
 
-def route_features(x: float, y: float, yaw: float, lateral_m: float, path_heading: float,
-                   ahead_xy, to_entry_m: float, to_exit_m: float) -> np.ndarray:
-    """``r`` (10,) from the ego pose and its reference path (see :data:`ROUTE_FEATURES`).
-
-    ``ahead_xy``: the world points of the path at :data:`LOOKAHEAD_M` ahead, (3, 2)."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    out = np.empty(len(ROUTE_FEATURES))
-    out[0] = lateral_m
-    out[1] = math.atan2(math.sin(yaw - path_heading), math.cos(yaw - path_heading))
-    for k, (px, py) in enumerate(ahead_xy):
-        dx, dy = px - x, py - y
-        out[2 + 2 * k] = c * dx + s * dy
-        out[3 + 2 * k] = -s * dx + c * dy
-    out[-2] = min(max(to_entry_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
-    out[-1] = min(max(to_exit_m, -ROUTE_CLIP_M), ROUTE_CLIP_M)
-    return out
-
-
 @njit(cache=True)
 def route_features_path(pts, sl, s_m, x, y, yaw, lateral_m, to_entry_m, to_exit_m, ahead_m, clip_m):
-    """:func:`route_features` with the path given as its points ``pts`` (n, 2) and arc
-    lengths ``sl`` (n,), the look-ahead points found as ``Polyline.point_at`` finds them
-    (the same arithmetic, compiled: the closed loop computes this every step; tested
-    equal to the Python path)."""
+    """``r`` (10,) from the ego pose and its reference path (see :data:`ROUTE_FEATURES`), the
+    path given as its points ``pts`` (n, 2) and arc lengths ``sl`` (n,), the look-ahead
+    points found as ``Polyline.point_at`` finds them (compiled: the closed loop computes
+    this every step; tested equal to the plain-Python oracle in the tests)."""
     n = sl.shape[0]
     m = ahead_m.shape[0]
     out = np.empty(2 * m + 4)

@@ -98,8 +98,8 @@ class Polyline:
 
         With ``hint`` (the previous segment index) only ``window`` segments either side are
         searched: O(1) per step for a point that moves along the path. The scan is
-        compiled (:func:`_scan`, the arithmetic of :meth:`project_reference`, tested
-        equal): the expert projects every agent onto several paths at every step.
+        compiled (:func:`_scan`; tested equal to the plain-Python scan in the tests'
+        oracles): the expert projects every agent onto several paths at every step.
         """
         n = self._n
         if hint is None:
@@ -116,29 +116,6 @@ class Polyline:
         hd, new = self._hd, _new
         return [new(Projection, (si, li, hd[i], i)) for si, li, i in zip(s.tolist(), lat.tolist(), idx.tolist())]
 
-    def project_reference(self, x: float, y: float, hint: int | None = None, window: int = 3) -> Projection:
-        """:meth:`project` in plain Python (the reference the compiled scan is tested against)."""
-        pts, sl = self._xy, self._sl
-        n = len(pts) - 1
-        lo, hi = (0, n) if hint is None else (max(0, hint - window), min(n, hint + window + 1))
-        best = (math.inf, 0.0, 0.0, 0)
-        for i in range(lo, hi):
-            x0, y0 = pts[i]
-            x1, y1 = pts[i + 1]
-            ex, ey = x1 - x0, y1 - y0
-            seg2 = ex * ex + ey * ey
-            u = ((x - x0) * ex + (y - y0) * ey) / seg2
-            u = 0.0 if u < 0.0 else (1.0 if u > 1.0 else u)
-            px, py = x0 + u * ex - x, y0 + u * ey - y
-            d2 = px * px + py * py
-            if d2 < best[0]:
-                seg = math.sqrt(seg2)
-                cross = (ex * (y - y0) - ey * (x - x0)) / seg
-                best = (d2, sl[i] + u * seg, cross, i)
-        d2, s_m, lat, i = best
-        x0, y0 = pts[i]
-        x1, y1 = pts[i + 1]
-        return Projection(s_m, lat, math.atan2(y1 - y0, x1 - x0), i)
 
     def min_distance_to(self, other: "Polyline", step_m: float = 0.5) -> float:
         """Smallest distance between two polylines (sampled along ``other``)."""
@@ -189,7 +166,7 @@ _new = tuple.__new__
 @njit(cache=True)
 def _scan(pts, sl, x, y, lo, hi):
     """(arc length, signed lateral offset, segment) of the closest point of segments
-    ``lo..hi-1``: :meth:`Polyline.project_reference`'s loop, compiled."""
+    ``lo..hi-1``, compiled (the tests' oracles hold the loop in plain Python)."""
     best_d2, best_s, best_lat, best_i = math.inf, 0.0, 0.0, 0
     for i in range(lo, hi):
         x0, y0 = pts[i, 0], pts[i, 1]

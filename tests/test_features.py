@@ -46,7 +46,8 @@ def test_node_features_layout_and_zero_agents():
 
 
 def test_route_features_by_hand_on_a_constructed_pose_and_path():
-    from sumo_bridge.features import ROUTE_CLIP_M, ROUTE_FEATURES, route_features
+    from oracles import route_features
+    from sumo_bridge.features import ROUTE_CLIP_M, ROUTE_FEATURES
     # the ego at (1, 2) facing north-east (yaw 45 deg), 0.5 m left of a path heading north
     yaw = math.pi / 4
     ahead = [(0.5, 7.0), (0.5, 12.0), (0.5, 22.0)]  # path points 5, 10, 20 m ahead (world)

@@ -1,4 +1,4 @@
-"""The compiled per-step paths compute what the Python references compute (to rounding:
+"""The compiled per-step paths compute what the Python oracles (tests/oracles.py) compute (to rounding:
 another CPU may fuse multiply-adds):
 polyline projection, the expert's merge simulation, the learned policy's fused step."""
 import math
@@ -11,23 +11,7 @@ from sumo_bridge import TEST_NET, features as F
 from sumo_bridge.expert import _stays_ahead_sim
 from sumo_bridge.junction import Junction
 
-
-def _stays_ahead_reference(v_e, v_pref, u_e, v_a, v_top, accel_a, u_a, half_sum, u_goal, delay, min_gap, ego_accel):
-    """(answer, closeness): closeness is how near any comparison came to flipping, so
-    cases that another CPU's rounding (fused multiply-add) could decide otherwise are
-    told apart from real disagreements."""
-    dt, t, close = 0.2, 0.0, math.inf
-    while u_e < u_goal and t < 20.0:
-        close = min(close, abs(u_goal - u_e), abs(u_a + half_sum), abs(u_e - u_a - half_sum - min_gap), abs(t - delay))
-        if u_a > -half_sum and u_e - u_a - half_sum < min_gap:
-            return False, close
-        t += dt
-        v_e = min(v_pref, v_e + ego_accel * dt)
-        u_e += v_e * dt
-        if t > delay:
-            v_a = min(v_top, v_a + accel_a * dt)
-            u_a += v_a * dt
-    return True, close
+import oracles as O
 
 
 def test_merge_simulation_equals_the_python_reference():
@@ -37,7 +21,7 @@ def test_merge_simulation_equals_the_python_reference():
         args = (rng.uniform(0, 10), rng.uniform(1, 10), rng.uniform(-30, 5), rng.uniform(0, 12), rng.uniform(5, 15),
                 rng.uniform(0.5, 3), rng.uniform(-60, 0), rng.uniform(3, 6), rng.uniform(5, 40), rng.uniform(0, 2),
                 3.0, 3.0)
-        want, close = _stays_ahead_reference(*args)
+        want, close = O.stays_ahead_reference(*args)
         if close < 1e-9:
             continue  # a near tie: rounding may legitimately decide it either way
         got = _stays_ahead_sim(*args)
@@ -55,7 +39,7 @@ def test_compiled_projection_equals_the_python_reference():
                 x, y = rng.uniform(-90, 90, 2)
                 hint = int(rng.integers(0, len(m.path.s) - 1))
                 for h in (None, hint):
-                    got, ref = m.path.project(x, y, h), m.path.project_reference(x, y, h)
+                    got, ref = m.path.project(x, y, h), O.project_reference(m.path, x, y, h)
                     assert got.index == ref.index  # the same segment (a tie would need exactly equal distances)
                     np.testing.assert_allclose(got[:3], ref[:3], rtol=1e-12, atol=1e-9)
 
@@ -118,7 +102,7 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
         loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 3, cfg), record=False)
         obs = loop.observation
         while obs is not None:
-            np.testing.assert_allclose(obs.route_features(), obs.route_features_reference(), rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(obs.route_features(), O.route_features_reference(obs), rtol=1e-12, atol=1e-12)
             states += 1
             obs = loop.advance(*expert.act(obs, loop.spec.command))
     assert states > 500
@@ -128,7 +112,7 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
         got = F.route_features_path(path._pts, path._s, s_m, 1.0, 2.0, 0.3, 0.5, 70.0, -70.0, F.LOOKAHEAD_ARRAY,
                                     F.ROUTE_CLIP_M)
         ahead = [path.point_at(s_m + d)[:2] for d in F.LOOKAHEAD_M]
-        np.testing.assert_allclose(got, F.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
+        np.testing.assert_allclose(got, O.route_features(1.0, 2.0, 0.3, 0.5, path.point_at(s_m)[2], ahead,
                                                            70.0, -70.0), rtol=1e-12, atol=1e-12)
 
 
@@ -136,7 +120,7 @@ def test_compiled_route_features_equal_the_python_path(sim, test_junction):
 def test_compiled_expert_decision_equals_the_python_reference(sim, test_junction, intent):
     """Every state of expert-driven trials (the hard test scenes, and the two-lane junction,
     whose agents may be on either lane): the compiled decision (target speed, stop
-    distance, follower flag) equals ExpertPolicy.target_speed_reference (to rounding: they
+    distance, follower flag) equals the oracle's target_speed_reference (to rounding: they
     were bit-identical here on 28,000 states, but another CPU may fuse multiply-adds), and
     the states include stops, going on, and followers."""
     from sumo_bridge import NETWORKS_DIR
@@ -154,7 +138,7 @@ def test_compiled_expert_decision_equals_the_python_reference(sim, test_junction
             loop = TrialLoop(sim, make_trial(get_scene(scene), junction, 5, cfg), record=False)
             obs = loop.observation
             while obs is not None:
-                got, want = expert.target_speed(obs), expert.target_speed_reference(obs)
+                got, want = expert.target_speed(obs), O.target_speed_reference(expert, obs)
                 assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
                 np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
                 stops += want[1] < math.inf
@@ -171,7 +155,6 @@ def test_compiled_conflict_features_equal_the_python_reference(sim, test_junctio
     the states include agents with and without a live conflict zone."""
     from sumo_bridge import NETWORKS_DIR
     from sumo_bridge.config import TrialConfig
-    from sumo_bridge.conflict import conflict_features_reference
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.expert import ExpertPolicy
     from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
@@ -186,7 +169,7 @@ def test_compiled_conflict_features_equal_the_python_reference(sim, test_junctio
             obs = loop.observation
             while obs is not None:
                 got = obs.conflict_features()
-                np.testing.assert_allclose(got, conflict_features_reference(obs), rtol=1e-12, atol=1e-12)
+                np.testing.assert_allclose(got, O.conflict_features_reference(obs), rtol=1e-12, atol=1e-12)
                 rows += len(got)
                 live += int(got[:, 6].sum()) if len(got) else 0
                 obs = loop.advance(*expert.act(obs, loop.spec.command))
@@ -200,7 +183,7 @@ def test_compiled_conflict_zones_equal_the_python_reference(test_junction):
     were bit-identical here on 2,322 pairs; compared to rounding, as another CPU may fuse
     multiply-adds."""
     from sumo_bridge import NETWORKS_DIR
-    from sumo_bridge.expert import conflict_zones, conflict_zones_reference
+    from sumo_bridge.expert import conflict_zones
     twolane = Junction.from_net(NETWORKS_DIR / "twolane" / "twolane.net.xml")
     pairs = zones = 0
     for junction in (test_junction, twolane):
@@ -208,7 +191,7 @@ def test_compiled_conflict_zones_equal_the_python_reference(test_junction):
         for e in moves:
             for m in moves:
                 for width in (1.8, 0.65):
-                    want = conflict_zones_reference(e, m, 1.8, width, 0.8)
+                    want = O.conflict_zones_reference(e, m, 1.8, width, 0.8)
                     got = conflict_zones.__wrapped__(e, m, 1.8, width, 0.8)
                     assert len(got) == len(want)
                     np.testing.assert_allclose([(z.e0, z.e1, z.a0, z.a1) for z in got],
