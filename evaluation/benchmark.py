@@ -29,16 +29,13 @@ from dataclasses import asdict, dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
-if __package__ in (None, ""):  # run as a script: make the repository importable
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from gcil.shipped import DEFAULT_SET  # noqa: E402
-from evaluation import methods as M  # noqa: E402
-from evaluation import report as R  # noqa: E402
-from evaluation.metrics import summarise  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
-from sumo_bridge.vocabulary import COMMANDS, TEST_DENSITIES  # noqa: E402
+from gcil.shipped import DEFAULT_SET
+from evaluation import methods as M
+from evaluation import report as R
+from sumo_bridge.metrics import summarise
+from sumo_bridge.cli import add_parallel_options, guarded
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.vocabulary import COMMANDS, TEST_DENSITIES
 
 REPO = Path(__file__).resolve().parent.parent
 DENSITY_CHOICES = TEST_DENSITIES + ("all", "train")
@@ -89,13 +86,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--checkpoint-set", default=None,
                     help="shipped checkpoints to use: family (route features, trained on a junction family) or paper "
                          f"(the paper's recipe: the faithful reproduction); default: {DEFAULT_SET}")
-    ap.add_argument("--workers", type=int, default=None, help=f"processes (default: {os.cpu_count()}, the cores; "
-                    "with --executor ray and --address: trials at a time, default 2 x the cores)")
-    ap.add_argument("--executor", default="process", help="process (default: local worker processes) or ray "
-                    "(trials as Ray tasks; pip install -e \".[ray]\")")
-    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (ray.init address; "
-                    "default: start a local Ray)")
-    ap.add_argument("--out", help="results folder (default: results/benchmark-<density>-seed<S>)")
+    add_parallel_options(ap, "trials", None)
+    ap.add_argument("--out", help="results folder (default: results/benchmark-<density>-seed<S> in the current folder)")
     ap.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     ap.add_argument("--ablation", action="store_true",
                     help="graph ablation: hard / forward, 35 trials, G-CIL with each of the four strategies")
@@ -233,11 +225,14 @@ def plan(args) -> RunPlan:
     commands = _playable_commands(junction, net, commands)
     _refuse_unplayable(junction, net, densities, commands)
     specs = M.resolve(names, args.checkpoint, graphs, args.checkpoint_set)
+    if args.out is not None and not args.out.strip():
+        raise ConfigError("--out is empty; give the results folder to write, or leave --out out for "
+                          "results/benchmark-<density>-seed<S> in the current folder")
     if args.out:
         out = Path(args.out)
-    else:
+    else:  # where the user runs the command (an installed package has no results folder of its own)
         tag = "ablation" if args.ablation else "-".join(densities)
-        out = REPO / "results" / f"benchmark-{tag}-seed{args.seed}"
+        out = Path("results") / f"benchmark-{tag}-seed{args.seed}"
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
                    junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces,
                    args.executor, args.address)
@@ -269,12 +264,15 @@ def run_config(p: RunPlan) -> dict:
 
 
 def _previous_run(run_path: Path) -> dict:
+    """The folder's run record (:func:`evaluation.report.read_run_json`), or {} when it holds
+    no configuration (the caller says so)."""
     try:
-        data = json.loads(run_path.read_text())
-    except (OSError, ValueError):
+        return R.read_run_json(run_path)
+    except R.NoConfiguration:
+        return {}
+    except ConfigError:
         raise ConfigError(f"--resume: {run_path} is not readable JSON; the run in {run_path.parent} cannot be "
                           "matched to a configuration; start it in another --out") from None
-    return data if isinstance(data, dict) else {}
 
 
 def _check_rows(done: dict, jobs, trials_path: Path) -> None:

@@ -12,11 +12,8 @@ import csv
 import sys
 from pathlib import Path
 
-if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
 
 # the paper's figures (docs/method.md, section 7): SR F / R / L / avg and CR avg, per density and method
 PAPER = {

@@ -180,7 +180,7 @@ def resolve(names: list[str], overrides: list[str] | None = None,
             specs.append(MethodSpec(n))
         elif get_kind(n).graph:
             wanted = graphs or tuple(g for g in STRATEGIES if (n, g) in chosen) or ("n-close",)
-            specs += [MethodSpec(n, g, chosen.get((n, g)) or str(graph_checkpoint(g, cset))) for g in wanted]
+            specs += [MethodSpec(n, g, chosen.get((n, g)) or str(graph_checkpoint(g, cset, kind=n))) for g in wanted]
         else:
             specs.append(MethodSpec(n, "", chosen.get((n, "")) or str(shipped_checkpoint(n, cset))))
     for (k, g) in chosen:

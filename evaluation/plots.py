@@ -17,15 +17,12 @@ import argparse
 import sys
 from pathlib import Path
 
-if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-from evaluation import report as R  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
-from sumo_bridge.render import draw_net  # noqa: E402
+from evaluation import report as R
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.render import draw_net
 
 COLOURS = {"gcil": "C0", "nn-cil": "C1", "set-cil": "C2", "expert": "k", "blind": "C3"}
 

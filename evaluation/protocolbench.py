@@ -20,7 +20,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import add_parallel_options, guarded
 from sumo_bridge.errors import ConfigError
 
 REPO = Path(__file__).resolve().parent.parent
@@ -46,20 +46,18 @@ def _bare_trial(args) -> tuple[float, float]:
 
 
 def _bare(folders: list[Path], workers: int) -> dict:
-    import csv
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
     from evaluation.runner import _init_worker, net_path
+    from evaluation.report import open_run
     jobs = []
     for d in folders:
-        config = json.loads((d / "run.json").read_text())["config"]
+        run = open_run(d)
+        config = run.config
         net = net_path(config["net"])
-        with open(d / "trials.csv", newline="") as fh:
-            for r in csv.DictReader(fh):
-                if r["outcome"] != "error":
-                    jobs.append((net, config["junction"], config["agent_mode"], r["scene"], int(r["seed"]),
-                                 int(r["steps"])))
+        jobs += [(net, config["junction"], config["agent_mode"], r["scene"], int(r["seed"]), int(r["steps"]))
+                 for r in run.trials if r["outcome"] != "error"]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_worker) as ex:
         parts = list(ex.map(_bare_trial, jobs, chunksize=16))
@@ -85,7 +83,7 @@ def _protocol(out: Path, workers: int, trials: int | None) -> tuple[list[Path], 
 @guarded
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m evaluation.protocolbench", description=__doc__.splitlines()[0])
-    ap.add_argument("--workers", type=int, default=os.cpu_count() or 1, help="worker processes (default: the cores)")
+    add_parallel_options(ap, "protocol's trials", os.cpu_count() or 1, executors=False)
     ap.add_argument("--out", default=None, help="folder for the protocol's results (default: a temporary one)")
     ap.add_argument("--trials", type=int, default=None,
                     help="trials per scene in both runs (default: the protocol's 70 and the ablation's 35)")

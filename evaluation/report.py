@@ -2,23 +2,29 @@
 
 - ``trials.csv``: one row per trial (:data:`TRIAL_FIELDS`), appended and flushed as each
   trial finishes, rewritten in canonical order when the run completes.
-- ``summary.csv``: one row per (method, graph, density, command), :mod:`evaluation.metrics`.
+- ``summary.csv``: one row per (method, graph, density, command), :mod:`sumo_bridge.metrics`.
 - ``traces.csv.gz``: per-step ego traces of every Left trial and, for trial 0 of each
   cell, every actor's path (what ``evaluation/plots.py`` draws); while running, rows go
   to ``traces.part.csv`` and are folded in at the end.
+- ``run.json``: the configuration (``config``), versions, start and finish times.
+
+:func:`open_run` is the one reader of a results folder (run.json and trials.csv); every
+tool that reads a folder (watch, tables, the protocol bench, resume) goes through it.
 """
 from __future__ import annotations
 
 import csv
 import gzip
 import io
+import json
 import math
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.metrics import SUMMARY_FIELDS
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES, OUTCOMES
-
-from .metrics import SUMMARY_FIELDS
 
 TRIAL_KEY = ("method", "graph", "density", "command", "trial")
 TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "scene", "collision_with",
@@ -97,6 +103,54 @@ def read_trials(path: Path) -> list[dict]:
             continue
         rows.append(r)
     return rows
+
+
+@dataclass
+class Run:
+    """A benchmark results folder as data: its ``run.json`` and its trials."""
+
+    folder: Path
+    meta: dict
+    """The whole ``run.json``."""
+    trials: list[dict]
+    """The rows of ``trials.csv`` (:func:`read_trials`)."""
+
+    @property
+    def config(self) -> dict:
+        return self.meta["config"]
+
+    @property
+    def finished(self) -> bool:
+        """Whether the run that wrote the folder completed (``finished`` set in run.json)."""
+        return bool(self.meta.get("finished"))
+
+
+class NoConfiguration(ConfigError):
+    """A run.json that parses but holds no configuration."""
+
+
+def read_run_json(path: Path) -> dict:
+    """A ``run.json`` as a dict with a ``config`` dict; one line naming the file otherwise."""
+    try:
+        meta = json.loads(Path(path).read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:  # UnicodeDecodeError is a ValueError
+        raise ConfigError(f"{path} is not a readable benchmark run record ({type(exc).__name__}); "
+                          "give a folder written by evaluation/benchmark.py") from None
+    if not isinstance(meta, dict) or not isinstance(meta.get("config"), dict):
+        raise NoConfiguration(f"{path} is not a benchmark run record (no configuration in it); "
+                          "give a folder written by evaluation/benchmark.py")
+    return meta
+
+
+def open_run(folder: str | Path) -> Run:
+    """The results folder ``folder``: its run record and its trials. A folder without
+    ``run.json`` and ``trials.csv``, or with a run.json that is not a run record: one
+    line naming the problem (:class:`~sumo_bridge.errors.ConfigError`)."""
+    folder = Path(folder)
+    run_path, trials_path = folder / "run.json", folder / "trials.csv"
+    if not run_path.is_file() or not trials_path.is_file():
+        raise ConfigError(f"{folder} is not a benchmark results folder (run.json and trials.csv are needed)")
+    return Run(folder, read_run_json(run_path), read_trials(trials_path))
 
 
 def write_csv(path: Path, fields, rows) -> None:
@@ -214,7 +268,7 @@ def format_table1(summary: list[dict]) -> str:
             avg_sr = sum(present) / len(present) if present else math.nan
             present_c = [x for x in cr if not math.isnan(x)]
             avg_cr = sum(present_c) / len(present_c) if present_c else math.nan
-            name = f"{m}[{g}]" if g and m == "gcil" and g != "n-close" else m
+            name = f"{m}[{g}]" if g and g != "n-close" else m
             f = lambda x, w=6, p=1: f"{'-':>{w}s}" if math.isnan(x) else f"{x:{w}.{p}f}"
             lines.append(f"{d:7s} {name:22s} | {' '.join(f(x) for x in sr)} {f(avg_sr)} | "
                          f"{' '.join(f(x) for x in cr)} {f(avg_cr)} | {' '.join(f(x, 5) for x in nt)}")

@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import sys
-from collections import Counter
 
 from sumo_bridge import shipped_net
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
+from sumo_bridge.metrics import summarise_group
 from sumo_bridge.scenes import SCENES, TEST_SCENES, TRAIN_SCENES, get_scene
 
 from .methods import METHODS, check_methods, make_policy
@@ -56,27 +57,32 @@ def survey(policies, scenes, seeds: int, first_seed: int = 0, progress: bool = T
         bar.close()
 
 
-def summarise(rows) -> list[dict]:
+def summarise(rows: list[dict]) -> list[dict]:
+    """Per (policy, scene): trials, success with its 95 % Wilson interval, collision,
+    timeout and off-route rates (%) and the mean navigation time of successes
+    (:func:`sumo_bridge.metrics.summarise_group`, as the benchmark's summary)."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
         groups.setdefault((r["policy"], r["scene"]), []).append(r)
     out = []
     for (policy, scene), rs in groups.items():
-        c = Counter(r["outcome"] for r in rs)
-        nav = [r["nav_time_s"] for r in rs if r["outcome"] == "success"]
-        n = len(rs)
-        out.append({"policy": policy, "scene": scene, "n": n,
-                    "success_pct": 100.0 * c["success"] / n, "collision_pct": 100.0 * c["collision"] / n,
-                    "timeout_pct": 100.0 * c["timeout"] / n, "off_route_pct": 100.0 * c["off_route"] / n,
-                    "nav_time_mean_s": sum(nav) / len(nav) if nav else None})
+        m = summarise_group([r["outcome"] for r in rs],
+                            [r["nav_time_s"] if r["nav_time_s"] is not None else math.nan for r in rs])
+        out.append({"policy": policy, "scene": scene, "n": m["n"], "success_pct": m["success_rate"],
+                    "success_lo": m["success_lo"], "success_hi": m["success_hi"],
+                    "collision_pct": m["collision_rate"], "timeout_pct": m["timeout_rate"],
+                    "off_route_pct": m["off_route_rate"],
+                    "nav_time_mean_s": m["nav_time_mean_s"] if not math.isnan(m["nav_time_mean_s"]) else None})
     return out
 
 
 def format_summary(summary: list[dict]) -> str:
-    lines = [f"{'policy':8s} {'scene':15s} {'n':>4s} {'SR %':>6s} {'CR %':>6s} {'TO %':>6s} {'OR %':>6s} {'nav s':>6s}"]
+    lines = [f"{'policy':8s} {'scene':15s} {'n':>4s} {'SR %':>6s} {'95 % CI':>13s} {'CR %':>6s} {'TO %':>6s} "
+             f"{'OR %':>6s} {'nav s':>6s}"]
     for s in summary:
         nav = f"{s['nav_time_mean_s']:.2f}" if s["nav_time_mean_s"] is not None else "-"
-        lines.append(f"{s['policy']:8s} {s['scene']:15s} {s['n']:>4d} {s['success_pct']:>6.1f} "
+        ci = f"[{s['success_lo']:.1f}-{s['success_hi']:.1f}]"
+        lines.append(f"{s['policy']:8s} {s['scene']:15s} {s['n']:>4d} {s['success_pct']:>6.1f} {ci:>13s} "
                      f"{s['collision_pct']:>6.1f} {s['timeout_pct']:>6.1f} {s['off_route_pct']:>6.1f} {nav:>6s}")
     return "\n".join(lines)
 

@@ -12,18 +12,15 @@ Reads result files only.
 from __future__ import annotations
 
 import argparse
-import json
-import re
+import math
 import sys
 from pathlib import Path
 
-if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from evaluation import report as R  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
-from sumo_bridge.vocabulary import COMMANDS, DENSITIES  # noqa: E402
+from evaluation import report as R
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.metrics import seed_table, split_seed, summarise_group
+from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
 SCENES = [(d, c) for d in DENSITIES for c in COMMANDS]
 
@@ -31,14 +28,8 @@ SCENES = [(d, c) for d in DENSITIES for c in COMMANDS]
 def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
     """One dict per method of a finished benchmark folder (G-CIL once per graph strategy,
     labelled ``gcil[<graph>]`` unless it is the paper's n-close)."""
-    run_path, trials_path = folder / "run.json", folder / "trials.csv"
-    if not run_path.exists() or not trials_path.exists():
-        raise ConfigError(f"{folder} is not a finished benchmark folder (needs run.json and trials.csv)")
-    try:
-        config = json.loads(run_path.read_text())["config"]
-    except (ValueError, KeyError):
-        raise ConfigError(f"{run_path} is not a benchmark run.json") from None
-    trials = R.read_trials(trials_path)
+    run = R.open_run(folder)
+    config, trials = run.config, run.trials
     out = []
     for m, g in dict.fromkeys((r["method"], r.get("graph") or "") for r in trials):
         if methods and m not in methods:
@@ -46,10 +37,11 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
         rows = [r for r in trials if r["method"] == m and (r.get("graph") or "") == g]
         cells = {}
         for d, c in SCENES:
-            played = [r for r in rows if r["density"] == d and r["command"] == c and r["outcome"] != "error"]
-            if played:
-                cells[(d, c)] = 100.0 * sum(r["outcome"] == "success" for r in played) / len(played)
-        out.append({"folder": folder.resolve().name, "net": config.get("net", "?"),
+            cell = [r["outcome"] for r in rows if r["density"] == d and r["command"] == c]
+            rates = summarise_group(cell, [math.nan] * len(cell)) if cell else {"n": 0}
+            if rates["n"]:
+                cells[(d, c)] = rates["success_rate"]
+        out.append({"folder": folder.resolve().name, "finished": run.finished, "net": config.get("net", "?"),
                     "mode": config.get("agent_mode", config.get("trial_config", {}).get("agent_mode", "paper")),
                     "method": m if g in ("", "n-close") else f"{m}[{g}]", "cells": cells, "n": len(rows) // max(len(cells), 1),
                     "errors": sum(r["outcome"] == "error" for r in rows),
@@ -65,11 +57,14 @@ def markdown(rows: list[dict]) -> str:
     for r in rows:
         vals = [f"{r['cells'][s]:.0f}" if s in r["cells"] else "-" for s in scenes]
         low = min(r["cells"].values(), default=float("nan"))
-        lines.append("| " + " | ".join([r["folder"], r["net"], r["mode"], r["method"], str(r["n"])] + vals +
+        name = r["folder"] if r.get("finished", True) else f"{r['folder']} (unfinished)"
+        lines.append("| " + " | ".join([name, r["net"], r["mode"], r["method"], str(r["n"])] + vals +
                                        [f"{low:.1f}", str(r["errors"]), str(r["rear_end_by_agent"])]) + " |")
     legend = ("Success rate (%) per scene: density (E easy, M middle, H hard, T training scenes) and "
               "command (F forward, L left, R right); '-' where the junction has no such movement. "
-              "n: trials per scene; rear-ended: collisions of kind rear_end_by_agent.")
+              "n: trials per scene; rear-ended: collisions of kind rear_end_by_agent"
+              + ("; (unfinished): the run that wrote the folder did not complete, its rates cover the trials "
+                 "played so far." if not all(r.get("finished", True) for r in rows) else "."))
     return "\n".join(lines) + "\n\n" + legend + "\n" + seed_summary(rows)
 
 
@@ -78,29 +73,22 @@ def seed_summary(rows: list[dict]) -> str:
     success rate over its commands, as mean [min-max] over the training seeds."""
     groups: dict[tuple, list[dict]] = {}
     for r in rows:
-        m = re.fullmatch(r"(.+)-s(\d+)", r["folder"])
-        if m:
-            groups.setdefault((m.group(1), r["method"]), []).append(r)
+        named = split_seed(r["folder"])
+        if named:
+            groups.setdefault((named[0], r["method"]), []).append(r)
     if not groups:
         return ""
     dens = [d for d in DENSITIES if any(s[0] == d for r in rows for s in r["cells"])]
-    lines = ["", "Per recipe, over training seeds: mean success rate over the commands of each density, "
-             "mean [min-max] across seeds.", "",
-             "| recipe | method | seeds | " + " | ".join(dens) + " | lowest scene, worst seed |",
-             "| --- | --- | ---: | " + " | ".join(["---:"] * len(dens)) + " | ---: |"]
-    for (recipe, method), rs in groups.items():
-        cells = []
-        for d in dens:
-            played = [r for r in rs if any(s[0] == d for s in r["cells"])]
-            if not played:  # this recipe's folders have no scene of this density
-                cells.append("-")
-                continue
-            avgs = [sum(v for s, v in r["cells"].items() if s[0] == d) / sum(s[0] == d for s in r["cells"])
-                    for r in played]
-            cells.append(f"{sum(avgs) / len(avgs):.1f} [{min(avgs):.0f}-{max(avgs):.0f}]")
-        low = min(min(r["cells"].values(), default=float("nan")) for r in rs)
-        lines.append(f"| {recipe} | {method} | {len(rs)} | " + " | ".join(cells) + f" | {low:.1f} |")
-    return "\n".join(lines) + "\n"
+
+    def per_seed(rs: list[dict], d: str) -> list[float]:  # each folder's mean over the density's scenes
+        return [sum(v for s, v in r["cells"].items() if s[0] == d) / sum(s[0] == d for s in r["cells"])
+                for r in rs if any(s[0] == d for s in r["cells"])]
+    table = seed_table(["recipe", "method", "seeds", *dens, "lowest scene, worst seed"],
+                       [([recipe, method], len(rs), [per_seed(rs, d) for d in dens],
+                         [f"{min(min(r['cells'].values(), default=float('nan')) for r in rs):.1f}"])
+                        for (recipe, method), rs in groups.items()])
+    return "\n".join(["", "Per recipe, over training seeds: mean success rate over the commands of each density, "
+                      "mean [min-max] across seeds.", "", table])
 
 
 @guarded

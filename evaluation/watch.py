@@ -15,31 +15,16 @@ reported (e.g. another machine's floating point) and the GIF shows what the repl
 from __future__ import annotations
 
 import argparse
-import json
+import hashlib
 import sys
 from pathlib import Path
 
-if __package__ in (None, ""):
-    sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-
-from evaluation.methods import MethodSpec, build  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
+from evaluation.methods import MethodSpec, build, is_user_method
+from evaluation.report import open_run
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
 
 REPO = Path(__file__).resolve().parent.parent
-
-
-def _read_run(d: Path) -> tuple[dict, list[dict]]:
-    import csv
-    if not (d / "run.json").is_file() or not (d / "trials.csv").is_file():
-        raise ConfigError(f"{d} is not a benchmark results folder (run.json and trials.csv are needed)")
-    try:
-        config = json.loads((d / "run.json").read_text())["config"]
-    except (ValueError, KeyError) as exc:
-        raise ConfigError(f"{d}/run.json is not a benchmark run record ({exc})") from None
-    with open(d / "trials.csv", newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    return config, rows
 
 
 def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None):
@@ -49,6 +34,9 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
     if method is None:
         if len(names) > 1:
             raise ConfigError(f"the run holds {', '.join(names)}; choose one with --method")
+        if is_user_method(names[0]):  # code runs only when the user names it, never because a folder does
+            raise ConfigError(f"the run's method {names[0]} is a user's own policy (code); name it with "
+                              f"--method {names[0]} to run it")
         method = names[0]
     cands = [m for m in specs if m["method"] == method and (graph is None or m["graph"] == graph)]
     if not cands:
@@ -64,6 +52,14 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
     ck = m["checkpoint"]
     if ck and not Path(ck).is_absolute():
         ck = str(REPO / ck)
+    if ck and m.get("checkpoint_sha256"):
+        try:
+            digest = hashlib.sha256(Path(ck).read_bytes()).hexdigest()
+        except OSError as exc:
+            raise ConfigError(f"the run's checkpoint {ck} cannot be read ({exc.strerror or exc})") from None
+        if digest != m["checkpoint_sha256"]:
+            raise ConfigError(f"the run's checkpoint {ck} has changed since the run (another SHA-256): the replay "
+                              "would not be the trial that was played")
     return MethodSpec(m["method"], m["graph"], ck), row
 
 
@@ -129,7 +125,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.every < 1 or args.size < 64:
         raise ConfigError("--every must be at least 1 and --size at least 64")
     d = Path(args.dir)
-    config, rows = _read_run(d)
+    run = open_run(d)
+    config, rows = run.config, run.trials
     spec, row = _pick(config, rows, args.scene, args.trial, args.method, args.graph)
     res, frames = replay(config, spec, row, args.every, args.size, args.gui)
     saved = f"{row['outcome']} after {row['steps']} steps"

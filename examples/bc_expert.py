@@ -22,8 +22,7 @@ import gymnasium as gym
 import numpy as np
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
-import gcil.env  # noqa: E402,F401 - registers gcil-sumo/Junction-v0
+import gcil.env  # noqa: F401 - registers gcil-sumo/Junction-v0
 
 MAX_AGENTS = 10
 FEATURES = "paper"  # or "route": the ego features plus its route in its own frame (see gcil.env)
@@ -72,17 +71,23 @@ def train(x: np.ndarray, y: np.ndarray, epochs: int, seed: int) -> dict:
             loss.backward()
             opt.step()
         print(f"epoch {epoch + 1}: L1 {loss.item():.4f}")
-    return {"state_dict": net.state_dict(), "scale": scale, "n_in": x.shape[1]}
+    # tensors and numbers only: make() reads it back with weights_only=True (data, never code)
+    return {"state_dict": net.state_dict(), "scale": torch.from_numpy(scale), "n_in": int(x.shape[1])}
 
 
 def make():
     """The benchmark's factory: the cloned policy, from $BC_POLICY (default bc.pt)."""
     from gcil.env import DictPolicy
-    blob = torch.load(os.environ.get("BC_POLICY", "bc.pt"), weights_only=False)
-    net = mlp(blob["n_in"])
+    path = os.environ.get("BC_POLICY", "bc.pt")
+    try:  # weights_only: a policy file someone hands you is data; a pickle payload in it is refused
+        blob = torch.load(path, weights_only=True)
+    except Exception as exc:
+        raise ValueError(f"BC_POLICY {path} is not a policy written by examples/bc_expert.py "
+                         f"({str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__})") from None
+    net = mlp(int(blob["n_in"]))
     net.load_state_dict(blob["state_dict"])
     net.eval()
-    scale = blob["scale"]
+    scale = blob["scale"].numpy()
 
     def act(obs: dict) -> tuple[float, float]:
         with torch.no_grad():
@@ -102,7 +107,7 @@ def main() -> int:
     x, y = collect(args.episodes, args.seed)
     print(f"{len(x)} expert steps from {args.episodes} episodes")
     torch.save(train(x, y, args.epochs, args.seed), args.out)
-    print(f"wrote {args.out}; evaluate: BC_POLICY={args.out} python evaluation/benchmark.py --density hard "
+    print(f"wrote {args.out}; evaluate: BC_POLICY={args.out} python -m evaluation.benchmark --density hard "
           "--method examples/bc_expert.py:make")
     return 0
 

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import add_parallel_options, guarded
 from sumo_bridge.errors import GcilError
 from sumo_bridge.features import all_blocks
 from sumo_bridge.vocabulary import COMMANDS
@@ -388,11 +388,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
     ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
                     "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
-    ap.add_argument("--workers", type=int, default=1, help="processes playing episodes (default: 1); the "
-                    "dataset is the same for any count")
-    ap.add_argument("--executor", default="process", help="process (local workers, default) or ray "
-                    "(episodes as Ray tasks; pip install -e \".[ray]\")")
-    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
+    add_parallel_options(ap, "episodes", 1)
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     args = ap.parse_args(argv)
     out = _checked(args)

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import add_parallel_options, guarded
 from sumo_bridge.errors import ConfigError, GcilError
 
 from . import dataset as D
@@ -307,10 +307,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
     ap.add_argument("--expert-intent", default="known", help="the labeller: known (default) or any "
                     "(see gcil.collect --expert-intent)")
-    ap.add_argument("--workers", type=int, default=1, help="processes playing the rollouts (default: 1; the "
-                    "aggregate is the same for any count)")
-    ap.add_argument("--executor", default="process", help="process (default) or ray: the rollouts as Ray tasks")
-    ap.add_argument("--address", default=None, help="with --executor ray: the cluster to join (default: a local Ray)")
+    add_parallel_options(ap, "rollouts", 1)
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     args = ap.parse_args(argv)
     check_args(args)

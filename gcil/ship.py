@@ -61,17 +61,17 @@ FAMILY_INTENT = "any"
 as the learner, which cannot see intentions, must; best on validation over five seeds."""
 FAMILY_LEADER_PROB = 0.2
 """Share of the sampled scenes given a slower leader in front of the ego (``gcil.collect
---leader-prob``): on the validation members over five seeds 93.9 % [89.6-96.5] against
-91.9 [85.7-94.4] without leaders (and 91.0 [88.9-96.3] with half the scenes led)."""
+--leader-prob``; better on the validation members over five seeds than none or half:
+results/README.md)."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
                   "--seed", "0", "--expert-intent", FAMILY_INTENT, "--leader-prob", str(FAMILY_LEADER_PROB)]
 FAMILY_FEATURES = "conflict"
-"""The recipe's feature set: the route features and each agent's conflict features (on the
-validation members over five seeds 91.9 % [85.7-94.4] against the route features' 82.7 [78-86])."""
+"""The recipe's feature set: the route features and each agent's conflict features (better on
+the validation members over five seeds than the route features alone: results/README.md)."""
 FAMILY_BRAKE_WEIGHT = 3.0
 """``gcil.train --brake-weight``: the throttle error counts three times where the learner goes
-more than the expert (on the validation members over five seeds 98.8 [97.9-99.5] against 93.9
-[89.6-96.5] for the plain loss: the left turns' late, soft braking into the oncoming car gone)."""
+more than the expert (the left turns' late, soft braking into the oncoming car gone; every
+seed better on the validation members than with the plain loss: results/README.md)."""
 FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1",
                      "--brake-weight", repr(FAMILY_BRAKE_WEIGHT)]
 FAMILY_MODEL_ARGS = {k.name: list(k.family_args) for k in KINDS.values()}

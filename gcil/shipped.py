@@ -63,9 +63,10 @@ def shipped_checkpoint(name: str, checkpoint_set: str = DEFAULT_SET, folder: Pat
     return (folder or set_dir(checkpoint_set)) / f"{name}.pt"
 
 
-def graph_checkpoint(graph: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None) -> Path:
-    """The shipped G-CIL checkpoint trained with ``graph``."""
-    for name, (kind, g) in SHIPPED.items():
-        if kind == "gcil" and g == graph:  # the ablation is G-CIL's
+def graph_checkpoint(graph: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None,
+                     kind: str = "gcil") -> Path:
+    """The shipped checkpoint of the graph-building ``kind`` (G-CIL's ablation) trained with ``graph``."""
+    for name, (k, g) in SHIPPED.items():
+        if k == kind and g == graph:
             return shipped_checkpoint(name, checkpoint_set, folder)
-    raise ConfigError(f"no shipped gcil checkpoint for graph {graph!r}")
+    raise ConfigError(f"no shipped {kind} checkpoint for graph {graph!r}")

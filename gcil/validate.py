@@ -20,13 +20,14 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import os
-import re
 import sys
 from pathlib import Path
 
 from sumo_bridge.cli import guarded
 from sumo_bridge.errors import ConfigError
+from sumo_bridge.metrics import seed_table, split_seed, summarise_group
 from sumo_bridge.vocabulary import TEST_DENSITIES
 
 FIELDS = ("checkpoint", *(f"val_{d}" for d in TEST_DENSITIES), "val_success", "val_collision", "val_trials")
@@ -91,8 +92,8 @@ def by_scene(rows: list[dict]) -> str:
 def score(results: list[dict]) -> dict:
     """Success (%) per density and overall, collision (%) and trial count of ``results``
     (rows of :func:`play`)."""
-    def rate(rows, what):
-        return round(100.0 * sum(r["outcome"] == what for r in rows) / max(len(rows), 1), 2)
+    def rate(rows, what):  # errors (a trial that could not be played) are no result, as in the benchmark
+        return round(summarise_group([r["outcome"] for r in rows], [math.nan] * len(rows))[f"{what}_rate"], 2)
     row = {f"val_{d}": rate([r for r in results if r["density"] == d], "success") for d in TEST_DENSITIES}
     return {**row, "val_success": rate(results, "success"), "val_collision": rate(results, "collision"),
             "val_trials": len(results)}
@@ -105,7 +106,9 @@ def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
 
 def recipe_of(checkpoint: str) -> str:
     """The recipe a checkpoint stands for: its file name without ``.pt`` and a ``-s<seed>`` tail."""
-    return re.sub(r"-s\d+$", "", Path(checkpoint).name.removesuffix(".pt"))
+    stem = Path(checkpoint).name.removesuffix(".pt")
+    named = split_seed(stem)
+    return named[0] if named else stem
 
 
 def summary_table(paths: list[str]) -> str:
@@ -123,17 +126,10 @@ def summary_table(paths: list[str]) -> str:
         for r in rows:
             groups.setdefault(recipe_of(r["checkpoint"]), []).append(r)
     cols = [f"val_{d}" for d in TEST_DENSITIES] + ["val_success", "val_collision"]
-
-    def cell(rows, k):
-        v = [float(r[k]) for r in rows]
-        return f"{sum(v) / len(v):.1f} [{min(v):.0f}-{max(v):.0f}]"
     order = sorted(groups, key=lambda g: -sum(float(r["val_success"]) for r in groups[g]) / len(groups[g]))
     head = ["recipe", "seeds", *TEST_DENSITIES, "all", "collision", "trials per seed"]
-    lines = ["| " + " | ".join(head) + " |", "| --- | " + " | ".join("---:" for _ in head[1:]) + " |"]
-    for g in order:
-        rows = groups[g]
-        lines.append(f"| {g} | {len(rows)} | " + " | ".join(cell(rows, k) for k in cols) + f" | {rows[0]['val_trials']} |")
-    return "\n".join(lines) + "\n"
+    return seed_table(head, [([g], len(groups[g]), [[float(r[k]) for r in groups[g]] for k in cols],
+                              [groups[g][0]["val_trials"]]) for g in order])
 
 
 def _score_all(args) -> int:

@@ -29,14 +29,11 @@ from itertools import combinations
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-if __package__ in (None, ""):  # run as a script: make the repository importable
-    sys.path.insert(0, str(HERE.parent))
-
-from networks.build import run_netconvert  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError  # noqa: E402
-from sumo_bridge.junction import AUTHOR_TYPES as UNSIGNALLED  # noqa: E402
-from sumo_bridge.junction import angle_gap as _gap  # noqa: E402
+from networks.build import run_netconvert
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError
+from sumo_bridge.junction import AUTHOR_TYPES as UNSIGNALLED
+from sumo_bridge.junction import angle_gap as _gap
 
 CHECK_SEEDS = 20
 

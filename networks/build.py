@@ -17,10 +17,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
-if __package__ in (None, ""):  # run as a script: make the repository importable
-    sys.path.insert(0, str(HERE.parent))
-
-from sumo_bridge.cli import guarded  # noqa: E402
+from sumo_bridge.cli import guarded
 
 # Options shared by every net the project builds: internal lanes with fine geometry (the
 # ego and the expert follow them), no U-turns, keep our own coordinates.

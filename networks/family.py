@@ -32,12 +32,9 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-if __package__ in (None, ""):  # run as a script: make the repository importable
-    sys.path.insert(0, str(HERE.parent))
-
-from networks.author import density_fit, make, validate  # noqa: E402
-from sumo_bridge.cli import guarded  # noqa: E402
-from sumo_bridge.errors import ConfigError, GcilError  # noqa: E402
+from networks.author import density_fit, make, validate
+from sumo_bridge.cli import guarded
+from sumo_bridge.errors import ConfigError, GcilError
 
 MAX_DRAWS = 20
 

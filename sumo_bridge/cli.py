@@ -27,3 +27,22 @@ def guarded(main: Callable[..., int]) -> Callable[..., int]:
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             return 0
     return run
+
+
+def add_parallel_options(ap, what: str, default_workers: int | None, executors: bool = True) -> None:
+    """``--workers`` (and with ``executors`` ``--executor`` / ``--address``), declared once for
+    every tool that plays trials in parallel: the benchmark, the collector, DAgger's rollouts,
+    the protocol bench. ``what``: what the workers play ("trials", "episodes", ...);
+    ``default_workers`` None: the cores. The result never depends on the count."""
+    cores = os.cpu_count() or 1
+    default = "the cores" if default_workers is None else str(default_workers)
+    extra = "; with --executor ray and --address: how many at a time, default 2 x the cores" if executors else ""
+    ap.add_argument("--workers", type=int, default=default_workers,
+                    help=f"processes playing the {what} (default: {default}, here {cores} cores{extra}; "
+                         "the results are the same for any count)")
+    if executors:
+        ap.add_argument("--executor", default="process",
+                        help=f"process (default: local worker processes) or ray (the {what} as Ray tasks; "
+                             "pip install -e \".[ray]\")")
+        ap.add_argument("--address", default=None,
+                        help="with --executor ray: the cluster to join (ray.init address; default: start a local Ray)")

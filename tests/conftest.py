@@ -26,7 +26,7 @@ def test_junction():
 @pytest.fixture(scope="session")
 def full_run(tmp_path_factory):
     """The fault tests' uninterrupted reference run (tests/faults.py FAULT_ARGS), made once."""
-    from faults import FAULT_ARGS, bench
+    from helpers import FAULT_ARGS, bench
     out = tmp_path_factory.mktemp("full") / "full"
     res = bench(*FAULT_ARGS, "--out", str(out))
     assert res.returncode == 0, res.stderr

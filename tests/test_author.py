@@ -6,8 +6,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-REPO = Path(__file__).resolve().parent.parent
-AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
+from helpers import AUTHOR, REPO
 BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
 
 CASES = {

@@ -9,7 +9,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from faults import (FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind, start,
+from helpers import (FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind, start,
                     wait_for_rows, without_wall_clock)
 
 

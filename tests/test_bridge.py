@@ -13,7 +13,7 @@ from sumo_bridge.kinematics import EgoState
 from sumo_bridge.policies import BlindPolicy
 from sumo_bridge.scenes import TEST_SCENES, AgentSpec, ScenePreset, get_scene, make_trial
 from sumo_bridge.sim import Simulation
-from tests.test_scenes import COUNTS
+from helpers import COUNTS
 
 DT = 0.1
 

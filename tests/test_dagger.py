@@ -122,13 +122,13 @@ def test_the_mixture_drives_a_conflict_learner_on_its_own_inputs():
     class Obs:
         def positions(self):
             return np.array([[0.0, 0.0], [5.0, 1.0], [-3.0, 8.0], [10.0, -2.0]])
-    got, learned = MixtureRecorder(None, learner, 0.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents,
-                                                                  route, conflict)
+    extras = {"route_features": route, "conflict_features": conflict}
+    got, learned = MixtureRecorder(None, learner, 0.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents, extras)
     want = learner.act_features(np.concatenate([x_ego, route]), np.hstack([x_agents, conflict]), Obs().positions(),
                                 "left")
     assert learned and got == want
-    assert MixtureRecorder(None, learner, 1.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents, route,
-                                                          conflict) == ((0.1, 0.2), False)
+    assert MixtureRecorder(None, learner, 1.0, rng).drive(Obs(), "left", (0.1, 0.2), x_ego, x_agents,
+                                                          extras) == ((0.1, 0.2), False)
 
 
 def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tmp_path):

@@ -6,7 +6,7 @@ import sys
 
 import pandas as pd
 
-from faults import REPO, bench
+from helpers import REPO, bench
 
 
 def test_bc_example_trains_through_the_env_and_runs_in_the_benchmark(tmp_path):

@@ -3,7 +3,6 @@ traffic (real SUMO; netconvert for the authored junctions)."""
 import math
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -15,8 +14,7 @@ from sumo_bridge.junction import Junction
 from sumo_bridge.policies import BlindPolicy
 from sumo_bridge.scenes import MIN_START_GAP_M, SCENES, TEST_SCENES, VEHICLE_TYPES, get_scene, make_trial, scene_fit
 
-REPO = Path(__file__).resolve().parent.parent
-AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
+from helpers import AUTHOR, REPO
 BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
 
 

@@ -12,9 +12,9 @@ from sumo_bridge.junction import Junction
 from sumo_bridge.scenes import (ROLES, SAMPLER_MAX_AGENTS, SAMPLER_TYPES, make_trial, sample_scene,
                                 scene_fit)
 
-REPO = Path(__file__).resolve().parent.parent
+from helpers import AUTHOR, REPO
+
 FAMILY = [sys.executable, str(REPO / "networks" / "family.py")]
-AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
 
 
 def run(cmd, **kw):

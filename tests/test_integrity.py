@@ -12,16 +12,11 @@ import pandas as pd
 import pytest
 
 from evaluation.report import format_table1
-from evaluation.metrics import summarise
+from sumo_bridge.metrics import summarise
 
-from faults import BENCH, FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind, start, wait_for_rows
+from helpers import (AUTHOR, BENCH, FAULT_ARGS, REPO, assert_equal_runs, bench, children, left_behind,
+                     one_line_exit_2, start, wait_for_rows)
 SMALL = ["--density", "easy", "--command", "left", "--method", "blind", "--trials", "3", "--workers", "1", "--quiet"]
-
-
-def one_line_exit_2(res, needle):
-    assert res.returncode == 2, (res.returncode, res.stderr)
-    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr, res.stderr
-    assert needle in res.stderr, res.stderr
 
 
 @pytest.fixture()
@@ -145,7 +140,6 @@ def test_error_rows_show_in_the_table_and_never_count_as_failures():
     assert "not played" in table and "forward 100 %" in table and "left 50 %" in table
 
 
-AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
 
 
 @pytest.mark.parametrize("cmd,needle", [
@@ -171,7 +165,6 @@ def test_author_new_onto_a_file_is_one_line(tmp_path):
 
 
 def test_rebuilding_a_net_gives_the_same_bytes(tmp_path):
-    sys.path.insert(0, str(REPO))
     from networks.build import run_netconvert
     for suffix in (".nod.xml", ".edg.xml"):
         (tmp_path / f"tee{suffix}").write_bytes((REPO / "networks" / "tee" / f"tee{suffix}").read_bytes())
@@ -182,7 +175,7 @@ def test_rebuilding_a_net_gives_the_same_bytes(tmp_path):
 
 
 def test_wilson_bounds_at_the_ends_are_exact():
-    from evaluation.metrics import wilson
+    from sumo_bridge.metrics import wilson
     assert wilson(0, 70)[0] == 0.0 and wilson(70, 70)[1] == 1.0
 
 

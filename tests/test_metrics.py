@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from evaluation.metrics import summarise, summarise_group, wilson
+from sumo_bridge.metrics import summarise, summarise_group, wilson
 
 
 @pytest.mark.parametrize("k,n,lo,hi", [

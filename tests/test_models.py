@@ -7,6 +7,7 @@ from gcil import checkpoint as C
 from gcil.batching import pad_steps, with_adjacency
 from gcil.graphs import STRATEGIES, adjacency
 from gcil.kinds import KINDS
+from sumo_bridge import features as F
 from gcil.kinds.gcil import GCIL
 from gcil.kinds.nn_cil import nearest_agents
 from gcil.models import make_model
@@ -109,27 +110,42 @@ def test_zero_agents_and_padded_batches_match_single_graphs(kind):
     assert torch.isfinite(batched).all()
 
 
-@pytest.mark.parametrize("features", ["paper", "route", "conflict"])
-@pytest.mark.parametrize("kind,graph", [("gcil", g) for g in STRATEGIES] + [("nn-cil", None), ("set-cil", None)])
+KIND_GRAPHS = [(k.name, g) for k in KINDS.values() for g in (STRATEGIES if k.graph else (None,))]
+"""Every registered kind (a graph-building one with every strategy): a new kind is tested by registering it."""
+
+
+@pytest.mark.parametrize("features", list(F.FEATURE_SETS))
+@pytest.mark.parametrize("kind,graph", KIND_GRAPHS)
 def test_numba_and_numpy_inference_equal_torch(kind, graph, features):
+    """The three backends of every registered kind and feature set: torch (training's
+    arithmetic), the numpy reference, the compiled kernels (the general path on features,
+    and the one-call step from raw state, features included)."""
+    from gcil._fast import observe
     torch.manual_seed(6)
     m = make_model(kind, features)
-    route, conflict = m.route_dim, m.conflict_dim
-    m.set_scales([10, 5, 5, 3, 4, 1] + ([1.5, 0.3] + [8.0] * 6 + [30, 30] if route else []),
-                 [20, 15, 15, 4, 5, 5] + [30, 5, 30, 30, 4, 4, 0.5][:conflict])
-    compiled, plain, ref = (LearnedPolicy(m, graph, b) for b in ("numba", "numpy", "torch"))
+    fs = F.feature_set(features)
     rng = np.random.default_rng(3)
+    m.set_scales(rng.uniform(0.3, 30.0, fs.ego_width), rng.uniform(0.3, 30.0, fs.agent_width))
+    compiled, plain, ref = (LearnedPolicy(m, graph, b) for b in ("numba", "numpy", "torch"))
     for n in (0, 1, 2, 3, 7, 11):
         x_ego, x_agents, pos = scene(n, seed=20 + n)
-        if route:
-            x_ego = np.concatenate([x_ego, rng.normal(0.0, 5.0, route)])
-        if conflict:
-            x_agents = np.hstack([x_agents, rng.normal(0.0, 10.0, (n, conflict))])
-        for cmd in ("forward", "left", "right"):
+        route = rng.normal(0.0, 5.0, fs.ego_extra_width)
+        extra = rng.normal(0.0, 10.0, (n, fs.agent_extra_width)) if fs.agent_blocks else F.NO_AGENT_EXTRA
+        x_ego = np.concatenate([x_ego, route])
+        x_agents = np.hstack([x_agents, extra]) if fs.agent_blocks else x_agents
+        for branch, cmd in enumerate(("forward", "left", "right")):
             want = ref.act_features(x_ego, x_agents, pos, cmd)
-            np.testing.assert_allclose(plain.act_features(x_ego, x_agents, pos, cmd), want, rtol=1e-5, atol=1e-6)
-            np.testing.assert_allclose(compiled.act_features(x_ego, x_agents, pos, cmd),
-                                       plain.act_features(x_ego, x_agents, pos, cmd), rtol=1e-9, atol=1e-10)
+            got = plain.act_features(x_ego, x_agents, pos, cmd)
+            np.testing.assert_allclose(got, want, rtol=1e-5, atol=1e-6)
+            np.testing.assert_allclose(compiled.act_features(x_ego, x_agents, pos, cmd), got, rtol=1e-9, atol=1e-10)
+        ego = np.array([rng.uniform(-5, 5), -20.0, 1.5, 6.0, 0.02, 5.0, 30.0, 8.0])
+        agents = np.column_stack([rng.uniform(-30, 30, (n, 2)), rng.uniform(-3, 3, n), rng.uniform(0, 10, n)])
+        xe, xa, p = observe(ego, agents)
+        rows = np.hstack([xa, extra]) if fs.agent_blocks else xa
+        for branch, cmd in enumerate(("forward", "left", "right")):
+            np.testing.assert_allclose(compiled._fast.act_raw(ego, agents, route, branch, extra),
+                                       plain.act_features(np.concatenate([xe, route]), rows, p, cmd),
+                                       rtol=1e-9, atol=1e-10)
 
 
 def test_bad_names_are_errors():

@@ -8,7 +8,7 @@ import time
 import pandas as pd
 import pytest
 
-from faults import BENCH, FAULT_ARGS, REPO, assert_equal_runs, bench, wait_for_rows
+from helpers import BENCH, FAULT_ARGS, REPO, assert_equal_runs, bench, wait_for_rows
 
 KEY = ["method", "graph", "density", "command", "trial"]
 

@@ -11,9 +11,8 @@ from sumo_bridge.scenes import (SCENES, TEST_SCENES, TRAIN_SCENES, VEHICLE_TYPES
                                 make_trial)
 from sumo_bridge.sim import sumo_command
 
-COUNTS = {"train-forward": 5, "train-left": 3, "train-right": 3,
-          **{f"{d}-{c}": n for d, n in (("easy", 3), ("middle", 5), ("hard", 7))
-             for c in ("forward", "left", "right")}}
+from helpers import COUNTS
+
 
 
 @pytest.mark.parametrize("junction_fixture", ["train_junction", "test_junction"])

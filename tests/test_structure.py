@@ -22,10 +22,12 @@ MAX_FUNCTION_LINES = 60
 
 
 def _modules() -> dict[str, Path]:
+    """Every module of the packages, subpackages included (``gcil.kinds.gcil``)."""
     out = {}
     for pkg in PACKAGES:
-        for f in sorted((REPO / pkg).glob("*.py")):
-            out[pkg if f.stem == "__init__" else f"{pkg}.{f.stem}"] = f
+        for f in sorted((REPO / pkg).rglob("*.py")):
+            parts = (pkg,) + f.relative_to(REPO / pkg).with_suffix("").parts
+            out[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = f
     return out
 
 
@@ -142,6 +144,39 @@ def test_the_orders_that_feed_seeds_and_model_branches_are_pinned():
     assert trial_seed(0, "easy", "forward", 0) == 821328062
     assert trial_seed(0, "hard", "right", 69) == 1081965911
     assert trial_seed(0, "train", "left", 3) == 1731350734
+
+
+def _compared_names(tree) -> list[tuple[str, str, int]]:
+    """(name compared, string literal it is compared with, line) of every ``==``, ``!=``,
+    ``in`` or ``not in`` between a name or attribute and a string constant."""
+    out = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Compare):
+            continue
+        sides = [node.left] + list(node.comparators)
+        names = [n.id if isinstance(n, ast.Name) else n.attr for n in sides if isinstance(n, (ast.Name, ast.Attribute))]
+        consts = [c.value for n in sides for c in ([n] if isinstance(n, ast.Constant) else
+                                                   n.elts if isinstance(n, (ast.Tuple, ast.List, ast.Set)) else [])
+                  if isinstance(c, ast.Constant) and isinstance(c.value, str)]
+        out += [(name, c, node.lineno) for name in names for c in consts]
+    return out
+
+
+def test_feature_sets_and_model_kinds_are_asked_not_named():
+    """Outside their registries, no module compares a feature set's or a model kind's name:
+    each is one object that every tool asks (docs/extending.md)."""
+    from gcil.kinds import KINDS
+    from sumo_bridge.features import FEATURE_SETS
+    own = {"sumo_bridge.features", "gcil.kinds", "gcil.kinds.base"} | {f"gcil.kinds.{k.replace('-', '_')}" for k in KINDS}
+    bad = []
+    for name, path in MODULES.items():
+        if name in own:
+            continue
+        for var, const, line in _compared_names(ast.parse(path.read_text())):
+            low = var.lower()
+            if ("feature" in low and const in FEATURE_SETS) or (low in ("kind", "model") and const in KINDS):
+                bad.append(f"{name}:{line} compares {var} with {const!r}")
+    assert not bad, bad
 
 
 @pytest.mark.parametrize("name", sorted(MODULES))

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from PIL import Image
 
-from faults import REPO, bench
+from helpers import REPO, bench
 
 POLICY = textwrap.dedent("""
     from sumo_bridge.policies import BlindPolicy

@@ -1,4 +1,5 @@
-"""Benchmark metrics: rates with Wilson 95 % intervals, navigation time (pure, no SUMO).
+"""Metrics: rates with Wilson 95 % intervals, navigation time, the spread over training
+seeds (pure, no SUMO; the one place every tool computes and states them).
 
 A group is one (method, graph, density, command) cell. ``n`` counts the trials that were
 played; rates are percentages of them. ``error`` trials (the trial could not be played:
@@ -11,6 +12,7 @@ there is none).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Iterable
 
 from sumo_bridge.vocabulary import OUTCOMES
@@ -72,3 +74,30 @@ def summarise(rows: Iterable[dict]) -> list[dict]:
         t = r.get("nav_time_s")
         times.append(float(t) if t not in (None, "") else math.nan)
     return [{**dict(zip(GROUP_KEYS, key)), **summarise_group(o, t)} for key, (o, t) in groups.items()]
+
+
+# -- training seeds ------------------------------------------------------------------
+def split_seed(name: str) -> tuple[str, int] | None:
+    """``(recipe, seed)`` of a name ``<recipe>-s<seed>`` (a checkpoint's stem or a results
+    folder, as ``gcil.ship`` and the recipe scripts name them); None for any other name."""
+    m = re.fullmatch(r"(.+)-s(\d+)", name)
+    return (m.group(1), int(m.group(2))) if m else None
+
+
+def spread(values: list[float]) -> str:
+    """``mean [min-max]`` over training seeds: how every table states a recipe's result."""
+    return f"{sum(values) / len(values):.1f} [{min(values):.0f}-{max(values):.0f}]"
+
+
+def seed_table(head: list[str], rows: list[tuple[list[str], int, list[list[float]], list[str]]]) -> str:
+    """A Markdown table of recipes over training seeds. Each row: its label cells, its
+    number of seeds, one list of per-seed values per value column (stated as
+    :func:`spread`; an empty list as ``-``) and its trailing cells. ``head`` names every
+    column; the label columns are left-aligned, the rest right-aligned."""
+    n_label = len(rows[0][0]) if rows else 1
+    lines = ["| " + " | ".join(head) + " |",
+             "| " + " | ".join(["---"] * n_label + ["---:"] * (len(head) - n_label)) + " |"]
+    for labels, seeds, columns, tail in rows:
+        cells = [spread(v) if v else "-" for v in columns]
+        lines.append("| " + " | ".join(labels + [str(seeds)] + cells + tail) + " |")
+    return "\n".join(lines) + "\n"

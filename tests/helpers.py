@@ -1,5 +1,7 @@
-"""Helpers of the fault-injection tests (tests/test_benchmark.py, tests/test_integrity.py):
-start a real benchmark, interrupt it, check what is left and compare with a clean run."""
+"""What several test modules share (test modules never import each other): the repository,
+the commands as a user runs them, the scenes' agent counts, the one-line error check, and
+the fault-injection helpers (start a real benchmark, interrupt it, check what is left and
+compare with a clean run). Fixtures are in conftest.py."""
 import subprocess
 import sys
 import time
@@ -9,6 +11,18 @@ import pandas as pd
 
 REPO = Path(__file__).resolve().parent.parent
 BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
+AUTHOR = [sys.executable, str(REPO / "networks" / "author.py")]
+COUNTS = {"train-forward": 5, "train-left": 3, "train-right": 3,
+          **{f"{d}-{c}": n for d, n in (("easy", 3), ("middle", 5), ("hard", 7))
+             for c in ("forward", "left", "right")}}
+"""Agents per scene preset."""
+
+
+def one_line_exit_2(res, needle):
+    """A user mistake: exit 2, one line on stderr naming ``needle``, no traceback."""
+    assert res.returncode == 2, (res.returncode, res.stderr)
+    assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr, res.stderr
+    assert needle in res.stderr, res.stderr
 FAULT_ARGS = ["--density", "hard", "--method", "expert", "blind", "--trials", "4", "--workers", "2", "--quiet"]
 """24 trials on two workers: long enough to interrupt, short enough to rerun."""
 
