@@ -8,6 +8,7 @@ metrics, the command line, package versions.
 """
 from __future__ import annotations
 
+import math
 import os
 import warnings
 from pathlib import Path
@@ -67,12 +68,33 @@ def read(path: str | Path) -> dict:
         raise CheckpointError(f"{path} holds an unknown model kind {blob.get('kind')!r}")
     if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
         raise CheckpointError(f"{path} was trained on other features than this version computes")
+    _check_values(path, blob)
     name = blob.get("feature_set", "paper")
     fs = F.FEATURE_SETS.get(name) if isinstance(name, str) else None
     if fs is None or not fs.matches(blob):
         raise CheckpointError(f"{path} was trained on a feature set this version does not compute "
                               f"({blob.get('feature_set')!r})")
     return blob
+
+
+def _check_values(path: Path, blob: dict) -> None:
+    """Weights and scales a model can drive with: every float finite, every feature scale
+    positive, numeric hyper-parameters finite (a NaN weight would drive as NaN actions)."""
+    sd = blob.get("state_dict")
+    if not isinstance(sd, dict) or not all(isinstance(v, torch.Tensor) for v in sd.values()):
+        raise CheckpointError(f"{path} holds no weights (state_dict is not a dict of tensors)")
+    for k, v in sd.items():
+        if v.is_floating_point() and not bool(torch.isfinite(v).all()):
+            raise CheckpointError(f"{path}: weight {k} holds NaN or infinite values; the training diverged, "
+                                  "train again (e.g. a smaller --lr)")
+        if k in ("ego_scale", "agent_scale") and not bool((v > 0).all()):
+            raise CheckpointError(f"{path}: {k} holds a zero or negative feature scale; train the checkpoint again")
+    hp = blob.get("hparams")
+    if not isinstance(hp, dict):
+        raise CheckpointError(f"{path}: hparams is not a dict")
+    for k, v in hp.items():
+        if isinstance(v, float) and not (math.isfinite(v) and v > 0):
+            raise CheckpointError(f"{path}: hyper-parameter {k} is {v}; it must be a positive finite number")
 
 
 def load(path: str | Path, kind: str | None = None) -> tuple[CILModel, dict]:

@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.cli import add_parallel_options, guarded
+from sumo_bridge.cli import add_parallel_options, guarded, refuse_output_over_input
 from sumo_bridge.errors import GcilError
 from sumo_bridge.features import all_blocks
 from sumo_bridge.vocabulary import COMMANDS
@@ -351,6 +351,7 @@ def _checked(args) -> Path:
     for s in args.scenes:
         get_scene(s)
     out = Path(args.out)
+    refuse_output_over_input(out, {"--net": args.net})
     if not out.parent.is_dir():
         raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
     if out.is_dir():

@@ -39,7 +39,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.cli import add_parallel_options, guarded
+from sumo_bridge.cli import add_parallel_options, guarded, refuse_output_over_input
 from sumo_bridge.errors import ConfigError, GcilError
 
 from . import dataset as D
@@ -335,6 +335,8 @@ def check_args(args) -> None:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta and --leader-prob "
                           "within [0, 1], --train-iterations, --eval-every and --val-trials >= 1")
     check_held_out(args.net + args.val_net)
+    refuse_output_over_input(args.out, {"--data": args.data, "--init": args.init, "--net": args.net,
+                                        "--val-net": args.val_net})
     from .parallel import check_executor
     check_executor(args.executor, args.workers)
     from sumo_bridge.expert import ExpertConfig

@@ -63,7 +63,6 @@ which needs a display and the sumo-gui binary; without either it fails in one li
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -72,6 +71,7 @@ import numpy as np
 from gymnasium import spaces
 
 from sumo_bridge.config import EgoConfig, TrialConfig, check_agent_mode
+from sumo_bridge.episode import as_action
 from sumo_bridge.errors import ConfigError, SceneError
 from sumo_bridge.features import check_feature_set, feature_set
 from sumo_bridge.sim import check_gui
@@ -237,16 +237,7 @@ class JunctionEnv(gym.Env):
     def step(self, action):
         if self._loop is None or self._loop.outcome is not None:
             raise ConfigError("step() after the episode ended: call reset() first")
-        try:
-            if type(action) is tuple or type(action) is list:  # what act() returns: no numpy round trip
-                steer, throttle = action
-                steer, throttle = float(steer), float(throttle)
-            else:
-                steer, throttle = (float(v) for v in np.ravel(action))
-        except (TypeError, ValueError):
-            steer = throttle = math.nan
-        if not (math.isfinite(steer) and math.isfinite(throttle)):
-            raise ConfigError(f"an action is (steer, throttle), two finite numbers; got {action!r}")
+        steer, throttle = as_action(action)  # the benchmark's conversion and refusal (a ConfigError)
         self._check_owner()
         loop = self._loop
         with loop.guard():

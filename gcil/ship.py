@@ -36,7 +36,7 @@ from concurrent.futures import ProcessPoolExecutor
 from multiprocessing import get_context
 from pathlib import Path
 
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import guarded, refuse_output_over_input
 from sumo_bridge.errors import ConfigError, GcilError
 
 from . import train
@@ -284,6 +284,9 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     check_set(args.set)
     out = Path(args.out) if args.out else Path(_relative(set_dir(args.set)))
+    refuse_output_over_input(out, {"--data": args.data})
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out} is a file; give the folder the checkpoint set goes to")
     names = args.only or list(SHIPPED)
     for n in names:
         if n not in SHIPPED:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import guarded, refuse_output_over_input
 from sumo_bridge.errors import ConfigError, GcilError
 from sumo_bridge import features as F
 
@@ -417,6 +417,7 @@ def main(argv: list[str] | None = None) -> int:
                       only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema,
                       brake_weight=args.brake_weight)
     out = Path(args.out)
+    refuse_output_over_input(out, {"--data": args.data})
     if not out.parent.is_dir():
         raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
     if out.is_dir():

@@ -46,3 +46,19 @@ def add_parallel_options(ap, what: str, default_workers: int | None, executors: 
                              "pip install -e \".[ray]\")")
         ap.add_argument("--address", default=None,
                         help="with --executor ray: the cluster to join (ray.init address; default: start a local Ray)")
+
+
+def refuse_output_over_input(out, inputs: dict) -> None:
+    """One line when the output path ``out`` is one of the ``inputs`` (option -> path or
+    paths), or inside an input folder's place: a run must never replace what it reads."""
+    from pathlib import Path
+
+    from .errors import ConfigError
+    if out is None:
+        return
+    target = Path(out).resolve()
+    for option, paths in inputs.items():
+        for p in ([paths] if isinstance(paths, (str, Path)) else list(paths or [])):
+            if p is not None and Path(p).resolve() == target:
+                raise ConfigError(f"--out {out} is the {option} input; writing it would replace what the run "
+                                  "reads: choose another --out")

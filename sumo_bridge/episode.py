@@ -27,7 +27,7 @@ import numpy as np
 from . import features as F
 from .config import EgoConfig, TrialConfig
 from .conflict import conflict_features
-from .errors import SimulationError
+from .errors import PolicyError, SimulationError
 from .geometry import Polyline, boxes_overlap, wrap_angle, yaw_to_sumo_angle
 from .kinematics import EgoState, step as kin_step
 from .scenes import EGO_TYPE, TrialSpec
@@ -282,6 +282,30 @@ _DEG = math.pi / 180.0
 """math.radians multiplies by this very constant (CPython's degToRad)."""
 
 
+def as_action(out) -> tuple[float, float]:
+    """A policy's output as ``(steer, throttle)``, two Python floats, converted once: a pair
+    of real scalars (Python, numpy or torch) or a (2,) array or tensor. Anything else, or a
+    NaN or infinite value, is a :class:`~sumo_bridge.errors.PolicyError` (the trial cannot
+    be scored as driving); finite values outside [-1, 1] are clipped by the ego's model."""
+    try:
+        if type(out) is not tuple and type(out) is not list:
+            if hasattr(out, "detach"):  # a torch tensor
+                out = out.detach().cpu().numpy()
+            out = np.asarray(out, dtype=float).reshape(-1)
+        steer, throttle = out
+        steer, throttle = float(steer), float(throttle)
+    except (TypeError, ValueError, OverflowError, RuntimeError):
+        raise PolicyError(f"an action is (steer, throttle), two finite numbers; got {_short(out)}") from None
+    if not (math.isfinite(steer) and math.isfinite(throttle)):
+        raise PolicyError(f"an action is (steer, throttle), two finite numbers; got ({steer}, {throttle})")
+    return steer, throttle
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
+
+
 def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = EgoConfig(),
               trial_cfg: TrialConfig | None = None, record: bool = True,
               record_agents: bool = False) -> TrialResult:
@@ -295,7 +319,11 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
     with loop.guard():
         obs = loop.observation
         while obs is not None:
-            steer, throttle = act(obs, command)
+            out = act(obs, command)
+            try:
+                steer, throttle = as_action(out)
+            except PolicyError as exc:
+                raise PolicyError(f"step {obs.step}: {exc}") from None
             obs = advance(steer, throttle)
     return loop.result(time.perf_counter() - wall0)
 

@@ -27,3 +27,7 @@ class SumoUnavailableError(GcilError):
 
 class SimulationError(GcilError):
     """SUMO raised while running a trial (wraps libsumo's unpicklable exception)."""
+
+
+class PolicyError(ConfigError):
+    """A policy returned something that is not an action (not two finite numbers)."""

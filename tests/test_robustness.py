@@ -1,0 +1,179 @@
+"""Hostile and careless input, run as a user runs the commands (real SUMO, real processes):
+files handed around never run code, NaN never scores as driving, numpy and torch actions
+play, a run never replaces what it reads."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import textwrap
+
+import pandas as pd
+import pytest
+import torch
+
+from helpers import REPO, bench, one_line_exit_2
+
+POLICIES = textwrap.dedent("""
+    import math
+
+    import numpy as np
+    import torch
+
+    from sumo_bridge.policies import BlindPolicy
+
+    class Wrapped:
+        def __init__(self, convert):
+            self.inner, self.convert = BlindPolicy(), convert
+
+        def act(self, obs, command):
+            return self.convert(self.inner.act(obs, command))
+
+    def nan():
+        return Wrapped(lambda a: (math.nan, a[1]))
+
+    def inf():
+        return Wrapped(lambda a: (a[0], math.inf))
+
+    def huge():
+        return Wrapped(lambda a: (10 ** 400, a[1]))
+
+    def float32():
+        return Wrapped(lambda a: (np.float32(a[0]), np.float32(a[1])))
+
+    def array():
+        return Wrapped(lambda a: np.array(a, dtype=np.float32))
+
+    def tensor():
+        return Wrapped(lambda a: torch.tensor(a))
+
+    def blind():
+        return Wrapped(lambda a: a)
+""")
+ONE = ["--density", "easy", "--command", "left", "--trials", "2", "--workers", "1", "--quiet"]
+
+
+@pytest.fixture(scope="module")
+def policies(tmp_path_factory):
+    path = tmp_path_factory.mktemp("pol") / "pols.py"
+    path.write_text(POLICIES)
+    return path
+
+
+@pytest.fixture(scope="module")
+def blind_ref(policies, tmp_path_factory):
+    out = tmp_path_factory.mktemp("ref") / "run"
+    res = bench(*ONE, "--method", f"{policies}:blind", "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    return pd.read_csv(out / "trials.csv")
+
+
+@pytest.mark.parametrize("factory", ["nan", "inf", "huge"])
+def test_a_non_finite_action_is_an_error_row_naming_the_step(policies, tmp_path, factory):
+    out = tmp_path / "run"
+    res = bench(*ONE, "--method", f"{policies}:{factory}", "--out", str(out))
+    assert res.returncode == 3, res.stderr  # a run with error rows
+    t = pd.read_csv(out / "trials.csv")
+    assert (t["outcome"] == "error").all() and t["error"].str.contains("step 0: an action is").all(), t["error"]
+
+
+@pytest.mark.parametrize("factory", ["float32", "array", "tensor"])
+def test_numpy_and_torch_actions_play_as_floats(policies, blind_ref, tmp_path, factory):
+    out = tmp_path / "run"
+    res = bench(*ONE, "--method", f"{policies}:{factory}", "--out", str(out))
+    assert res.returncode == 0, res.stderr
+    t = pd.read_csv(out / "trials.csv")
+    assert (t["outcome"] != "error").all(), t["error"]
+    # float32 rounding of the blind driver's actions may change a trajectory, never the loop working
+    assert list(t["seed"]) == list(blind_ref["seed"])
+
+
+def _nan_checkpoint(tmp_path, what):
+    blob = torch.load(REPO / "gcil" / "checkpoints" / "paper" / "set-cil.pt", weights_only=True)
+    if what == "weight":
+        k = next(k for k in blob["state_dict"] if k.endswith("weight"))
+        blob["state_dict"][k] = blob["state_dict"][k].clone().fill_(float("nan"))
+    else:
+        blob["state_dict"]["agent_scale"] = torch.zeros_like(blob["state_dict"]["agent_scale"])
+    path = tmp_path / f"bad-{what}.pt"
+    torch.save(blob, path)
+    return path
+
+
+@pytest.mark.parametrize("what,needle", [("weight", "NaN or infinite"), ("scale", "zero or negative feature scale")])
+def test_a_checkpoint_that_cannot_drive_is_refused_before_any_trial(tmp_path, what, needle):
+    out = tmp_path / "run"
+    res = bench(*ONE, "--method", "set-cil", "--checkpoint", str(_nan_checkpoint(tmp_path, what)), "--out", str(out))
+    one_line_exit_2(res, needle)
+    assert not (out / "trials.csv").exists()
+
+
+def test_a_pickle_payload_in_a_bc_policy_file_never_runs(tmp_path):
+    marker = tmp_path / "ran"
+
+    class Payload:
+        def __reduce__(self):
+            return (open, (str(marker), "w"))
+    evil = tmp_path / "evil.pt"
+    torch.save({"n_in": 3, "payload": Payload()}, evil)
+    env = {**os.environ, "BC_POLICY": str(evil)}
+    res = subprocess.run([sys.executable, str(REPO / "evaluation" / "benchmark.py"), *ONE, "--method",
+                          "examples/bc_expert.py:make", "--out", str(tmp_path / "run")],
+                         capture_output=True, text=True, timeout=300, cwd=REPO, env=env)
+    one_line_exit_2(res, "is not a policy written by examples/bc_expert.py")
+    assert not marker.exists()
+
+
+def test_watch_never_runs_code_a_results_folder_names(policies, tmp_path):
+    out = tmp_path / "run"
+    assert bench(*ONE, "--method", f"{policies}:blind", "--out", str(out)).returncode == 0
+    shutil.copy(policies, tmp_path / "evil.py")
+    marker = tmp_path / "ran"
+    (tmp_path / "evil.py").write_text(f"open({str(marker)!r}, 'w')\n" + POLICIES)
+    run = json.loads((out / "run.json").read_text())
+    run["config"]["methods"][0]["method"] = f"{tmp_path / 'evil.py'}:blind"
+    (out / "run.json").write_text(json.dumps(run))
+    t = pd.read_csv(out / "trials.csv")
+    t["method"] = f"{tmp_path / 'evil.py'}:blind"
+    t.to_csv(out / "trials.csv", index=False)
+    res = subprocess.run([sys.executable, "-m", "evaluation.watch", str(out), "--scene", "easy-left"],
+                         capture_output=True, text=True, timeout=300, cwd=REPO)
+    one_line_exit_2(res, "is a user's own policy (code); name it with --method")
+    assert not marker.exists()
+
+
+def test_watch_refuses_a_checkpoint_replaced_since_the_run(tmp_path):
+    ck = tmp_path / "set-cil.pt"
+    shutil.copy(REPO / "gcil" / "checkpoints" / "family" / "set-cil.pt", ck)
+    out = tmp_path / "run"
+    assert bench(*ONE, "--method", "set-cil", "--checkpoint", str(ck), "--no-traces", "--out", str(out)).returncode == 0
+    shutil.copy(REPO / "gcil" / "checkpoints" / "paper" / "set-cil.pt", ck)
+    res = subprocess.run([sys.executable, "-m", "evaluation.watch", str(out), "--scene", "easy-left"],
+                         capture_output=True, text=True, timeout=300, cwd=REPO)
+    one_line_exit_2(res, "has changed since the run")
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["-m", "gcil.train", "--data", "DATA", "--model", "gcil", "--out", "DATA"], "is the --data input"),
+    (["-m", "evaluation.benchmark", "--density", "easy", "--out", ""], "--out is empty"),
+])
+def test_an_output_that_would_replace_an_input_is_refused(tmp_path, argv, needle):
+    data = tmp_path / "demo.npz"
+    data.write_bytes(b"precious")
+    res = subprocess.run([sys.executable] + [str(data) if a == "DATA" else a for a in argv],
+                         capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    one_line_exit_2(res, needle)
+    assert data.read_bytes() == b"precious"
+    assert not (tmp_path / "results").exists()
+
+
+def test_tables_mark_an_unfinished_run(policies, tmp_path):
+    out = tmp_path / "run"
+    assert bench(*ONE, "--method", f"{policies}:blind", "--out", str(out)).returncode == 0
+    run = json.loads((out / "run.json").read_text())
+    run["finished"] = None
+    (out / "run.json").write_text(json.dumps(run))
+    res = subprocess.run([sys.executable, "-m", "evaluation.tables", str(out)], capture_output=True, text=True,
+                         timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    assert "run (unfinished)" in res.stdout and "did not complete" in res.stdout
