@@ -22,6 +22,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import subprocess
 import sys
 import time
@@ -358,28 +359,31 @@ def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
     return meta
 
 
-def _run_serial(pending, record) -> None:
-    from evaluation.runner import _init_worker, close_worker, run_job
+def _run_serial(pending, record, inflight: Path) -> None:
+    """In this process; the trial being played is noted in ``inflight`` (a crash that
+    kills this process is then known to the next ``--resume``)."""
+    from evaluation.runner import _init_worker, close_worker, run_tracked
     _init_worker()
     try:
         for j in pending:
-            record(*run_job(j))
+            record(*run_tracked(j, str(inflight)))
     finally:
         close_worker()
+        (inflight / str(os.getpid())).unlink(missing_ok=True)
 
 
-def _run_pool(pending, record, workers: int) -> bool:
+def _pool_once(pending, record, workers: int, inflight: Path) -> bool:
     """Run ``pending`` in worker processes; False if a worker died (the rest stay pending)."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
-    from evaluation.runner import _init_worker, run_job
+    from evaluation.runner import _init_worker, run_tracked
     ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)),
                              mp_context=mp.get_context("spawn"), initializer=_init_worker)
     ok = True
     try:
-        futures = [ex.submit(run_job, j) for j in pending]
+        futures = [ex.submit(run_tracked, j, str(inflight)) for j in pending]
         for f in as_completed(futures):
             record(*f.result())
     except BrokenProcessPool:
@@ -387,6 +391,53 @@ def _run_pool(pending, record, workers: int) -> bool:
     finally:
         ex.shutdown(wait=ok, cancel_futures=True)
     return ok
+
+
+def _run_pool(pending, record, workers: int, inflight: Path, done: dict, deaths: dict) -> bool:
+    """Run ``pending`` in worker processes. When a worker dies, the trials it was playing
+    (``inflight``) are retried in a new pool, each up to :data:`RETRIES` times, then
+    become ``error`` rows (as on Ray); False only if workers die without a trial to blame."""
+    from evaluation.runner import died_row, read_inflight
+    from gcil.parallel import RETRIES
+    blameless = 0
+    while pending:
+        for f in inflight.glob("*"):
+            f.unlink(missing_ok=True)
+        if _pool_once(pending, record, workers, inflight):
+            return True
+        suspects = {k for k in read_inflight(inflight) if k not in done}
+        blameless = 0 if suspects else blameless + 1
+        if blameless > RETRIES:
+            return False
+        for k in suspects:
+            deaths[k] = deaths.get(k, 0) + 1
+        for j in [j for j in pending if j.key not in done and deaths.get(j.key, 0) > RETRIES]:
+            record(*died_row(j, deaths[j.key]))
+        pending = [j for j in pending if j.key not in done]
+    return True
+
+
+def _run_local(p: RunPlan, pending, record, inflight: Path, done: dict) -> bool:
+    """The process executor: in this process for one worker, else a pool of workers. A
+    trial that was being played when an earlier process of this run died (left in
+    ``inflight`` by a crash) is never played in this process again: it goes to a worker."""
+    from evaluation.runner import read_inflight
+    left = read_inflight(inflight) if inflight.is_dir() else set()
+    inflight.mkdir(exist_ok=True)
+    deaths = {k: 1 for k in left}
+    risky = [j for j in pending if j.key in left]
+    if risky:
+        print(f"note: {len(risky)} trial(s) were being played when an earlier process of this run died; "
+              "they run in worker processes", file=sys.stderr)
+        if not _run_pool(risky, record, max(1, min(p.workers, len(risky))), inflight, done, deaths):
+            return False
+        pending = [j for j in pending if j.key not in done]
+    if not pending:
+        return True
+    if p.workers == 1 or len(pending) <= 1:
+        _run_serial(pending, record, inflight)
+        return True
+    return _run_pool(pending, record, p.workers, inflight, done, deaths)
 
 
 def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
@@ -407,17 +458,18 @@ def _play(p: RunPlan, jobs, done: dict, progress: bool) -> int:
         bar.set_postfix(last=f"{row['method']} {row['density']}-{row['command']} {row['outcome']}", refresh=False)
 
     status = 0
+    inflight = p.out / ".inflight"
     try:
         if p.executor == "ray":
             from evaluation.ray_executor import run_ray
             run_ray(pending, record, p.workers, p.address)
-        elif p.workers == 1 or len(pending) <= 1:
-            _run_serial(pending, record)
-        elif not _run_pool(pending, record, p.workers):
-            print(f"\nerror: a worker process died; {len(done)} of {len(jobs)} trials are saved in "
-                  f"{trials_path}; continue with --resume", file=sys.stderr)
+        elif not _run_local(p, pending, record, inflight, done):
+            print(f"\nerror: worker processes died with no trial to blame; {len(done)} of {len(jobs)} trials are "
+                  f"saved in {trials_path}; continue with --resume", file=sys.stderr)
             status = 1
+        shutil.rmtree(inflight, ignore_errors=True)
     except KeyboardInterrupt as exc:
+        shutil.rmtree(inflight, ignore_errors=True)  # interrupted, not crashed: nothing to blame on --resume
         print(f"\ninterrupted: {len(done)} of {len(jobs)} trials are saved in {trials_path}; "
               "continue with the same command and --resume", file=sys.stderr)
         status = 128 + exc.signum if isinstance(exc, Terminated) else 130

@@ -6,6 +6,7 @@ once and keeps it; a job is one trial. A trial that raises inside SUMO becomes a
 """
 from __future__ import annotations
 
+import json
 import os
 import time
 from dataclasses import dataclass
@@ -141,6 +142,31 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
     row["wall_s"] = time.perf_counter() - t0
     row["worker"] = os.getpid()
     return row, traces
+
+
+def run_tracked(job: Job, inflight: str) -> tuple[dict, list[tuple]]:
+    """:func:`run_job`, the trial's key written to ``inflight/<pid>`` first: when a worker
+    process dies (a segfault in a policy, a kill), the run reads which trial it was playing."""
+    Path(inflight, str(os.getpid())).write_text(json.dumps(list(job.key)))
+    return run_job(job)
+
+
+def read_inflight(inflight: Path) -> set[tuple]:
+    """The trial keys (:attr:`Job.key`) the processes of ``inflight`` were playing last."""
+    out = set()
+    for f in Path(inflight).glob("*"):
+        try:
+            out.add(tuple(json.loads(f.read_text())))
+        except (OSError, ValueError, TypeError):
+            continue
+    return out
+
+
+def died_row(job: Job, deaths: int) -> tuple[dict, list]:
+    """The error row of a trial whose worker process died every time it played it."""
+    row = {**base_row(job), "outcome": "error", "steps": 0, "wall_s": 0.0, "worker": "",
+           "error": f"the worker process died playing this trial ({deaths} times; a crash in the policy or SUMO)"}
+    return row, []
 
 
 def close_worker() -> None:

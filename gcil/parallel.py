@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import get_context
 
 from sumo_bridge.errors import ConfigError, GcilError
@@ -85,12 +86,16 @@ def map_ordered(fn: Callable, items: Iterable, workers: int = 1, executor: str =
     if executor == "ray":
         return _map_ray(fn, items, workers, address, done)
     out: list = [None] * len(items)
-    with ProcessPoolExecutor(min(workers, len(items)), mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(fn, item): k for k, item in enumerate(items)}
-        for fut in as_completed(futures):
-            out[futures[fut]] = fut.result()
-            if done:
-                done(out[futures[fut]])
+    try:
+        with ProcessPoolExecutor(min(workers, len(items)), mp_context=get_context("spawn")) as pool:
+            futures = {pool.submit(fn, item): k for k, item in enumerate(items)}
+            for fut in as_completed(futures):
+                out[futures[fut]] = fut.result()
+                if done:
+                    done(out[futures[fut]])
+    except BrokenProcessPool:
+        raise GcilError("a worker process died (killed, or a crash in SUMO or a policy); nothing was written: "
+                        "run the command again, or with --workers 1 to see the crash") from None
     return out
 
 

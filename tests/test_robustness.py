@@ -177,3 +177,62 @@ def test_tables_mark_an_unfinished_run(policies, tmp_path):
                          timeout=120, cwd=REPO)
     assert res.returncode == 0, res.stderr
     assert "run (unfinished)" in res.stdout and "did not complete" in res.stdout
+
+
+CRASHER = textwrap.dedent("""
+    import os
+    import signal
+
+    from sumo_bridge.policies import BlindPolicy
+
+    class Crasher:  # segfaults its process on one trial seed, drives blind on the others
+        def __init__(self):
+            self.inner = BlindPolicy()
+
+        def reset(self, trial):
+            self.seed = trial.seed
+
+        def act(self, obs, command):
+            if self.seed == int(os.environ["CRASH_SEED"]):
+                os.kill(os.getpid(), signal.SIGSEGV)
+            return self.inner.act(obs, command)
+
+    def make():
+        return Crasher()
+""")
+THREE = ["--density", "easy", "--command", "left", "--trials", "3", "--quiet", "--no-traces"]
+
+
+def _crash_env(tmp_path):
+    from evaluation.runner import trial_seed
+    (tmp_path / "crasher.py").write_text(CRASHER)
+    return {**os.environ, "CRASH_SEED": str(trial_seed(0, "easy", "left", 1))}, f"{tmp_path / 'crasher.py'}:make"
+
+
+def _bench_env(env, *args):
+    return subprocess.run([sys.executable, str(REPO / "evaluation" / "benchmark.py"), *args], capture_output=True,
+                          text=True, timeout=600, cwd=REPO, env=env)
+
+
+def test_a_trial_whose_worker_dies_is_retried_then_an_error_row(tmp_path):
+    env, method = _crash_env(tmp_path)
+    out = tmp_path / "run"
+    res = _bench_env(env, *THREE, "--workers", "2", "--method", method, "--out", str(out))
+    assert res.returncode == 3, res.stderr  # finished, with one error row
+    t = pd.read_csv(out / "trials.csv").set_index("trial")
+    assert t.loc[1, "outcome"] == "error" and "worker process died playing this trial (4 times" in t.loc[1, "error"]
+    assert (t.drop(index=1)["outcome"] != "error").all()
+    assert not (out / ".inflight").exists()
+
+
+def test_a_crash_of_the_main_process_is_not_repeated_on_resume(tmp_path):
+    env, method = _crash_env(tmp_path)
+    out = tmp_path / "run"
+    first = _bench_env(env, *THREE, "--workers", "1", "--method", method, "--out", str(out))
+    assert first.returncode < 0 or first.returncode > 128  # the process itself died (SIGSEGV)
+    res = _bench_env(env, *THREE, "--workers", "1", "--method", method, "--out", str(out), "--resume")
+    assert res.returncode == 3, res.stderr
+    assert "were being played when an earlier process of this run died" in res.stderr
+    t = pd.read_csv(out / "trials.csv").set_index("trial")
+    assert t.loc[1, "outcome"] == "error" and "worker process died" in t.loc[1, "error"]
+    assert len(t) == 3 and (t.drop(index=1)["outcome"] != "error").all()
