@@ -129,8 +129,8 @@ def main(argv: list[str] | None = None) -> int:
                     "the fastest counts (default: 3)")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead of a table")
     args = ap.parse_args(argv)
-    if args.trials < 1 or args.repeat < 1:
-        raise ConfigError("--trials and --repeat must be at least 1")
+    if args.trials < 1 or args.repeat < 1 or args.seed < 0:
+        raise ConfigError("--trials and --repeat must be at least 1, --seed non-negative")
     r = measure(args.scene, args.trials, args.seed, args.policy, args.repeat)
     print(json.dumps(r) if args.json else format_table(r))
     return 0

@@ -96,7 +96,9 @@ def make_user_policy(name: str):
         policy = user_factory(name)()
     except ConfigError:
         raise
-    except Exception as exc:  # noqa: BLE001 - the user's factory failed
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - the user's factory failed (sys.exit included)
         raise ConfigError(f"--method {name}: the factory raised {type(exc).__name__}: {exc}") from None
     if not callable(getattr(policy, "act", None)):
         raise ConfigError(f"--method {name}: the factory returned {type(policy).__name__}, which has no "

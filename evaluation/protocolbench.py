@@ -93,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError("--workers must be at least 1")
     if args.trials is not None and args.trials < 1:
         raise ConfigError("--trials must be at least 1")
+    if args.out and Path(args.out).exists() and not Path(args.out).is_dir():
+        raise ConfigError(f"--out {args.out} is a file; give a new folder")
     with tempfile.TemporaryDirectory(prefix="protocolbench-") as tmp:
         out = Path(args.out) if args.out else Path(tmp)
         if args.out and out.exists() and any(out.iterdir()):

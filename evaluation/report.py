@@ -236,8 +236,19 @@ def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
 
 
 def read_traces(path: Path):
+    """The traces of a results folder as a DataFrame; a truncated, non-gzip or foreign file
+    is one line naming it."""
     import pandas as pd
-    return pd.read_csv(path, dtype={"graph": str}, keep_default_na=False, na_values={"steer": [""], "throttle": [""]})
+    try:
+        df = pd.read_csv(path, dtype={"graph": str}, keep_default_na=False,
+                         na_values={"steer": [""], "throttle": [""]})
+    except (OSError, EOFError, ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
+        raise ConfigError(f"{path} is not a readable traces file ({type(exc).__name__}); run the benchmark "
+                          "again to write it") from None
+    missing = [c for c in TRACE_FIELDS if c not in df.columns]
+    if missing:
+        raise ConfigError(f"{path} is not a benchmark traces file (no column {missing[0]})")
+    return df
 
 
 def _cell(summary: list[dict], method: str, graph: str, density: str, command: str) -> dict | None:

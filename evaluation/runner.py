@@ -133,7 +133,9 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
                     for a in agents:
                         traces.append(k + (a.id, f"{t:.2f}", f"{a.x:.3f}", f"{a.y:.3f}", f"{a.yaw:.4f}",
                                            f"{a.speed:.3f}", "", ""))
-    except Exception as exc:  # noqa: BLE001 - one failed trial must not end the run
+    except KeyboardInterrupt:  # Ctrl-C, SIGTERM (Terminated): the run stops, as documented
+        raise
+    except BaseException as exc:  # noqa: BLE001 - one failed trial must not end the run (a policy's sys.exit too)
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
         kind = "" if isinstance(exc, GcilError) else f"{type(exc).__name__}: "
         row.update(outcome="error", steps=0, error=(kind + msg)[:300] or type(exc).__name__)

@@ -29,7 +29,11 @@ REPO = Path(__file__).resolve().parent.parent
 
 def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None):
     """(MethodSpec, the trial's row) for the request; one line naming the choices otherwise."""
-    specs = config["methods"]
+    specs = config.get("methods")
+    if not isinstance(specs, list) or not specs or not all(isinstance(m, dict) and isinstance(m.get("method"), str)
+                                                           for m in specs) or not isinstance(config.get("net"), str):
+        raise ConfigError("the folder's run.json names no methods or no net; give a folder written by "
+                          "evaluation/benchmark.py")
     names = sorted({m["method"] for m in specs})
     if method is None:
         if len(names) > 1:
@@ -38,18 +42,18 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
             raise ConfigError(f"the run's method {names[0]} is a user's own policy (code); name it with "
                               f"--method {names[0]} to run it")
         method = names[0]
-    cands = [m for m in specs if m["method"] == method and (graph is None or m["graph"] == graph)]
+    cands = [m for m in specs if m["method"] == method and (graph is None or m.get("graph") == graph)]
     if not cands:
         raise ConfigError(f"no method {method!r}" + (f" with graph {graph!r}" if graph else "")
                           + f" in this run; it holds {', '.join(names)}")
     m = cands[0]
     density, _, command = scene.partition("-")
-    row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m["graph"]
+    row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
                 and r["density"] == density and r["command"] == command and r["trial"] == str(trial)), None)
     if row is None:
         raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method}; scenes: "
                           + ", ".join(sorted({f"{r['density']}-{r['command']}" for r in rows})))
-    ck = m["checkpoint"]
+    ck = m.get("checkpoint") or ""
     if ck and not Path(ck).is_absolute():
         ck = str(REPO / ck)
     if ck and m.get("checkpoint_sha256"):
@@ -60,7 +64,7 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
         if digest != m["checkpoint_sha256"]:
             raise ConfigError(f"the run's checkpoint {ck} has changed since the run (another SHA-256): the replay "
                               "would not be the trial that was played")
-    return MethodSpec(m["method"], m["graph"], ck), row
+    return MethodSpec(m["method"], m.get("graph", ""), ck), row
 
 
 def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False):
@@ -122,8 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--size", type=int, default=360, help="frame size in pixels (default: 360)")
     ap.add_argument("--gui", action="store_true", help="show the trial in sumo-gui instead (needs a display)")
     args = ap.parse_args(argv)
-    if args.every < 1 or args.size < 64:
-        raise ConfigError("--every must be at least 1 and --size at least 64")
+    if args.every < 1 or not 64 <= args.size <= 2048:
+        raise ConfigError("--every must be at least 1 and --size from 64 to 2048 pixels")
     d = Path(args.dir)
     run = open_run(d)
     config, rows = run.config, run.trials

@@ -79,8 +79,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--calls", type=int, default=3000, help="timed calls per model and backend (default: 3000)")
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     args = ap.parse_args(argv)
-    if args.agents < 0 or args.calls < 15:
-        raise GcilError("--agents must be >= 0 and --calls >= 15")
+    if not 0 <= args.agents <= 1000 or args.calls < 15:
+        raise GcilError("--agents must be 0-1000 and --calls at least 15")
     paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
     obs: dict[str, list] = {}
     rows = []

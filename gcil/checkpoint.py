@@ -18,6 +18,7 @@ import torch
 from sumo_bridge import features as F
 from sumo_bridge.errors import GcilError
 
+from .graphs import STRATEGIES
 from .kinds import KINDS
 from .models import COMMANDS, CILModel, make_model
 
@@ -69,6 +70,10 @@ def read(path: str | Path) -> dict:
     if blob.get("ego_features") != list(F.EGO_FEATURES) or blob.get("agent_features") != list(F.AGENT_FEATURES):
         raise CheckpointError(f"{path} was trained on other features than this version computes")
     _check_values(path, blob)
+    graph_kind = KINDS[blob["kind"]].graph
+    if (graph_kind and blob.get("graph") not in STRATEGIES) or (not graph_kind and blob.get("graph") is not None):
+        raise CheckpointError(f"{path} holds a {blob['kind']} model with graph {blob.get('graph')!r}; "
+                              + (f"it needs one of {', '.join(STRATEGIES)}" if graph_kind else "it builds no graph"))
     name = blob.get("feature_set", "paper")
     fs = F.FEATURE_SETS.get(name) if isinstance(name, str) else None
     if fs is None or not fs.matches(blob):

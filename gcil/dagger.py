@@ -335,6 +335,11 @@ def check_args(args) -> None:
         raise ConfigError("--iterations, --episodes, --random-scenes, --seed must be >= 0, --beta and --leader-prob "
                           "within [0, 1], --train-iterations, --eval-every and --val-trials >= 1")
     check_held_out(args.net + args.val_net)
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ConfigError(f"--out {out} is a file; DAgger writes a run folder (give a folder name)")
+    if args.resume and not (out / "dagger.csv").is_file():
+        raise ConfigError(f"--resume: {out} holds no DAgger run to continue; drop --resume to start one there")
     refuse_output_over_input(args.out, {"--data": args.data, "--init": args.init, "--net": args.net,
                                         "--val-net": args.val_net})
     from .parallel import check_executor

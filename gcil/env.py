@@ -96,6 +96,12 @@ class RewardConfig:
     off_route: float = -5.0
 
 
+DEFAULT_DENSITY, DEFAULT_COMMAND = "hard", "left"
+"""The benchmark scene's density and command when ``scene`` is not given and they are not either."""
+MAX_AGENTS = 64
+"""The largest ``max_agents`` (padded agent slots) the observation may have."""
+
+
 def _scene_choice(scene: str | None, density: str | None, command: str | None) -> str:
     if scene is not None:
         if density is not None or command is not None:
@@ -147,21 +153,23 @@ class JunctionEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
 
     def __init__(self, net: str | Path = DEFAULT_NET, junction: str | None = None, scene: str | None = None,
-                 density: str | None = "hard", command: str | None = "left", features: str = "paper",
+                 density: str | None = None, command: str | None = None, features: str = "paper",
                  graph: str = "n-close", max_agents: int = 10, agent_mode: str = "follow", expert: bool = True,
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
                  backend: str = "libsumo", timeout_s: float = 40.0) -> None:
         from sumo_bridge.junction import Junction
         from sumo_bridge.scenes import get_scene
-        if scene is not None:
-            density = command = None
+        if scene is None:  # a benchmark scene: whichever of density and command is missing, the default
+            density, command = density or DEFAULT_DENSITY, command or DEFAULT_COMMAND
         self.scene = _scene_choice(scene, density, command)
         self.net = str(Path(net).resolve())
         self.junction = Junction.from_net(self.net, junction)
         self.preset = None if self.scene == RANDOM_SCENE else get_scene(self.scene)
         self.features, self.graph = check_feature_set(features), check_strategy(graph)
-        if not isinstance(max_agents, int) or max_agents < 1:
-            raise ConfigError(f"max_agents must be a positive integer, got {max_agents!r}")
+        if type(max_agents) is not int or not 1 <= max_agents <= MAX_AGENTS:
+            raise ConfigError(f"max_agents must be an integer from 1 to {MAX_AGENTS}, got {max_agents!r}")
+        if not isinstance(reward, RewardConfig):
+            raise ConfigError(f"reward must be a gcil.env.RewardConfig, got {type(reward).__name__}")
         if render_mode == "human":
             check_gui()
         if render_mode not in (None, "rgb_array", "human"):
@@ -201,7 +209,16 @@ class JunctionEnv(gym.Env):
         return None if self._loop is None else self._loop.observation
 
     def _trial_seed(self, seed: int | None, options: dict | None) -> int:
+        if options is not None and not isinstance(options, dict):
+            raise ConfigError(f"options must be a dict (e.g. {{'trial': 0}}), got {type(options).__name__}")
         options = options or {}
+        unknown = set(options) - {"trial", "run_seed"}
+        if unknown:
+            raise ConfigError(f"unknown reset option(s) {', '.join(map(repr, sorted(unknown, key=str)))}; "
+                              "known: trial, run_seed")
+        for k in ("trial", "run_seed"):
+            if k in options and (type(options[k]) is not int or options[k] < 0):
+                raise ConfigError(f"options[{k!r}] must be a non-negative integer, got {options[k]!r}")
         if "trial" in options:
             from sumo_bridge.scenes import trial_seed
             if self.preset is None or self.preset.density not in DENSITIES:

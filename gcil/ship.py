@@ -295,7 +295,13 @@ def main(argv: list[str] | None = None) -> int:
         raise ConfigError("--jobs, --val-trials and --iterations must be at least 1")
     out.mkdir(parents=True, exist_ok=True)
     prov_path = out / "PROVENANCE.json"
-    prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
+    try:
+        prov = json.loads(prov_path.read_text()) if prov_path.exists() else {"checkpoints": {}}
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{prov_path} is not readable JSON ({type(exc).__name__}); restore it from git or "
+                          "choose another --out") from None
+    if not isinstance(prov, dict) or not isinstance(prov.get("checkpoints", {}), dict):
+        raise ConfigError(f"{prov_path} is not a provenance record (no checkpoints table); restore it from git")
     prov["set"] = args.set
     made_by = "python -m gcil.ship " + " ".join(argv)
     (ship_paper if args.set == "paper" else ship_family)(args, out, names, prov, made_by)

@@ -77,8 +77,8 @@ class TrainConfig:
             raise ConfigError("--iterations must be at least 1")
         if self.batch_size < 3:
             raise ConfigError("--batch-size must be at least 3 (one sample per command)")
-        if not (self.lr > 0):
-            raise ConfigError("--lr must be positive")
+        if not (0 < self.lr < math.inf):
+            raise ConfigError("--lr must be a positive finite number")
         if not (0.0 <= self.ema < 1.0):
             raise ConfigError(f"--ema must be a decay in [0, 1), e.g. 0.999; got {self.ema}")
         if not (0.0 < self.val_fraction < 1.0):
@@ -245,10 +245,27 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
     return best, best_state, time.perf_counter() - t0
 
 
+def check_values(ds: D.Dataset, data_path: Path, feature_set: str) -> None:
+    """One line for demonstrations a model cannot learn from: a command index out of range,
+    a NaN or infinite feature, position or label (the training would diverge or mislabel)."""
+    cmd = ds["command"]
+    if len(cmd) and (int(cmd.min()) < 0 or int(cmd.max()) >= len(COMMANDS)):
+        raise GcilError(f"{data_path}: command indices must be 0-{len(COMMANDS) - 1} ({', '.join(COMMANDS)}), "
+                        f"found {int(cmd.min())}-{int(cmd.max())}; collect the data again")
+    fs = F.feature_set(feature_set)
+    for key in ("ego_features", "agent_features", "ego_positions", "agent_positions", "action") \
+            + tuple(b.key for b in fs.blocks):
+        bad = ~np.isfinite(ds[key])
+        if bad.any():
+            raise GcilError(f"{data_path}: {key} holds {int(bad.sum())} NaN or infinite values (first at row "
+                            f"{int(np.argwhere(bad)[0][0])}); collect the data again")
+
+
 def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
           argv: list[str], progress: bool = True, feature_set: str = "paper", hparams: dict | None = None) -> dict:
     ds = D.load(data_path)
     check_features(ds, feature_set)
+    check_values(ds, data_path, feature_set)
     digest = D.file_hash(data_path)
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
@@ -267,6 +284,9 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")
     best, best_state, wall = _optimise(model, data, buffers, va, cfg, gen, curve_path, progress, kind)
+    if best_state is None:
+        raise GcilError(f"the training diverged: no validation loss was finite in {cfg.iterations} iterations "
+                        f"(see {curve_path}); check the data's features and labels or give a smaller --lr")
     model.load_state_dict(best_state)
     meta = {"made_by": "python -m gcil.train " + " ".join(argv), "train_config": asdict(cfg),
             "dataset": {"path": str(data_path), "sha256": digest, "steps": ds.num_steps,

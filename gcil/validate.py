@@ -142,8 +142,13 @@ def _score_all(args) -> int:
     for c in args.checkpoint:
         read(c)  # every checkpoint readable before the first trial
     rows = []
+    try:
+        fh = open(args.csv or os.devnull, "w", newline="")
+    except OSError as exc:
+        raise ConfigError(f"--csv {args.csv}: cannot write it ({exc.strerror or exc}); give a file in a "
+                          "writable folder") from None
     print("  ".join(FIELDS), flush=True)
-    with open(args.csv or os.devnull, "w", newline="") as fh:
+    with fh:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:

@@ -33,7 +33,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 from networks.author import density_fit, make, validate
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import check_writable, guarded
 from sumo_bridge.errors import ConfigError, GcilError
 
 MAX_DRAWS = 20
@@ -100,6 +100,11 @@ def main(argv: list[str] | None = None) -> int:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out} is a file; give a folder")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f"--out {out} cannot be created ({exc.strerror or exc}); choose another folder") from None
+    check_writable(out)
     made_by = "python networks/family.py " + " ".join(argv)
     for k in range(args.first, args.first + args.count):
         print(member(args.seed, k, out, made_by))

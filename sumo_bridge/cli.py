@@ -62,3 +62,16 @@ def refuse_output_over_input(out, inputs: dict) -> None:
             if p is not None and Path(p).resolve() == target:
                 raise ConfigError(f"--out {out} is the {option} input; writing it would replace what the run "
                                   "reads: choose another --out")
+
+
+def check_writable(folder, option: str = "--out") -> None:
+    """One line, before any work, when ``folder`` (where an output goes) cannot take a file."""
+    import tempfile
+
+    from .errors import ConfigError
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".write-check-"):
+            pass
+    except OSError as exc:
+        raise ConfigError(f"{option}: cannot write in {folder} ({exc.strerror or exc}); choose another folder "
+                          "before the run starts") from None

@@ -27,6 +27,10 @@ def _check_positive(obj, *names: str) -> None:
             raise ConfigError(f"{type(obj).__name__}.{name} must be a positive number, got {value!r}")
 
 
+MAX_TIMEOUT_S = 3600.0
+"""The longest trial (simulated seconds) a configuration may ask for."""
+
+
 @dataclass(frozen=True)
 class EgoConfig:
     """The ego vehicle: footprint, kinematic limits and the speed it wants to drive."""
@@ -95,6 +99,9 @@ class TrialConfig:
             _check_positive(self, "lateral_resolution_m")
         if self.step_length_s > 1.0:
             raise ConfigError(f"TrialConfig.step_length_s must be at most 1 s, got {self.step_length_s}")
+        if self.timeout_s > MAX_TIMEOUT_S:
+            raise ConfigError(f"TrialConfig.timeout_s must be at most {MAX_TIMEOUT_S:.0f} s (an hour of simulated "
+                              f"time), got {self.timeout_s}")
 
     @property
     def max_steps(self) -> int:

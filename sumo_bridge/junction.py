@@ -189,6 +189,10 @@ def read_net(path: str):
         raise NetworkError(f"{path} could not be read as a SUMO network ({exc})") from None
 
 
+MIN_LANE_M = 1.0
+"""An approach lane at most this long (m) is a malformed net, never a junction to play."""
+
+
 @lru_cache(maxsize=16)
 def _load(path: str, junction_id: str | None) -> Junction:
     net = read_net(path)
@@ -216,8 +220,17 @@ def _load(path: str, junction_id: str | None) -> Junction:
     lane_shapes: dict[str, list[tuple[float, float]]] = {}
     lane_widths: dict[str, float] = {}
     lane_movements: dict[tuple[str, str], list[Movement]] = {}
-    approaches = [_approach(net, edge, (cx, cy), lane_shapes, lane_widths, lane_movements)
-                  for edge in node.getIncoming() if edge.getFunction() != "internal"]
+    try:
+        approaches = [_approach(net, edge, (cx, cy), lane_shapes, lane_widths, lane_movements)
+                      for edge in node.getIncoming() if edge.getFunction() != "internal"]
+    except ValueError as exc:  # a lane or path whose shape collapses to one point
+        raise NetworkError(f"{path}: junction {node.getID()} has a lane whose shape collapses to one point ({exc}); "
+                           "the net is malformed: rebuild it with netconvert") from None
+    short = [a.edge_id for a in approaches if not a.lane_length_m > MIN_LANE_M]
+    if short:
+        raise NetworkError(f"{path}: approach {short[0]} of junction {node.getID()} has a lane of length "
+                           f"{next(a.lane_length_m for a in approaches if a.edge_id == short[0])} m (at most "
+                           f"{MIN_LANE_M} m); the net is malformed: rebuild it with netconvert")
     approaches.sort(key=lambda a: a.bearing_deg)
     for edge in node.getOutgoing():
         for lane in edge.getLanes():

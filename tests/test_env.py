@@ -188,14 +188,31 @@ def test_two_envs_in_one_process_share_libsumo_and_a_stale_one_says_so():
     ({"max_agents": 0}, "max_agents"),
     ({"render_mode": "ascii"}, "render_mode"),
     ({"agent_mode": "polite"}, "agent-mode"),
-    ({"scene": "hard-left", "density": "hard"}, None),
+    ({"scene": "hard-left", "density": "hard"}, "not both"),
+    ({"scene": "hard-left"}, None),
+    ({"density": "easy"}, None),
+    ({"reward": "x"}, "RewardConfig"),
+    ({"max_agents": True}, "max_agents"),
+    ({"max_agents": 10 ** 6}, "max_agents"),
+    ({"timeout_s": 1e308}, "timeout_s"),
 ])
 def test_bad_options_fail_in_one_line(kwargs, message):
-    if message is None:  # scene wins over the default density/command: no error
+    if message is None:  # a scene alone, or a density with the default command: no error
         E.JunctionEnv(**kwargs).close()
         return
     with pytest.raises(ConfigError, match=message):
         E.JunctionEnv(**kwargs)
+
+
+@pytest.mark.parametrize("options,message", [
+    ([1, 2], "options must be a dict"),
+    ({"trial": -1}, "non-negative integer"),
+    ({"trial": 1.5}, "non-negative integer"),
+    ({"trail": 0}, "unknown reset option"),
+])
+def test_bad_reset_options_fail_in_one_line(env, options, message):
+    with pytest.raises(ConfigError, match=message):
+        env.reset(options=options)
 
 
 def test_human_mode_without_a_display_is_one_line(monkeypatch):

@@ -236,3 +236,68 @@ def test_a_crash_of_the_main_process_is_not_repeated_on_resume(tmp_path):
     t = pd.read_csv(out / "trials.csv").set_index("trial")
     assert t.loc[1, "outcome"] == "error" and "worker process died" in t.loc[1, "error"]
     assert len(t) == 3 and (t.drop(index=1)["outcome"] != "error").all()
+
+
+def _bad_run_json(tmp_path, content):
+    d = tmp_path / "folder"
+    d.mkdir(exist_ok=True)
+    (d / "run.json").write_text(content)
+    (d / "trials.csv").write_text("method\n")
+    return str(d)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["-m", "gcil.train", "--data", "x.npz", "--model", "gcil", "--out", "y.pt", "--lr", "inf"], "--lr must be"),
+    (["-m", "gcil.dagger", "--data", "x.npz", "--net", "networks/tee/tee.net.xml", "--val-net",
+      "networks/five/five.net.xml", "--out", "TMP/none", "--resume"], "holds no DAgger run"),
+    (["-m", "gcil.bench", "--agents", "100000"], "--agents must be 0-1000"),
+    (["-m", "evaluation.envbench", "--seed", "-1"], "--seed non-negative"),
+    (["-m", "evaluation.protocolbench", "--out", "TMP/file"], "is a file"),
+    (["-m", "evaluation.watch", "RUNJSON:[]", "--scene", "easy-left"], "not a benchmark run record"),
+    (["-m", "evaluation.watch", 'RUNJSON:{"config": {}}', "--scene", "easy-left"], "names no methods"),
+    (["-m", "evaluation.watch", 'RUNJSON:{"config": "x"}', "--scene", "easy-left"], "no configuration"),
+    (["-m", "evaluation.watch", "RUNJSON:\xff", "--scene", "easy-left"], "not a readable benchmark run record"),
+    (["-m", "evaluation.watch", "RUNJSON:{}", "--scene", "easy-left", "--size", "100000"], "--size from 64"),
+    (["-m", "evaluation.tables", "RUNJSON:[1, 2]"], "not a benchmark run record"),
+    (["-m", "evaluation.plots", "TMP/traces"], "not a readable traces file"),
+    (["-m", "gcil.validate", "gcil/checkpoints/family/set-cil.pt", "--val-net", "networks/tee/tee.net.xml",
+      "--csv", "TMP"], "cannot write it"),
+    (["-m", "gcil.ship", "--set", "paper", "--out", "TMP/prov"], "not readable JSON"),
+    (["-m", "networks.family", "--count", "1", "--out", "/proc/nowhere"], "--out /proc/nowhere cannot be created"),
+])
+def test_bad_files_and_options_are_one_line(tmp_path, argv, needle):
+    (tmp_path / "file").write_text("x")
+    (tmp_path / "prov").mkdir()
+    (tmp_path / "prov" / "PROVENANCE.json").write_text("{")
+    (tmp_path / "traces").mkdir()
+    for name in ("trials.csv", "summary.csv", "run.json"):  # a real folder, its traces cut short
+        shutil.copy(REPO / "results" / "ablation" / name, tmp_path / "traces" / name)
+    (tmp_path / "traces" / "traces.csv.gz").write_bytes((REPO / "results" / "ablation" / "traces.csv.gz").read_bytes()[:500])
+    args = []
+    for a in argv:
+        if a.startswith("RUNJSON:"):
+            a = _bad_run_json(tmp_path, a[len("RUNJSON:"):])
+        args.append(a.replace("TMP", str(tmp_path)))
+    res = subprocess.run([sys.executable] + args, capture_output=True, text=True, timeout=300, cwd=REPO)
+    one_line_exit_2(res, needle)
+
+
+def test_demonstrations_a_model_cannot_learn_from_are_refused(tmp_path):
+    from gcil import dataset as D
+    data = tmp_path / "demo.npz"
+    res = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(data), "--episodes", "1",
+                          "--scenes", "train-right", "--quiet"], capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    ds = D.load(data)
+    for name, change, needle in (("cmd", ("command", 7), "command indices must be"),
+                                 ("nan", ("action", float("nan")), "action holds"),
+                                 ("inf", ("ego_features", float("inf")), "ego_features holds")):
+        arrays = {k: v.copy() for k, v in ds.arrays.items()}
+        arrays[change[0]][0] = change[1]
+        bad = tmp_path / f"{name}.npz"
+        D.save(bad, arrays, ds.meta)
+        res = subprocess.run([sys.executable, "-m", "gcil.train", "--data", str(bad), "--model", "set-cil", "--out",
+                              str(tmp_path / f"{name}.pt"), "--iterations", "5", "--quiet"],
+                             capture_output=True, text=True, timeout=300, cwd=REPO)
+        one_line_exit_2(res, needle)
+        assert not (tmp_path / f"{name}.pt").exists()
