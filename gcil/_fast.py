@@ -123,6 +123,18 @@ def _matmul(a, b):
 
 
 @njit(cache=True)
+def node_matrix(xe, xa):
+    """``[x_ego, x_i]`` per node, the ego first: (N + 1, 6 + agent width; 12 in the paper)."""
+    n = xa.shape[0] + 1
+    h = np.zeros((n, 6 + xa.shape[1]))
+    for i in range(n):
+        h[i, :6] = xe
+    for i in range(1, n):
+        h[i, 6:] = xa[i - 1]
+    return h
+
+
+@njit(cache=True)
 def relu_rows(h, w, b):
     """ReLU(H @ w + b) row by row: one layer of the optional node encoder."""
     out = _matmul(h, w)

@@ -24,7 +24,7 @@ from sumo_bridge.cli import guarded
 from sumo_bridge.errors import GcilError
 
 from .policy import BACKENDS, LearnedPolicy
-from .shipped import SHIPPED, shipped_checkpoint
+from .shipped import shipped_checkpoint, shipped_names
 
 
 def states(n_states: int, agents: int, seed: int = 0, data: str | None = None, features: str = "paper") -> list:
@@ -81,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if not 0 <= args.agents <= 1000 or args.calls < 15:
         raise GcilError("--agents must be 0-1000 and --calls at least 15")
-    paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in SHIPPED]
+    paths = args.checkpoints or [str(shipped_checkpoint(name)) for name in shipped_names()]
     obs: dict[str, list] = {}
     rows = []
     for p in paths:

@@ -33,6 +33,17 @@ CONTROL_WIDTHS = [128, 256, 64, 64]
 BRANCH_WIDTH = 64
 
 
+def node_matrix(x_ego, agents, mask) -> torch.Tensor:
+    """``S`` (B, K + 1, 6 + agent width): ``[x_ego, x_i]`` per node (12-d in the paper), ego
+    node ``[x_ego, 0]``, padding 0: the nodes of G-CIL's graph and of the attention's set."""
+    b, k, w = agents.shape
+    h = torch.zeros(b, k + 1, 6 + w, dtype=x_ego.dtype, device=x_ego.device)
+    h[:, :, :6] = x_ego.unsqueeze(1)
+    h[:, 1:, 6:] = agents
+    h[:, 1:, :6] *= mask.unsqueeze(-1)
+    return h
+
+
 def mlp(widths: list[int]) -> nn.Sequential:
     """Linear + ReLU layers through ``widths``."""
     layers: list[nn.Module] = []

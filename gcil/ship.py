@@ -42,7 +42,7 @@ from sumo_bridge.errors import ConfigError, GcilError
 from . import train
 from . import dataset as D
 from .kinds import KINDS
-from .shipped import CHECKPOINT_SETS, SHIPPED, check_set, set_dir
+from .shipped import CHECKPOINT_SETS, SHIPPED, check_set, set_dir, shipped_names
 
 PAPER_COLLECT = ["--episodes", "300", "--seed", "0", "--noise-prob", "0.3", "--noise-max", "0.3", "--agent-mode", "paper"]
 PAPER_TRAIN = ["--iterations", "12000", "--eval-every", "250", "--seed", "0"]
@@ -252,7 +252,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
         best = max(cands, key=lambda r: (r["validation"]["val_success"], -r["seed"]))
         _copy_checkpoint(Path(best["file"]), out / f"{n}.pt")
         cost = sum(r["train_wall_s"] + r["val_wall_s"] for r in cands)
-        share = (prov["dataset"]["collect_wall_s"] or 0.0) / len(SHIPPED)
+        share = (prov["dataset"]["collect_wall_s"] or 0.0) / len(shipped_names("family"))
         prov["checkpoints"][n] = {**{k: v for k, v in best.items() if k != "file"},
                                   "chosen_seed": best["seed"], "candidates": cands,
                                   "cost_s": round(cost + share, 1)}
@@ -287,10 +287,11 @@ def main(argv: list[str] | None = None) -> int:
     refuse_output_over_input(out, {"--data": args.data})
     if out.exists() and not out.is_dir():
         raise ConfigError(f"--out {out} is a file; give the folder the checkpoint set goes to")
-    names = args.only or list(SHIPPED)
+    known = shipped_names(args.set)
+    names = args.only or list(known)
     for n in names:
-        if n not in SHIPPED:
-            raise ConfigError(f"unknown checkpoint {n!r}; known: {', '.join(SHIPPED)}")
+        if n not in known:
+            raise ConfigError(f"unknown checkpoint {n!r} for the {args.set} set; known: {', '.join(known)}")
     if args.jobs < 1 or args.val_trials < 1 or (args.iterations is not None and args.iterations < 1):
         raise ConfigError("--jobs, --val-trials and --iterations must be at least 1")
     out.mkdir(parents=True, exist_ok=True)

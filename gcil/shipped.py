@@ -34,16 +34,23 @@ ABLATION_GRAPHS = ("fully-connected", "star", "unweighted")
 """The graph strategies beside the paper's n-close that each graph-building kind ships for the ablation."""
 
 
-def _shipped() -> dict[str, tuple[str, str | None]]:
+def _shipped(checkpoint_set: str | None = None) -> dict[str, tuple[str, str | None]]:
     from .kinds import KINDS
-    names = {k.name: (k.name, "n-close" if k.graph else None) for k in KINDS.values()}
-    names.update({f"{k.name}-{g}": (k.name, g) for k in KINDS.values() if k.graph for g in ABLATION_GRAPHS})
+    kinds = [k for k in KINDS.values() if (k.sets if checkpoint_set is None else checkpoint_set in k.sets)]
+    names = {k.name: (k.name, "n-close" if k.graph else None) for k in kinds}
+    names.update({f"{k.name}-{g}": (k.name, g) for k in kinds if k.graph for g in ABLATION_GRAPHS})
     return names
 
 
 SHIPPED: dict[str, tuple[str, str | None]] = _shipped()
-"""checkpoint name -> (model kind, graph strategy): every registered kind (a graph-building
-kind with the paper's n-close graph), then each graph-building kind with every ablation graph."""
+"""checkpoint name -> (model kind, graph strategy) of every checkpoint some set ships: each
+kind a set ships (a graph-building kind with the paper's n-close graph), then each
+graph-building kind with every ablation graph (:func:`shipped_names` per set)."""
+
+
+def shipped_names(checkpoint_set: str = DEFAULT_SET) -> dict[str, tuple[str, str | None]]:
+    """:data:`SHIPPED`'s entries that the set ``checkpoint_set`` holds (its kinds' ``sets``)."""
+    return _shipped(check_set(checkpoint_set))
 
 
 def check_set(checkpoint_set: str) -> str:
@@ -60,6 +67,9 @@ def set_dir(checkpoint_set: str = DEFAULT_SET) -> Path:
 def shipped_checkpoint(name: str, checkpoint_set: str = DEFAULT_SET, folder: Path | None = None) -> Path:
     if name not in SHIPPED:
         raise ConfigError(f"unknown shipped checkpoint {name!r}; known: {', '.join(SHIPPED)}")
+    if folder is None and name not in shipped_names(checkpoint_set):
+        raise ConfigError(f"the {checkpoint_set} checkpoint set ships no {name}; give its checkpoint with "
+                          f"--checkpoint FILE (sets that ship it: {', '.join(_sets_of(name)) or 'none'})")
     return (folder or set_dir(checkpoint_set)) / f"{name}.pt"
 
 
@@ -70,3 +80,7 @@ def graph_checkpoint(graph: str, checkpoint_set: str = DEFAULT_SET, folder: Path
         if k == kind and g == graph:
             return shipped_checkpoint(name, checkpoint_set, folder)
     raise ConfigError(f"no shipped {kind} checkpoint for graph {graph!r}")
+
+
+def _sets_of(name: str) -> list[str]:
+    return [s for s in CHECKPOINT_SETS if name in shipped_names(s)]

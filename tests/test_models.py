@@ -193,9 +193,10 @@ def test_checkpoint_errors_are_one_line(tmp_path):
 def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
     import json
 
-    from gcil.shipped import SHIPPED, set_dir, shipped_checkpoint
+    from gcil.shipped import set_dir, shipped_checkpoint, shipped_names
     prov = json.loads((set_dir(checkpoint_set) / "PROVENANCE.json").read_text())
-    for name, (kind, graph) in SHIPPED.items():
+    assert set(prov["checkpoints"]) == set(shipped_names(checkpoint_set))
+    for name, (kind, graph) in shipped_names(checkpoint_set).items():
         model, blob = C.load(shipped_checkpoint(name, checkpoint_set), kind)
         assert blob["graph"] == graph
         assert model.feature_set == ("conflict" if checkpoint_set == "family" else "paper")

@@ -6,7 +6,7 @@ Training (``gcil.train --model``), checkpoints, inference backends, the benchmar
 methods, the shipped sets and the env then know it.
 """
 from .base import KINDS, ModelKind, get_kind, register
-from . import gcil, nn_cil, set_cil  # noqa: F401  (each registers its kind)
+from . import gcil, nn_cil, set_cil, attn_cil  # noqa: F401  (each registers its kind)
 
 
 def names() -> tuple[str, ...]:

@@ -19,8 +19,8 @@ from torch import nn
 from sumo_bridge.errors import ConfigError
 
 from .._fast import STRATEGY_CODES, _control_packed, _m, _matmul, _v, _with_route, adjacency, adjacency_raw, \
-    dense_relu, relu_rows, scaled_inputs
-from ..models import CILModel, mlp
+    dense_relu, node_matrix as node_rows, relu_rows, scaled_inputs
+from ..models import CILModel, mlp, node_matrix
 from .base import ModelKind, dense, register, relu_stack, two_layers
 
 
@@ -41,16 +41,7 @@ class GCIL(CILModel):
         self.gcn = nn.ParameterList(
             nn.Parameter(nn.init.xavier_uniform_(torch.empty(a, b))) for a, b in zip(widths[:-1], widths[1:]))
 
-    @staticmethod
-    def node_matrix(x_ego, agents, mask) -> torch.Tensor:
-        """``S`` (B, K + 1, 6 + agent width): ``[x_ego, x_i]`` per node (12-d in the paper),
-        ego node ``[x_ego, 0]``, padding 0."""
-        b, k, w = agents.shape
-        h = torch.zeros(b, k + 1, 6 + w, dtype=x_ego.dtype, device=x_ego.device)
-        h[:, :, :6] = x_ego.unsqueeze(1)
-        h[:, 1:, 6:] = agents
-        h[:, 1:, :6] *= mask.unsqueeze(-1)
-        return h
+    node_matrix = staticmethod(node_matrix)
 
     def layers(self, h, adj) -> list[torch.Tensor]:
         """Every GCN layer's output ``H^(l)``, l = 1..3."""
@@ -94,20 +85,8 @@ class GCILNumpy:
 
 
 @njit(cache=True)
-def node_matrix(xe, xa):
-    """``[x_ego, x_i]`` per node, the ego first: (N + 1, 6 + agent width; 12 in the paper)."""
-    n = xa.shape[0] + 1
-    h = np.zeros((n, 6 + xa.shape[1]))
-    for i in range(n):
-        h[i, :6] = xe
-    for i in range(1, n):
-        h[i, 6:] = xa[i - 1]
-    return h
-
-
-@njit(cache=True)
 def gcil_perception(xe, xa, adj, g1, g2, g3):
-    return gcil_perception_h(node_matrix(xe, xa), xe, adj, g1, g2, g3)
+    return gcil_perception_h(node_rows(xe, xa), xe, adj, g1, g2, g3)
 
 
 @njit(cache=True)
@@ -152,7 +131,7 @@ def gcil_act_encoded(ego, agents, extra, route, es, as_, code, alpha_m, nearest,
     (``normalise``) or sum aggregation. The arithmetic of :meth:`GCILCompiled.perceive`."""
     xe, xa, pos = scaled_inputs(ego, agents, extra, es, as_)
     adj = adjacency(pos, code, alpha_m, nearest) if normalise else adjacency_raw(pos, code, alpha_m, nearest)
-    h = node_matrix(xe, xa)
+    h = node_rows(xe, xa)
     if n_enc >= 1:
         h = relu_rows(h, _m(W, offs, 0), _v(W, offs, 1))
     if n_enc >= 2:
@@ -191,7 +170,7 @@ class GCILCompiled:
         pos = np.ascontiguousarray(positions, dtype=np.float64)
         adj = (adjacency if self.normalise else adjacency_raw)(pos, self.code, self.alpha, self.k)
         if self.encoder:
-            h = node_matrix(xe, xa)
+            h = node_rows(xe, xa)
             for w, b in self.encoder:
                 h = relu_rows(h, w, b)
             return gcil_perception_h(h, xe, adj, *self.gcn)
