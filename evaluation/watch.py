@@ -21,7 +21,7 @@ from pathlib import Path
 
 from evaluation.methods import MethodSpec, build, is_user_method
 from evaluation.report import open_run
-from sumo_bridge.cli import guarded
+from sumo_bridge.cli import guarded, partial_file
 from sumo_bridge.errors import ConfigError
 
 REPO = Path(__file__).resolve().parent.parent
@@ -107,8 +107,9 @@ def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500, comment: s
     images = [Image.fromarray(f).convert("P", palette=Image.ADAPTIVE, colors=64) for f in frames]
     durations = [frame_ms] * (len(images) - 1) + [hold_ms]
     path.parent.mkdir(parents=True, exist_ok=True)
-    images[0].save(path, save_all=True, append_images=images[1:], duration=durations, loop=0, optimize=True,
-                   comment=comment.encode())
+    with partial_file(path) as tmp:  # a full disk leaves no 0-byte GIF behind
+        images[0].save(tmp, format="GIF", save_all=True, append_images=images[1:], duration=durations, loop=0,
+                       optimize=True, comment=comment.encode())
     return path
 
 

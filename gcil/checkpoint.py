@@ -9,13 +9,13 @@ metrics, the command line, package versions.
 from __future__ import annotations
 
 import math
-import os
 import warnings
 from pathlib import Path
 
 import torch
 
 from sumo_bridge import features as F
+from sumo_bridge.cli import partial_file
 from sumo_bridge.errors import GcilError
 
 from .graphs import STRATEGIES
@@ -36,9 +36,8 @@ def save(path: str | Path, model: CILModel, graph: str | None, meta: dict) -> No
             "hparams": dict(model.hparams), "ego_features": list(F.EGO_FEATURES), **model.features.checkpoint_fields(),
             "agent_features": list(F.AGENT_FEATURES), "commands": list(COMMANDS),
             "state_dict": {k: v.detach().clone() for k, v in model.state_dict().items()}, "meta": meta}
-    tmp = path.with_name(path.name + ".part")
-    torch.save(blob, tmp)
-    os.replace(tmp, path)
+    with partial_file(path) as tmp:
+        torch.save(blob, tmp)
 
 
 def read(path: str | Path) -> dict:

@@ -40,6 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
+from sumo_bridge.cli import partial_file
 from sumo_bridge.errors import GcilError
 
 SCHEMA_VERSION = 1
@@ -83,8 +84,7 @@ def save(path: str | Path, arrays: dict, meta: dict) -> str:
     if missing:
         raise DatasetError(f"dataset is missing arrays: {', '.join(missing)}")
     path = Path(path)
-    tmp = path.with_name(path.name + ".part")
-    with zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
+    with partial_file(path) as tmp, zipfile.ZipFile(tmp, "w", compression=zipfile.ZIP_DEFLATED) as zf:
         members = dict(arrays)
         members["meta"] = np.array(json.dumps(meta, sort_keys=True))
         for key in sorted(members):
@@ -93,7 +93,6 @@ def save(path: str | Path, arrays: dict, meta: dict) -> str:
             info = zipfile.ZipInfo(f"{key}.npy", date_time=(1980, 1, 1, 0, 0, 0))
             info.compress_type = zipfile.ZIP_DEFLATED
             zf.writestr(info, buf.getvalue())
-    tmp.replace(path)
     return file_hash(path)
 
 

@@ -448,6 +448,9 @@ def main(argv: list[str] | None = None) -> int:
         res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features,
                     hparams=hparams)
     except OSError as exc:
+        curve = out.with_name(out.name + ".curve.csv")
+        if curve.is_file() and len(curve.read_bytes().splitlines()) <= 1:
+            curve.unlink()  # a curve without a row (e.g. a full disk at the start) is no record of anything
         raise ConfigError(f"cannot write {out} or its curve: {exc.strerror or exc}") from None
     b = res["best"]
     print(f"{res['out']}: best val loss {b['val_loss']:.5f} at iteration {b['iteration']} "

@@ -75,3 +75,27 @@ def check_writable(folder, option: str = "--out") -> None:
     except OSError as exc:
         raise ConfigError(f"{option}: cannot write in {folder} ({exc.strerror or exc}); choose another folder "
                           "before the run starts") from None
+
+
+class partial_file:
+    """``with partial_file(path) as tmp:`` write ``tmp`` (``<path>.part``); on success it
+    replaces ``path`` in one step, on any failure (a full disk included) it is removed, so
+    a failed write never leaves a half file, nor replaces a good one."""
+
+    def __init__(self, path) -> None:
+        from pathlib import Path
+        self.path = Path(path)
+        self.tmp = self.path.with_name(self.path.name + ".part")
+
+    def __enter__(self):
+        return self.tmp
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        if exc_type is None:
+            os.replace(self.tmp, self.path)
+        else:
+            try:
+                self.tmp.unlink()
+            except OSError:
+                pass
+        return False

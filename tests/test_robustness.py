@@ -301,3 +301,17 @@ def test_demonstrations_a_model_cannot_learn_from_are_refused(tmp_path):
                              capture_output=True, text=True, timeout=300, cwd=REPO)
         one_line_exit_2(res, needle)
         assert not (tmp_path / f"{name}.pt").exists()
+
+
+def test_a_failed_write_leaves_no_half_file_and_keeps_the_old_one(tmp_path):
+    from sumo_bridge.cli import partial_file
+    target = tmp_path / "data.npz"
+    target.write_bytes(b"the good one")
+    with pytest.raises(OSError):
+        with partial_file(target) as tmp:
+            tmp.write_bytes(b"half")
+            raise OSError(28, "No space left on device")
+    assert target.read_bytes() == b"the good one" and list(tmp_path.iterdir()) == [target]
+    with partial_file(target) as tmp:
+        tmp.write_bytes(b"new")
+    assert target.read_bytes() == b"new" and list(tmp_path.iterdir()) == [target]
