@@ -185,6 +185,10 @@ def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list
                           "leave them out with --density / --command or give a junction with longer arms")
 
 
+MAX_TRIALS = 100_000
+"""Trials per scene and method at most (a million-row plan is a typo, not a protocol)."""
+
+
 def _workers(args) -> int:
     """Worker count: the cores by default, capped at them on this machine; on a Ray
     cluster (``--address``) the trials in flight, default twice the local cores."""
@@ -193,8 +197,10 @@ def _workers(args) -> int:
     if args.address and args.executor != "ray":
         raise ConfigError("--address is for --executor ray")
     if args.executor == "ray":
+        from gcil.parallel import check_address
         from evaluation.ray_executor import import_ray
         import_ray()  # not installed: one line now, before anything is written
+        check_address(args.address)  # a bad or dead address too
     cores = os.cpu_count() or 1
     if args.address:
         workers = 2 * cores if args.workers is None else args.workers
@@ -216,8 +222,9 @@ def plan(args) -> RunPlan:
 
     check_agent_mode(args.agent_mode)
     densities, commands, names, trials, graphs = _scenes_of(args)
-    if trials < 1:
-        raise ConfigError("--trials must be at least 1")
+    if not 1 <= trials <= MAX_TRIALS:
+        raise ConfigError(f"--trials must be 1-{MAX_TRIALS} per scene (for more, run several benchmarks with "
+                          "other --seed values)")
     if args.seed < 0:
         raise ConfigError("--seed must be a non-negative integer")
     workers = _workers(args)
@@ -559,11 +566,17 @@ def _on_signal(signum, frame) -> None:
 def main(argv: list[str] | None = None) -> int:
     import signal
     argv = list(sys.argv[1:] if argv is None else argv)
-    args = parse(argv)
-    p = plan(args)
     for sig in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(sig, _on_signal)
-    return execute(p, argv, args.resume, progress=not args.quiet)
+    try:
+        args = parse(argv)
+        p = plan(args)
+        return execute(p, argv, args.resume, progress=not args.quiet)
+    except KeyboardInterrupt as exc:  # before or after the trials (during them _play says what is saved)
+        signum = exc.signum if isinstance(exc, Terminated) else signal.SIGINT
+        print(f"\ninterrupted ({signal.Signals(signum).name}); finished trials, if any, are kept: continue with "
+              "the same command and --resume", file=sys.stderr)
+        return 128 + signum
 
 
 if __name__ == "__main__":

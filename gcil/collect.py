@@ -337,7 +337,7 @@ def _checked(args) -> Path:
     from sumo_bridge.config import check_agent_mode
 
     from .parallel import check_executor
-    check_executor(args.executor, args.workers)
+    check_executor(args.executor, args.workers, args.address)
     from sumo_bridge.expert import ExpertConfig
     ExpertConfig(intent=args.expert_intent)  # an unknown intent: one line before anything runs
     from sumo_bridge.scenes import get_scene

@@ -343,7 +343,7 @@ def check_args(args) -> None:
     refuse_output_over_input(args.out, {"--data": args.data, "--init": args.init, "--net": args.net,
                                         "--val-net": args.val_net})
     from .parallel import check_executor
-    check_executor(args.executor, args.workers)
+    check_executor(args.executor, args.workers, args.address)
     from sumo_bridge.expert import ExpertConfig
     ExpertConfig(intent=args.expert_intent)
     for s in args.scenes:

@@ -60,13 +60,33 @@ def start_ray(workers: int, address: str | None = None) -> bool:
     return True
 
 
-def check_executor(executor: str, workers: int) -> None:
+def check_address(address: str | None, timeout_s: float = 5.0) -> None:
+    """One line, before any work, for a Ray ``--address`` that is not ``auto`` or ``ray://``
+    and is not ``host:port`` with a head listening there (Ray itself would retry for
+    minutes): a typo or a stopped cluster fails now, not after a run's first stage."""
+    import socket
+    if address is None or address == "auto" or address.startswith("ray://"):
+        return
+    host, sep, port = address.rpartition(":")
+    if not sep or not host or not port.isdigit() or not 0 < int(port) < 65536 or ":" in host.strip("[]"):
+        raise ConfigError(f"--address {address!r} is not host:port (e.g. 10.0.0.1:6379) or auto")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout_s).close()
+    except OSError as exc:
+        raise ConfigError(f"--address {address}: no Ray head answers there ({exc.strerror or exc}); start it "
+                          "with `ray start --head` or check the address") from None
+
+
+def check_executor(executor: str, workers: int, address: str | None = None) -> None:
     if executor not in EXECUTORS:
         raise ConfigError(f"unknown --executor {executor!r}; known: {', '.join(EXECUTORS)}")
     if workers < 1:
         raise ConfigError("--workers must be at least 1")
+    if address is not None and executor != "ray":
+        raise ConfigError("--address is for --executor ray")
     if executor == "ray":
         import_ray()
+        check_address(address)
 
 
 def map_ordered(fn: Callable, items: Iterable, workers: int = 1, executor: str = "process",

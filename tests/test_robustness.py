@@ -315,3 +315,28 @@ def test_a_failed_write_leaves_no_half_file_and_keeps_the_old_one(tmp_path):
     with partial_file(target) as tmp:
         tmp.write_bytes(b"new")
     assert target.read_bytes() == b"new" and list(tmp_path.iterdir()) == [target]
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--density", "easy", "--executor", "ray", "--address", "bad:::", "--out", "TMP/run"], "is not host:port"),
+    (["--density", "easy", "--executor", "ray", "--address", "127.0.0.1:1", "--out", "TMP/run"], "no Ray head"),
+    (["--density", "easy", "--trials", "20000000", "--out", "TMP/run"], "--trials must be 1-100000"),
+])
+def test_a_bad_ray_address_or_plan_writes_nothing(tmp_path, argv, needle):
+    res = bench(*[a.replace("TMP", str(tmp_path)) for a in argv])
+    one_line_exit_2(res, needle)
+    assert not (tmp_path / "run").exists()
+
+
+def test_sigterm_is_one_line_and_exit_143(tmp_path):
+    import signal
+    import time
+    proc = subprocess.Popen([sys.executable, str(REPO / "evaluation" / "benchmark.py"), "--density", "easy",
+                             "--command", "left", "--method", "blind", "--trials", "100000", "--workers", "1",
+                             "--quiet", "--no-traces", "--out", str(tmp_path / "run")],
+                            cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    time.sleep(4.0)  # a 100,000-trial plan: while it is built or its first trials play
+    proc.send_signal(signal.SIGTERM)
+    err = proc.communicate(timeout=120)[1]
+    assert proc.returncode == 143, err
+    assert "Traceback" not in err and "interrupted" in err
