@@ -32,6 +32,10 @@ for set in family paper; do
   $B --density train $ALL --out "results/$dir" \
      --checkpoint $C/gcil.pt $C/gcil-fully-connected.pt $C/gcil-star.pt $C/gcil-unweighted.pt $C/nn-cil.pt $C/set-cil.pt
 done
+# the ego-attention baseline (attn-cil, family set only) on the test junction, skew and the training scenes
+fresh benchmark_attn;      $B --density all --method attn-cil --out results/benchmark_attn
+fresh skew_attn;           $B --density all --net networks/skew/skew.net.xml --method attn-cil --out results/skew_attn
+fresh train_scenes_attn;   $B --density train --method attn-cil --out results/train_scenes_attn
 # an authored, held-out junction (networks/skew, made by networks/author.py; see its params.json)
 fresh skew;  $B --density all --net networks/skew/skew.net.xml $ALL --out results/skew
 fresh skew_paperset;  $B --density all --net networks/skew/skew.net.xml $ALL $P --out results/skew_paperset
@@ -56,7 +60,7 @@ $PY evaluation/tables.py results/expert_junctions/*-follow results/expert_juncti
     --out results/expert_junctions/README.md
 
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
-         train_scenes train_scenes_paperset skew skew_paperset \
+         train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null
 done
