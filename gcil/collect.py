@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.cli import add_parallel_options, check_writable, guarded, refuse_output_over_input
+from sumo_bridge.cli import add_parallel_options, check_output_file, guarded
 from sumo_bridge.errors import GcilError
 from sumo_bridge.features import all_blocks
 from sumo_bridge.vocabulary import COMMANDS
@@ -350,13 +350,7 @@ def _checked(args) -> Path:
         raise GcilError("--noise-prob must be >= 0 and --noise-max within [0, 2]")
     for s in args.scenes:
         get_scene(s)
-    out = Path(args.out)
-    refuse_output_over_input(out, {"--net": args.net})
-    if not out.parent.is_dir():
-        raise GcilError(f"output folder {out.parent} does not exist; create it or choose another --out")
-    if out.is_dir():
-        raise GcilError(f"--out {out} is a folder; give a file name such as {out / 'expert.npz'}")
-    check_writable(out.parent)
+    out = check_output_file(args.out, {"--net": args.net}, "expert.npz")
     if args.random_scenes < 0 or (args.random_scenes and not args.net):
         raise GcilError("--random-scenes takes a count >= 0 and needs --net")
     if not 0.0 <= args.leader_prob <= 1.0:

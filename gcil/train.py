@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from sumo_bridge.cli import guarded, refuse_output_over_input
+from sumo_bridge.cli import check_output_file, guarded
 from sumo_bridge.errors import ConfigError, GcilError
 from sumo_bridge import features as F
 
@@ -436,12 +436,7 @@ def main(argv: list[str] | None = None) -> int:
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema,
                       brake_weight=args.brake_weight)
-    out = Path(args.out)
-    refuse_output_over_input(out, {"--data": args.data})
-    if not out.parent.is_dir():
-        raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
-    if out.is_dir():
-        raise ConfigError(f"--out {out} is a folder; give a file name such as {out / (kind + '.pt')}")
+    out = check_output_file(args.out, {"--data": args.data}, kind + ".pt")
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)
     try:

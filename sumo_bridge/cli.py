@@ -99,3 +99,20 @@ class partial_file:
             except OSError:
                 pass
         return False
+
+
+def check_output_file(out, inputs: dict, example: str):
+    """The output file ``--out`` as a Path, checked before any work: not one of the
+    ``inputs`` (:func:`refuse_output_over_input`), in a folder that exists and takes a file,
+    not itself a folder (``example``: a file name to suggest in it)."""
+    from pathlib import Path
+
+    from .errors import ConfigError
+    out = Path(out)
+    refuse_output_over_input(out, inputs)
+    if not out.parent.is_dir():
+        raise ConfigError(f"output folder {out.parent} does not exist; create it or choose another --out")
+    if out.is_dir():
+        raise ConfigError(f"--out {out} is a folder; give a file name such as {out / example}")
+    check_writable(out.parent)
+    return out

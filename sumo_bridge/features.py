@@ -212,15 +212,11 @@ class FeatureSet:
 
     def ego_inputs(self, arrays) -> np.ndarray:
         """(T, ego_width): every step's ego row from a dataset's columns."""
-        if not self.ego_blocks:
-            return arrays["ego_features"]
-        return np.concatenate([arrays["ego_features"]] + [arrays[b.key] for b in self.ego_blocks], axis=1)
+        return _columns(arrays, "ego_features", self.ego_blocks)
 
     def agent_inputs(self, arrays) -> np.ndarray:
         """(A, agent_width): every agent row from a dataset's columns."""
-        if not self.agent_blocks:
-            return arrays["agent_features"]
-        return np.concatenate([arrays["agent_features"]] + [arrays[b.key] for b in self.agent_blocks], axis=1)
+        return _columns(arrays, "agent_features", self.agent_blocks)
 
     # checkpoints
     def checkpoint_fields(self) -> dict:
@@ -232,6 +228,13 @@ class FeatureSet:
     def matches(self, blob: dict) -> bool:
         """Whether a checkpoint's recorded columns are the ones this version computes."""
         return all(blob.get(b.key) == list(b.columns) for b in self.blocks)
+
+
+def _columns(arrays, base: str, blocks: tuple[FeatureBlock, ...]) -> np.ndarray:
+    """A dataset's ``base`` column with the blocks' columns appended (the column itself without blocks)."""
+    if not blocks:
+        return arrays[base]
+    return np.concatenate([arrays[base]] + [arrays[b.key] for b in blocks], axis=1)
 
 
 FEATURE_SETS: dict[str, FeatureSet] = {}
