@@ -382,7 +382,7 @@ def _run_serial(pending, record, inflight: Path) -> None:
 def _pool_once(pending, record, workers: int, inflight: Path) -> bool:
     """Run ``pending`` in worker processes; False if a worker died (the rest stay pending)."""
     import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
 
     from evaluation.runner import _init_worker, run_tracked
@@ -390,14 +390,27 @@ def _pool_once(pending, record, workers: int, inflight: Path) -> bool:
                              mp_context=mp.get_context("spawn"), initializer=_init_worker)
     ok = True
     try:
-        futures = [ex.submit(run_tracked, j, str(inflight)) for j in pending]
-        for f in as_completed(futures):
-            record(*f.result())
+        waiting = {ex.submit(run_tracked, j, str(inflight)) for j in pending}
+        while waiting:
+            finished, waiting = wait(waiting, timeout=1.0, return_when=FIRST_COMPLETED)
+            for f in finished:
+                record(*f.result())
+            if not finished and _a_worker_died(ex):
+                raise BrokenProcessPool("a worker process died")
     except BrokenProcessPool:
         ok = False
+        for proc in list((getattr(ex, "_processes", None) or {}).values()):
+            proc.kill()  # the pool's queues may be left locked by the dead worker: end every worker
     finally:
         ex.shutdown(wait=ok, cancel_futures=True)
     return ok
+
+
+def _a_worker_died(ex) -> bool:
+    """Whether a process of the pool has exited. The executor notices a dead worker by
+    itself nearly always; a worker killed at the wrong moment can leave it waiting on a
+    queue forever (seen about once in 50 kills), so the run checks as well."""
+    return any(p.exitcode is not None for p in list((getattr(ex, "_processes", None) or {}).values()))
 
 
 def _run_pool(pending, record, workers: int, inflight: Path, done: dict, deaths: dict) -> bool:

@@ -86,7 +86,9 @@ def test_resume_after_a_kill_equals_an_uninterrupted_run(full_run, tmp_path):
     assert json.loads((part / "run.json").read_text())["resumed"] == 1
 
 
-def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run, tmp_path):
+def test_a_killed_worker_s_trials_are_retried_and_the_run_completes(full_run, tmp_path):
+    """A worker killed mid-run: the trials it was playing run again in a new worker (the
+    same rows, trials are deterministic), the run completes as if nothing happened."""
     part = tmp_path / "part"
     proc = start(part, stderr=subprocess.PIPE)
     wait_for_rows(part / "trials.csv", 3)
@@ -95,21 +97,18 @@ def test_a_crashed_worker_stops_the_run_cleanly_and_resume_completes_it(full_run
     assert workers, "no worker process found"
     os.kill(workers[0], signal.SIGKILL)
     _, err = proc.communicate(timeout=120)
-    if proc.returncode == 0:
-        pytest.skip("the run finished before the worker was killed")
-    assert proc.returncode == 1 and "a worker process died" in err and "--resume" in err
+    assert proc.returncode == 0, err
     assert "Traceback" not in err
     left = left_behind(kids)
     assert not left, f"processes left behind after a worker was killed: {left}"
-    res = bench(*FAULT_ARGS, "--out", str(part), "--resume")
-    assert res.returncode == 0, res.stderr
+    assert not (part / ".inflight").exists()
     assert_equal_runs(full_run, part)
 
 
 @pytest.mark.parametrize("args,needle", [
     (["--density", "extreme"], "unknown density 'extreme'"),
     (["--density", "hard", "--method", "gat"], "unknown method 'gat'"),
-    (["--density", "hard", "--trials", "0"], "--trials must be at least 1"),
+    (["--density", "hard", "--trials", "0"], "--trials must be 1-"),
     (["--density", "hard", "--checkpoint", "missing.pt"], "checkpoint missing.pt does not exist"),
     (["--density", "hard", "--net", "README.md"], "README.md is not well-formed XML"),
     (["--density", "hard", "--net", "pyproject.toml.missing"], "pyproject.toml.missing does not exist; pass a SUMO .net.xml"),
