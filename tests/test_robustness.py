@@ -340,3 +340,17 @@ def test_sigterm_is_one_line_and_exit_143(tmp_path):
     err = proc.communicate(timeout=120)[1]
     assert proc.returncode == 143, err
     assert "Traceback" not in err and "interrupted" in err
+
+
+@pytest.mark.parametrize("edit,needle", [
+    (lambda s: s.replace('id="A0_in_0" index="0" speed="13.89" length="90.80"',
+                         'id="A0_in_0" index="0" speed="13.89" length="0.00"'), "has a lane of length 0.0 m"),
+    (lambda s: s.replace('shape="100.00,1.60 9.20,1.60"', 'shape="9.20,1.60 9.20,1.60"'), "collapses to one point"),
+])
+def test_a_malformed_junction_is_one_line_in_check_and_benchmark(tmp_path, edit, needle):
+    net = tmp_path / "bad.net.xml"
+    net.write_text(edit((REPO / "networks" / "tee" / "tee.net.xml").read_text()))
+    check = subprocess.run([sys.executable, "-m", "networks.author", "check", str(net)], capture_output=True,
+                           text=True, timeout=120, cwd=REPO)
+    one_line_exit_2(check, needle)
+    one_line_exit_2(bench(*ONE, "--net", str(net), "--out", str(tmp_path / "run")), needle)
