@@ -71,6 +71,12 @@ def _label(path: Path) -> str:
         return str(path.resolve())
 
 
+DEFAULT_TRIAL_WALL_S = 600.0
+"""Wall-clock seconds a trial may take by default: a hundred times a slow trial here."""
+MAX_TRIALS = 100_000
+"""Trials per scene and method at most (a million-row plan is a typo, not a protocol)."""
+
+
 def parse(argv: list[str]) -> argparse.Namespace:
     ap = argparse.ArgumentParser(prog="python evaluation/benchmark.py", description=__doc__.splitlines()[0])
     ap.add_argument("--density", nargs="+", default=None,
@@ -96,6 +102,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
                     "ignore it at the junction but follow it on a lane) or paper (they ignore it everywhere)")
     ap.add_argument("--no-traces", action="store_true",
                     help="write no traces.csv.gz (tables only; plots.py needs the traces)")
+    ap.add_argument("--trial-wall-s", type=float, default=DEFAULT_TRIAL_WALL_S,
+                    help=f"wall-clock seconds a trial may take before it becomes an error row (a policy that "
+                         f"stalls); default {DEFAULT_TRIAL_WALL_S:.0f}, recorded in run.json")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap.parse_args(argv)
 
@@ -127,6 +136,8 @@ class RunPlan:
     """``process`` (local worker processes) or ``ray`` (:mod:`evaluation.ray_executor`)."""
     address: str | None = None
     """The Ray cluster to join (``--address``); None starts a local Ray."""
+    trial_wall_s: float = DEFAULT_TRIAL_WALL_S
+    """Wall-clock seconds a trial may take (``--trial-wall-s``); past it the trial is an ``error`` row."""
 
     @property
     def trial_config(self):
@@ -185,10 +196,6 @@ def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list
                           "leave them out with --density / --command or give a junction with longer arms")
 
 
-MAX_TRIALS = 100_000
-"""Trials per scene and method at most (a million-row plan is a typo, not a protocol)."""
-
-
 def _workers(args) -> int:
     """Worker count: the cores by default, capped at them on this machine; on a Ray
     cluster (``--address``) the trials in flight, default twice the local cores."""
@@ -241,15 +248,17 @@ def plan(args) -> RunPlan:
     else:  # where the user runs the command (an installed package has no results folder of its own)
         tag = "ablation" if args.ablation else "-".join(densities)
         out = Path("results") / f"benchmark-{tag}-seed{args.seed}"
+    if not 0 < args.trial_wall_s <= 86400:
+        raise ConfigError(f"--trial-wall-s must be 0-86400 seconds, got {args.trial_wall_s}")
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
                    junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces,
-                   args.executor, args.address)
+                   args.executor, args.address, float(args.trial_wall_s))
 
 
 def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, p.junction,
-                traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode)
+                traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s)
             for spec in p.specs for d in p.densities for c in p.commands for i in range(p.trials)]
 
 
@@ -268,7 +277,14 @@ def run_config(p: RunPlan) -> dict:
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
             "ego_config": asdict(EgoConfig()), "trial_config": asdict(p.trial_config),
-            "expert_config": asdict(ExpertConfig())}
+            "expert_config": asdict(ExpertConfig()), "trial_wall_s": p.trial_wall_s}
+
+
+def _with_defaults(config: dict) -> dict:
+    """A recorded configuration with the keys later versions added, at the value the run
+    used then (folders written before ``--trial-wall-s`` existed had no limit: the default
+    is what resuming them now applies, so they compare equal)."""
+    return {"trial_wall_s": DEFAULT_TRIAL_WALL_S, **config}
 
 
 def _previous_run(run_path: Path) -> dict:
@@ -352,7 +368,7 @@ def _open_run(p: RunPlan, argv: list[str], resume: bool) -> dict:
         if not previous or previous.get("config") is None:
             raise ConfigError(f"--resume: {run_path} is missing or holds no configuration, so the trials in "
                               f"{out} cannot be matched to this run; start it in another --out")
-        if previous["config"] != config:
+        if _with_defaults(previous["config"]) != config:
             raise ConfigError(f"--resume: {out} holds a run with another configuration; "
                               "repeat its options or choose another --out")
     started = datetime.now(timezone.utc).isoformat(timespec="seconds")

@@ -32,6 +32,8 @@ class Job:
     """Record the ego trace (and, for trial 0, every actor's path)."""
     agent_mode: str = "follow"
     """How the agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
+    wall_limit_s: float | None = None
+    """Wall-clock seconds the trial may take (None: no limit)."""
 
     @property
     def key(self) -> tuple:
@@ -119,7 +121,8 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
         spec, cfg = benchmark_trial(job.net, job.junction, job.agent_mode, row["scene"], job.seed)
         policy = _policy(job.method)
         full = job.traces and job.trial == 0
-        res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full)
+        res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full,
+                        wall_limit_s=job.wall_limit_s)
         row.update(outcome=res.outcome, nav_time_s=res.nav_time_s, steps=res.steps,
                    collision_with=res.collision_with, collision_vclass=res.collision_vclass,
                    collision_kind=res.collision_kind, sumo_collision_step=res.sumo_collision_step, error="")

@@ -308,14 +308,18 @@ def _short(value) -> str:
 
 def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = EgoConfig(),
               trial_cfg: TrialConfig | None = None, record: bool = True,
-              record_agents: bool = False) -> TrialResult:
-    """Play one trial of ``spec`` with ``policy`` in ``sim`` (reset to ``spec.seed``)."""
+              record_agents: bool = False, wall_limit_s: float | None = None) -> TrialResult:
+    """Play one trial of ``spec`` with ``policy`` in ``sim`` (reset to ``spec.seed``);
+    ``wall_limit_s``: wall-clock seconds the loop may take, past which the trial stops with
+    a :class:`~sumo_bridge.errors.PolicyError` naming the step (a policy that stalls)."""
     loop = TrialLoop(sim, spec, ego_cfg, trial_cfg, record, record_agents)
     reset = getattr(policy, "reset", None)
     if reset is not None:
         reset(spec)
     act, advance, command = policy.act, loop.advance, spec.command
     wall0 = time.perf_counter()
+    deadline = math.inf if wall_limit_s is None else wall0 + wall_limit_s
+    clock = time.perf_counter
     with loop.guard():
         obs = loop.observation
         while obs is not None:
@@ -324,6 +328,9 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
                 steer, throttle = as_action(out)
             except PolicyError as exc:
                 raise PolicyError(f"step {obs.step}: {exc}") from None
+            if clock() > deadline:
+                raise PolicyError(f"step {obs.step}: the trial took more than its {wall_limit_s:g} s of wall-clock "
+                                  "time (--trial-wall-s); the policy is too slow or stalled")
             obs = advance(steer, throttle)
     return loop.result(time.perf_counter() - wall0)
 

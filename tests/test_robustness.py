@@ -354,3 +354,43 @@ def test_a_malformed_junction_is_one_line_in_check_and_benchmark(tmp_path, edit,
                            text=True, timeout=120, cwd=REPO)
     one_line_exit_2(check, needle)
     one_line_exit_2(bench(*ONE, "--net", str(net), "--out", str(tmp_path / "run")), needle)
+
+
+SLOW = textwrap.dedent("""
+    import time
+
+    from sumo_bridge.policies import BlindPolicy
+
+    class Slow:
+        def __init__(self):
+            self.inner = BlindPolicy()
+
+        def act(self, obs, command):
+            time.sleep(0.2)
+            return self.inner.act(obs, command)
+
+    def make():
+        return Slow()
+""")
+
+
+def test_a_trial_past_its_wall_clock_limit_is_an_error_row(tmp_path):
+    (tmp_path / "slow.py").write_text(SLOW)
+    out = tmp_path / "run"
+    res = bench(*ONE, "--method", f"{tmp_path / 'slow.py'}:make", "--trial-wall-s", "1", "--out", str(out))
+    assert res.returncode == 3, res.stderr
+    t = pd.read_csv(out / "trials.csv")
+    assert (t["outcome"] == "error").all() and t["error"].str.contains("more than its 1 s of wall-clock").all()
+    assert json.loads((out / "run.json").read_text())["config"]["trial_wall_s"] == 1.0
+
+
+def test_a_folder_from_before_the_wall_clock_limit_resumes(policies, tmp_path):
+    out = tmp_path / "run"
+    assert bench(*ONE, "--method", f"{policies}:blind", "--out", str(out)).returncode == 0
+    run = json.loads((out / "run.json").read_text())
+    del run["config"]["trial_wall_s"]  # as an earlier version wrote it
+    (out / "run.json").write_text(json.dumps(run))
+    res = bench(*ONE, "--method", f"{policies}:blind", "--out", str(out), "--resume")
+    assert res.returncode == 0, res.stderr
+    res = bench(*ONE, "--method", f"{policies}:blind", "--out", str(out), "--resume", "--trial-wall-s", "5")
+    one_line_exit_2(res, "another configuration")
