@@ -25,7 +25,7 @@ def test_junction():
 
 @pytest.fixture(scope="session")
 def full_run(tmp_path_factory):
-    """The fault tests' uninterrupted reference run (tests/faults.py FAULT_ARGS), made once."""
+    """The fault tests' uninterrupted reference run (tests/helpers.py FAULT_ARGS), made once."""
     from helpers import FAULT_ARGS, bench
     out = tmp_path_factory.mktemp("full") / "full"
     res = bench(*FAULT_ARGS, "--out", str(out))
