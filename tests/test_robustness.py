@@ -49,6 +49,14 @@ POLICIES = textwrap.dedent("""
 
     def blind():
         return Wrapped(lambda a: a)
+
+    def exits():
+        raise SystemExit(0)
+
+    def exits_in_act():
+        def leave(a):
+            raise SystemExit(0)
+        return Wrapped(leave)
 """)
 ONE = ["--density", "easy", "--command", "left", "--trials", "2", "--workers", "1", "--quiet"]
 
@@ -93,14 +101,20 @@ def _nan_checkpoint(tmp_path, what):
     if what == "weight":
         k = next(k for k in blob["state_dict"] if k.endswith("weight"))
         blob["state_dict"][k] = blob["state_dict"][k].clone().fill_(float("nan"))
-    else:
+    elif what == "scale":
         blob["state_dict"]["agent_scale"] = torch.zeros_like(blob["state_dict"]["agent_scale"])
+    elif what == "graph":
+        blob["graph"] = "bogus"
+    else:
+        blob["hparams"]["mlp_scale"] = float("nan")
     path = tmp_path / f"bad-{what}.pt"
     torch.save(blob, path)
     return path
 
 
-@pytest.mark.parametrize("what,needle", [("weight", "NaN or infinite"), ("scale", "zero or negative feature scale")])
+@pytest.mark.parametrize("what,needle", [("weight", "NaN or infinite"), ("scale", "zero or negative feature scale"),
+                                         ("graph", "with graph 'bogus'; it builds no graph"),
+                                         ("hparam", "hyper-parameter mlp_scale is nan")])
 def test_a_checkpoint_that_cannot_drive_is_refused_before_any_trial(tmp_path, what, needle):
     out = tmp_path / "run"
     res = bench(*ONE, "--method", "set-cil", "--checkpoint", str(_nan_checkpoint(tmp_path, what)), "--out", str(out))
@@ -122,6 +136,16 @@ def test_a_pickle_payload_in_a_bc_policy_file_never_runs(tmp_path):
                          capture_output=True, text=True, timeout=300, cwd=REPO, env=env)
     one_line_exit_2(res, "is not a policy written by examples/bc_expert.py")
     assert not marker.exists()
+
+
+def test_a_factory_or_policy_that_exits_is_one_line_or_an_error_row(policies, tmp_path):
+    one_line_exit_2(bench(*ONE, "--method", f"{policies}:exits", "--out", str(tmp_path / "a")),
+                    "the factory raised SystemExit")
+    one_line_exit_2(bench(*ONE, "--method", "sys:exit", "--out", str(tmp_path / "b")), "the factory raised SystemExit")
+    res = bench(*ONE, "--method", f"{policies}:exits_in_act", "--out", str(tmp_path / "c"))
+    assert res.returncode == 3, res.stderr
+    t = pd.read_csv(tmp_path / "c" / "trials.csv")
+    assert len(t) == 2 and (t["outcome"] == "error").all() and t["error"].str.startswith("SystemExit").all()
 
 
 def test_watch_never_runs_code_a_results_folder_names(policies, tmp_path):
@@ -264,6 +288,9 @@ def _bad_run_json(tmp_path, content):
       "--csv", "TMP"], "cannot write it"),
     (["-m", "gcil.ship", "--set", "paper", "--out", "TMP/prov"], "not readable JSON"),
     (["-m", "networks.family", "--count", "1", "--out", "/proc/nowhere"], "--out /proc/nowhere cannot be created"),
+    (["-m", "gcil.collect", "--out", "/proc/demo.npz"], "cannot write in /proc"),
+    (["-m", "gcil.dagger", "--data", "x.npz", "--net", "networks/tee/tee.net.xml", "--val-net",
+      "networks/five/five.net.xml", "--out", "TMP/file"], "is a file"),
 ])
 def test_bad_files_and_options_are_one_line(tmp_path, argv, needle):
     (tmp_path / "file").write_text("x")
