@@ -68,32 +68,24 @@ def policies(tmp_path_factory):
     return path
 
 
-@pytest.fixture(scope="module")
-def blind_ref(policies, tmp_path_factory):
-    out = tmp_path_factory.mktemp("ref") / "run"
-    res = bench(*ONE, "--method", f"{policies}:blind", "--out", str(out))
-    assert res.returncode == 0, res.stderr
-    return pd.read_csv(out / "trials.csv")
-
-
-@pytest.mark.parametrize("factory", ["nan", "inf", "huge"])
-def test_a_non_finite_action_is_an_error_row_naming_the_step(policies, tmp_path, factory):
+def test_a_non_finite_action_is_an_error_row_naming_the_step(policies, tmp_path):
     out = tmp_path / "run"
-    res = bench(*ONE, "--method", f"{policies}:{factory}", "--out", str(out))
+    res = bench(*ONE, "--method", *(f"{policies}:{f}" for f in ("nan", "inf", "huge")), "--out", str(out))
     assert res.returncode == 3, res.stderr  # a run with error rows
     t = pd.read_csv(out / "trials.csv")
-    assert (t["outcome"] == "error").all() and t["error"].str.contains("step 0: an action is").all(), t["error"]
+    assert len(t) == 6 and (t["outcome"] == "error").all(), t
+    assert t["error"].str.contains("step 0: an action is").all(), t["error"]
 
 
-@pytest.mark.parametrize("factory", ["float32", "array", "tensor"])
-def test_numpy_and_torch_actions_play_as_floats(policies, blind_ref, tmp_path, factory):
+def test_numpy_and_torch_actions_play_as_floats(policies, tmp_path):
     out = tmp_path / "run"
-    res = bench(*ONE, "--method", f"{policies}:{factory}", "--out", str(out))
+    res = bench(*ONE, "--method", *(f"{policies}:{f}" for f in ("float32", "array", "tensor", "blind")),
+                "--out", str(out))
     assert res.returncode == 0, res.stderr
     t = pd.read_csv(out / "trials.csv")
-    assert (t["outcome"] != "error").all(), t["error"]
-    # float32 rounding of the blind driver's actions may change a trajectory, never the loop working
-    assert list(t["seed"]) == list(blind_ref["seed"])
+    assert len(t) == 8 and (t["outcome"] != "error").all(), t["error"]
+    # the same trials for every form of the action (float32 rounding may change a trajectory, never the loop)
+    assert len({tuple(s) for s in t.groupby("method")["seed"].apply(list)}) == 1
 
 
 def _nan_checkpoint(tmp_path, what):
@@ -292,7 +284,8 @@ def _bad_run_json(tmp_path, content):
     (["-m", "gcil.dagger", "--data", "x.npz", "--net", "networks/tee/tee.net.xml", "--val-net",
       "networks/five/five.net.xml", "--out", "TMP/file"], "is a file"),
 ])
-def test_bad_files_and_options_are_one_line(tmp_path, argv, needle):
+def test_bad_files_and_options_are_one_line(tmp_path, argv, needle, capfd, monkeypatch):
+    """Each tool's own main(argv), in this process (the command minus the interpreter's start)."""
     (tmp_path / "file").write_text("x")
     (tmp_path / "prov").mkdir()
     (tmp_path / "prov" / "PROVENANCE.json").write_text("{")
@@ -305,7 +298,15 @@ def test_bad_files_and_options_are_one_line(tmp_path, argv, needle):
         if a.startswith("RUNJSON:"):
             a = _bad_run_json(tmp_path, a[len("RUNJSON:"):])
         args.append(a.replace("TMP", str(tmp_path)))
-    res = subprocess.run([sys.executable] + args, capture_output=True, text=True, timeout=300, cwd=REPO)
+    import importlib
+    from types import SimpleNamespace
+    monkeypatch.chdir(REPO)
+    capfd.readouterr()
+    try:
+        rc = importlib.import_module(args[1]).main(args[2:])
+    except SystemExit as exc:
+        rc = exc.code
+    res = SimpleNamespace(returncode=rc, stderr=capfd.readouterr().err)
     one_line_exit_2(res, needle)
 
 
