@@ -191,19 +191,22 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     api = sim.api
     routes = set()
 
-    def route_for(m) -> str:
-        rid = f"r_{m.from_edge}_{m.to_edge}"
+    def place(m, pos: float) -> tuple[str, str, str]:
+        """(route id, lane index, position on the lane) of a vehicle on ``m`` at arc length
+        ``pos``: its route holds every edge of the movement from the one it starts on."""
+        edge, index, lane_pos = m.locate(pos)
+        edges = m.route_from(edge)
+        rid = "r_" + "_".join(edges)
         if rid not in routes:
-            api.route.add(rid, [m.from_edge, m.to_edge])
+            api.route.add(rid, list(edges))
             routes.add(rid)
-        return rid
+        return rid, str(index), repr(lane_pos)
 
     # Front-most first: a vehicle inserted ahead of one already on the lane could be
     # refused because the one behind could not brake for it.
     for a in sorted(spec.agents, key=lambda a: a.movement.entry_s_m - a.depart_pos_m):
-        api.vehicle.add(a.vehicle_id, route_for(a.movement), typeID=a.vtype,
-                        departLane=a.movement.approach_lane.rsplit("_", 1)[1],
-                        departPos=repr(a.depart_pos_m), departSpeed="max")
+        rid, lane, pos = place(a.movement, a.depart_pos_m)
+        api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
         if a.max_speed_mps is not None:
             api.vehicle.setMaxSpeed(a.vehicle_id, a.max_speed_mps)
     sim.step()
@@ -217,9 +220,9 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
         if paper:
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
     if with_ego:
-        api.vehicle.add(EGO_ID, route_for(spec.movement), typeID=EGO_TYPE[0],
-                        departLane=spec.movement.approach_lane.rsplit("_", 1)[1],
-                        departPos=repr(spec.ego_depart_pos_m), departSpeed=repr(spec.ego_speed_mps))
+        rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
+        api.vehicle.add(EGO_ID, rid, typeID=EGO_TYPE[0], departLane=lane, departPos=pos,
+                        departSpeed=repr(spec.ego_speed_mps))
         if not paper:
             # followers plan with their leader's deceleration: tell them how hard the ego brakes
             api.vehicle.setDecel(EGO_ID, ego_cfg.max_brake_mps2)

@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
+import numpy as np
+
 from .errors import NetworkError, SceneError
 from .geometry import Polyline
 from .vocabulary import COMMANDS
@@ -28,28 +30,76 @@ right-of-way rules worth testing against)."""
 ROLES = ("behind", "right", "opposite", "left")
 """Arms relative to the ego: its own arm, then counter-clockwise right, opposite, left
 (right-hand traffic, seen from the ego driving towards the junction)."""
+DEFAULT_EGO_BEARING_DEG = 270.0
+"""The ego comes from the arm nearest south unless an approach is named."""
 _ROLE_ANGLE = {"right": 90.0, "opposite": 180.0, "left": 270.0}
 
 
 @dataclass(frozen=True)
 class Movement:
-    """One way through the junction: an approach lane, internal lanes, an exit lane.
+    """One way through the junction: a chain of lanes from the start of its arm through
+    the junction to the end of its exit.
 
-    ``path`` runs from the start of the approach lane to the end of the exit lane;
+    ``lanes`` holds every lane in driving order: the arm's lanes upstream of the junction
+    (with the internal lanes of the nodes between them), the approach lane (the one that
+    ends at the junction, ``lanes[entry_index]``), the junction's internal lanes, the exit
+    lane and the exit's chain downstream. ``path`` runs along all of them;
     ``entry_s_m`` / ``exit_s_m`` are its arc lengths where the junction begins / ends.
+    ``edges`` is the route (every normal edge of the chain) and ``spans`` the arc-length
+    interval of each lane (``(lane id, start, end, normal)``). Where the arm and the exit
+    are one edge each, ``lanes`` is (approach lane, internal lanes, exit lane).
     """
 
     command: str
     from_edge: str
+    """The approach edge: the edge that ends at the junction."""
     to_edge: str
+    """The exit edge: the edge that starts at the junction."""
     lanes: tuple[str, ...]
     path: Polyline = field(compare=False, repr=False)
     entry_s_m: float
     exit_s_m: float
+    edges: tuple[str, ...] = ()
+    entry_index: int = 0
+    spans: tuple = field(default=(), compare=False, repr=False)
 
     @property
     def approach_lane(self) -> str:
+        """The lane that ends at the junction."""
+        return self.lanes[self.entry_index]
+
+    @property
+    def first_lane(self) -> str:
+        """The lane the chain starts on (the approach lane where the arm is one edge)."""
         return self.lanes[0]
+
+    def depart_s(self, s_m: float) -> float:
+        """``s_m`` moved back, if it falls inside a node upstream of the junction, to the
+        end of the normal lane before it (SUMO inserts vehicles on normal lanes only)."""
+        for lane, a, b, normal in self.spans:
+            if a <= s_m < b and not normal and b <= self.entry_s_m + 1e-9:
+                return a - 0.01
+        return s_m
+
+    def locate(self, s_m: float) -> tuple[str, int, float]:
+        """``(edge id, lane index, position on the lane)`` of arc length ``s_m`` of the arm
+        (on a normal lane; see :meth:`depart_s`)."""
+        best = None
+        for lane, a, b, normal in self.spans:
+            if normal and a - 1e-9 <= s_m <= b + 1e-9:
+                best = (lane, a)
+                if s_m < b:
+                    break
+        if best is None:
+            raise SceneError(f"arc length {s_m:.2f} m of movement {self.from_edge} -> {self.to_edge} is not on a "
+                             "normal lane")
+        lane, a = best
+        edge, index = lane.rsplit("_", 1)
+        return edge, int(index), s_m - a
+
+    def route_from(self, edge: str) -> tuple[str, ...]:
+        """The route's edges from ``edge`` on."""
+        return self.edges[self.edges.index(edge):]
 
     def __hash__(self) -> int:
         # the dataclass hash of the compared fields, computed once: the expert looks its
@@ -72,6 +122,8 @@ class Approach:
     num_lanes: int
     movements: dict = field(compare=False)
     """command -> :class:`Movement`."""
+    length_m: float = 0.0
+    """Length of the arm up to the stop line, edges upstream included (m)."""
 
     @property
     def commands(self) -> tuple[str, ...]:
@@ -93,6 +145,22 @@ class Junction:
     lane_movements: dict = field(default_factory=dict, repr=False)
     """(from edge, to edge) -> every :class:`Movement` between them, one per connection
     (lane pair): on a multi-lane road an agent may take any of them."""
+    lane_allowed: dict = field(default_factory=dict, repr=False)
+    """lane id -> the vehicle classes that may use it (SUMO's ``allow`` / ``disallow``)."""
+    lane_speeds: dict = field(default_factory=dict, repr=False)
+    """lane id -> its speed limit (m/s)."""
+
+    def allows(self, movement: Movement, vclass: str) -> bool:
+        """Whether a vehicle of ``vclass`` may use every lane of ``movement``."""
+        allowed = self.lane_allowed
+        return all(vclass in allowed[ln] for ln in movement.lanes if ln in allowed)
+
+    def speed_limit(self, movement: Movement, s_m: float) -> float:
+        """The speed limit of the lane of ``movement`` at arc length ``s_m`` (m/s)."""
+        for lane, a, b, _ in movement.spans:
+            if a - 1e-9 <= s_m <= b:
+                return self.lane_speeds.get(lane, math.inf)
+        return self.lane_speeds.get(movement.approach_lane, math.inf)
 
     def alternatives(self, movement: Movement) -> tuple[Movement, ...]:
         """The other lane-level movements between ``movement``'s edges."""
@@ -107,11 +175,16 @@ class Junction:
         for a in self.approaches:
             if a.edge_id == edge_id:
                 return a
-        raise SceneError(f"edge {edge_id!r} is not an approach of junction {self.junction_id!r}")
+        raise SceneError(f"edge {edge_id!r} is not an approach of junction {self.junction_id!r}; its approaches: "
+                         f"{', '.join(a.edge_id for a in self.approaches)}")
 
-    def ego_approach(self, bearing_deg: float = 270.0) -> Approach:
-        """The approach whose arm points closest to ``bearing_deg`` (default: south)."""
-        return min(self.approaches, key=lambda a: angle_gap(a.bearing_deg, bearing_deg))
+    def ego_approach(self, which: str | float | None = None) -> Approach:
+        """The ego's approach: the one whose edge id is ``which`` (a string), or whose arm
+        points closest to bearing ``which`` (degrees), by default (None) south (270)."""
+        if isinstance(which, str):
+            return self.approach(which)
+        bearing = DEFAULT_EGO_BEARING_DEG if which is None else float(which)
+        return min(self.approaches, key=lambda a: angle_gap(a.bearing_deg, bearing))
 
     def roles(self, ego: Approach) -> dict[str, Approach]:
         """Map each role of :data:`ROLES` that this junction has to an approach.
@@ -163,21 +236,49 @@ def _check_is_net(path: str) -> None:
         raise NetworkError(f"{path} is not well-formed XML ({exc}); pass a SUMO .net.xml file") from None
 
 
+VCLASS = "passenger"
+"""The class whose lanes make a junction's arms and movements: the ego is a passenger car.
+Agents of other classes are placed only where every lane of their movement allows them."""
+SIGNALLED_TYPES = ("traffic_light", "traffic_light_unregulated", "traffic_light_right_on_red", "rail_signal")
+ARM_CHAIN_M = 150.0
+"""An arm is followed upstream from the junction through other nodes (geometry nodes and
+unsignalled junctions, along the straight-on connection a passenger car may use) until it
+is at least this long (m), ending earlier at a signalled junction, a dead end, a node
+where the road does not go straight on, or the network's edge: enough for every scene's
+start range."""
+EXIT_CHAIN_M = 60.0
+"""An exit is followed downstream the same way until it is at least this long (m): the
+goal (``TrialConfig.goal_past_junction_m`` past the junction) and the off-route rule
+follow it."""
+
+
+def road_edges(edges) -> list:
+    """The non-internal edges of ``edges`` with a lane a passenger car may use."""
+    return [e for e in edges if e.getFunction() != "internal" and any(ln.allows(VCLASS) for ln in e.getLanes())]
+
+
 def candidate_junctions(net) -> list:
-    """Unsignalled nodes with at least three incoming road (non-internal) edges."""
+    """Unsignalled nodes with at least three incoming road edges (edges with a lane a
+    passenger car may use: footpaths, cycle tracks and bus-only roads are not arms)."""
     out = []
     for node in net.getNodes():
         if node.getType() not in UNSIGNALLED_TYPES:
             continue
-        incoming = [e for e in node.getIncoming() if e.getFunction() != "internal"]
-        if len(incoming) >= 3:
+        if len(road_edges(node.getIncoming())) >= 3:
             out.append(node)
     return out
 
 
 def read_net(path: str):
-    """sumolib net with internal lanes, or a :class:`NetworkError` naming the problem."""
+    """sumolib net with internal lanes, or a :class:`NetworkError` naming the problem.
+    Read once per file version (path, size, modification time) and kept."""
     _check_is_net(path)
+    st = Path(path).stat()
+    return _read_net(str(Path(path).resolve()), st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=2)
+def _read_net(path: str, size: int, mtime_ns: int):
     try:
         import sumolib
     except ImportError as exc:  # pragma: no cover - install problem
@@ -190,10 +291,15 @@ def read_net(path: str):
 
 
 MIN_LANE_M = 1.0
-"""An approach lane at most this long (m) is a malformed net, never a junction to play."""
+"""An arm at most this long (m) is a malformed net, never a junction to play."""
 
 
-@lru_cache(maxsize=16)
+def junction_ids(net_file: str | Path) -> list[str]:
+    """Ids of every candidate junction of a net, sorted."""
+    return sorted(n.getID() for n in candidate_junctions(read_net(str(Path(net_file).resolve()))))
+
+
+@lru_cache(maxsize=256)
 def _load(path: str, junction_id: str | None) -> Junction:
     net = read_net(path)
     candidates = candidate_junctions(net)
@@ -202,99 +308,227 @@ def _load(path: str, junction_id: str | None) -> Junction:
             node = net.getNode(junction_id)
         except KeyError:
             known = ", ".join(sorted(n.getID() for n in candidates)) or "none"
-            raise NetworkError(f"junction {junction_id!r} does not exist in {path}; candidates: {known}") from None
+            raise NetworkError(f"junction {junction_id!r} does not exist in {path}; candidates: {_few(known)}") from None
         if node not in candidates:
             known = ", ".join(sorted(n.getID() for n in candidates)) or "none"
             raise NetworkError(f"junction {junction_id!r} in {path} is not an unsignalled junction "
-                               f"with three or more arms (type {node.getType()}); candidates: {known}")
+                               f"with three or more arms (type {node.getType()}); candidates: {_few(known)}")
     elif not candidates:
         raise NetworkError(f"{path} has no unsignalled junction with three or more arms "
                            "(signalled junctions are not supported)")
     elif len(candidates) > 1:
         ids = ", ".join(sorted(n.getID() for n in candidates))
-        raise NetworkError(f"{path} has several candidate junctions ({ids}); choose one with --junction ID")
+        raise NetworkError(f"{path} has several candidate junctions ({_few(ids)}); choose one with --junction ID "
+                           "(or --junction all)")
     else:
         node = candidates[0]
 
     cx, cy = node.getCoord()[:2]
-    lane_shapes: dict[str, list[tuple[float, float]]] = {}
-    lane_widths: dict[str, float] = {}
+    lanes = _Lanes()
     lane_movements: dict[tuple[str, str], list[Movement]] = {}
     try:
-        approaches = [_approach(net, edge, (cx, cy), lane_shapes, lane_widths, lane_movements)
-                      for edge in node.getIncoming() if edge.getFunction() != "internal"]
+        approaches = [_approach(net, node, edge, (cx, cy), lanes, lane_movements)
+                      for edge in road_edges(node.getIncoming())]
     except ValueError as exc:  # a lane or path whose shape collapses to one point
         raise NetworkError(f"{path}: junction {node.getID()} has a lane whose shape collapses to one point ({exc}); "
                            "the net is malformed: rebuild it with netconvert") from None
-    short = [a.edge_id for a in approaches if not a.lane_length_m > MIN_LANE_M]
+    # a lane declared (nearly) zero long: all of them, or one drawn metres long, is a
+    # malformed net; a real stub arm of a few decimetres stays (no scene starts on it)
+    def drawn(a):  # the geometric length of the approach edge's first lane
+        return float(np.hypot(*np.diff(np.array(lanes.shapes[f"{a.edge_id}_0"], dtype=float), axis=0).T).sum())
+
+    short = [a for a in approaches if not a.lane_length_m > MIN_LANE_M
+             and (drawn(a) > 2.0 * MIN_LANE_M or all(not b.lane_length_m > MIN_LANE_M for b in approaches))]
     if short:
-        raise NetworkError(f"{path}: approach {short[0]} of junction {node.getID()} has a lane of length "
-                           f"{next(a.lane_length_m for a in approaches if a.edge_id == short[0])} m (at most "
-                           f"{MIN_LANE_M} m); the net is malformed: rebuild it with netconvert")
+        raise NetworkError(f"{path}: approach {short[0].edge_id} of junction {node.getID()} has a lane of length "
+                           f"{short[0].lane_length_m} m (at most {MIN_LANE_M} m); the net is malformed: rebuild it "
+                           "with netconvert")
     approaches.sort(key=lambda a: a.bearing_deg)
     for edge in node.getOutgoing():
         for lane in edge.getLanes():
-            lane_shapes.setdefault(lane.getID(), [tuple(p[:2]) for p in lane.getShape()])
-            lane_widths.setdefault(lane.getID(), lane.getWidth())
+            lanes.add(lane)
     shape = [tuple(p[:2]) for p in node.getShape()]
     return Junction(Path(path), node.getID(), node.getType(), (cx, cy), shape, approaches,
-                    lane_shapes, lane_widths, {k: tuple(v) for k, v in lane_movements.items()})
+                    lanes.shapes, lanes.widths, {k: tuple(v) for k, v in lane_movements.items()},
+                    lanes.allowed, lanes.speeds)
 
 
-def _approach(net, edge, center, lane_shapes, lane_widths, lane_movements) -> Approach:
+def _few(ids: str, most: int = 12) -> str:
+    parts = ids.split(", ")
+    return ids if len(parts) <= most else ", ".join(parts[:most]) + f", ... ({len(parts)} in all)"
+
+
+class _Lanes:
+    """Shapes, widths, permitted classes and speed limits of the lanes a junction uses."""
+
+    def __init__(self) -> None:
+        self.shapes: dict[str, list[tuple[float, float]]] = {}
+        self.widths: dict[str, float] = {}
+        self.allowed: dict[str, frozenset] = {}
+        self.speeds: dict[str, float] = {}
+
+    def add(self, lane) -> list[tuple[float, float]]:
+        lid = lane.getID()
+        shape = self.shapes.get(lid)
+        if shape is None:
+            shape = self.shapes[lid] = [tuple(p[:2]) for p in lane.getShape()]
+            self.widths[lid] = lane.getWidth()
+            self.allowed[lid] = frozenset(lane.getPermissions())
+            self.speeds[lid] = lane.getSpeed()
+        return shape
+
+
+def _vias(net, conn) -> list:
+    """The internal lanes of a connection, in driving order, and the lane it ends on."""
+    out = []
+    via = conn.getViaLaneID()
+    to_lane = conn.getToLane()
+    while via:
+        internal = net.getLane(via)
+        out.append(internal)
+        nxt = internal.getOutgoing()
+        via = nxt[0].getViaLaneID() if nxt else ""
+        if nxt:
+            to_lane = nxt[0].getToLane()
+    return out, to_lane
+
+
+def _pick(conns, lane_of, ref_index: int):
+    """The connection a chain follows: straight on (``s``) if any, else the only road
+    there is; nearest ``ref_index`` in lane index, then by id (deterministic). None: the
+    road does not go on unambiguously."""
+    conns = [c for c in conns if c.getDirection() != "t" and lane_of(c).allows(VCLASS)]
+    straight = [c for c in conns if c.getDirection() == "s"]
+    if straight:
+        conns = straight
+    elif len({lane_of(c).getEdge().getID() for c in conns}) != 1:
+        return None
+    if not conns:
+        return None
+    return min(conns, key=lambda c: (abs(lane_of(c).getIndex() - ref_index), lane_of(c).getID()))
+
+
+def _upstream(net, node, lane) -> list:
+    """The lanes before ``lane`` along its arm (see :data:`ARM_CHAIN_M`), in driving order."""
+    chain: list = []
+    total = lane.getLength()
+    seen = {lane.getEdge().getID()}
+    cur = lane
+    while total < ARM_CHAIN_M:
+        start = cur.getEdge().getFromNode()
+        if start is node or start.getType() in SIGNALLED_TYPES:
+            break
+        conns = [c for e, cs in cur.getEdge().getIncoming().items()
+                 if e.getFunction() != "internal" and e.getID() not in seen
+                 for c in cs if c.getToLane().getID() == cur.getID()]
+        c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
+        if c is None:
+            break
+        vias, _ = _vias(net, c)
+        prev = c.getFromLane()
+        chain[:0] = [prev] + vias
+        total += prev.getLength() + sum(v.getLength() for v in vias)
+        seen.add(prev.getEdge().getID())
+        cur = prev
+    return chain
+
+
+def _downstream(net, node, lane) -> list:
+    """The lanes after exit lane ``lane`` along its road (see :data:`EXIT_CHAIN_M`)."""
+    chain: list = []
+    total = lane.getLength()
+    seen = {lane.getEdge().getID()}
+    cur = lane
+    while total < EXIT_CHAIN_M:
+        end = cur.getEdge().getToNode()
+        if end is node or end.getType() in SIGNALLED_TYPES:
+            break
+        conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
+        c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())
+        if c is None:
+            break
+        vias, nxt = _vias(net, c)
+        chain += vias + [nxt]
+        total += nxt.getLength() + sum(v.getLength() for v in vias)
+        seen.add(nxt.getEdge().getID())
+        cur = nxt
+    return chain
+
+
+def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approach:
     """An incoming edge: its movements per command (right turns from the rightmost lane,
-    the rest from the leftmost lane that allows them) and, on multi-lane edges, every
-    lane-level movement into ``lane_movements``."""
+    the rest from the leftmost lane that allows them; lanes and connections a passenger
+    car may use only) and, on multi-lane edges, every lane-level movement into
+    ``lane_movements``."""
     cx, cy = center
     movements = {}
-    lanes = edge.getLanes()
-    for lane in lanes:
-        lane_shapes[lane.getID()] = [tuple(p[:2]) for p in lane.getShape()]
-        lane_widths[lane.getID()] = lane.getWidth()
-    for lane in lanes:
+    all_lanes = edge.getLanes()
+    for lane in all_lanes:
+        lanes.add(lane)
+    road = [ln for ln in all_lanes if ln.allows(VCLASS)]
+    ups: dict[str, list] = {}
+
+    def up(lane):
+        if lane.getID() not in ups:
+            ups[lane.getID()] = _upstream(net, node, lane)
+        return ups[lane.getID()]
+
+    def conns(lane):
+        out = []
         for conn in lane.getOutgoing():
             command = DIRECTION_TO_COMMAND.get(conn.getDirection())
-            if command is not None and len(lanes) > 1:
-                m = _movement(net, command, lane, conn, lane_shapes, lane_widths)
+            if command is None:
+                continue
+            vias, to_lane = _vias(net, conn)
+            if all(ln.allows(VCLASS) for ln in vias + [to_lane]):
+                out.append((command, conn))
+        return out
+
+    for lane in road:
+        for command, conn in conns(lane):
+            if len(road) > 1:
+                m = _movement(net, node, command, lane, conn, up(lane), lanes)
                 lane_movements.setdefault((m.from_edge, m.to_edge), []).append(m)
     for command in COMMANDS:
         best = None
-        for lane in lanes:
-            for conn in lane.getOutgoing():
-                if DIRECTION_TO_COMMAND.get(conn.getDirection()) != command:
+        for lane in road:
+            for cmd, conn in conns(lane):
+                if cmd != command:
                     continue
                 # lane index 0 is the rightmost
                 key = lane.getIndex() if command == "right" else -lane.getIndex()
                 if best is None or key < best[0]:
                     best = (key, lane, conn)
         if best is not None:
-            movements[command] = _movement(net, command, best[1], best[2], lane_shapes, lane_widths)
-    # bearing of the arm: from the centre towards a point ~20 m up the approach
-    far = Polyline.concat([lanes[0].getShape()])
-    px, py, _ = far.point_at(max(0.0, far.length - 20.0))
+            movements[command] = _movement(net, node, command, best[1], best[2], up(best[1]), lanes)
+    # bearing of the arm: from the centre towards a point ~20 m up the approach (its
+    # rightmost road lane and the lanes before it)
+    first = road[0] if road else all_lanes[0]
+    arm = Polyline.concat([lanes.add(ln) for ln in up(first) + [first]])
+    px, py, _ = arm.point_at(max(0.0, arm.length - 20.0))
     bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
-    return Approach(edge.getID(), bearing, lanes[0].getLength(), len(lanes), movements)
+    return Approach(edge.getID(), bearing, first.getLength(), len(road), movements, arm.length)
 
 
-def _movement(net, command, lane, conn, lane_shapes, lane_widths) -> Movement:
-    chain = [lane]
-    via = conn.getViaLaneID()
-    to_lane = conn.getToLane()
-    while via:
-        internal = net.getLane(via)
-        chain.append(internal)
-        nxt = internal.getOutgoing()
-        via = nxt[0].getViaLaneID() if nxt else ""
-        if nxt:
-            to_lane = nxt[0].getToLane()
-    chain.append(to_lane)
-    shapes = []
-    for ln in chain:
-        lane_shapes.setdefault(ln.getID(), [tuple(p[:2]) for p in ln.getShape()])
-        lane_widths.setdefault(ln.getID(), ln.getWidth())
-        shapes.append(lane_shapes[ln.getID()])
+def _movement(net, node, command, lane, conn, upstream, lanes: _Lanes) -> Movement:
+    vias, to_lane = _vias(net, conn)
+    chain = list(upstream) + [lane] + vias + [to_lane] + _downstream(net, node, to_lane)
+    shapes = [lanes.add(ln) for ln in chain]
     path = Polyline.concat(shapes)
-    entry = Polyline.concat([shapes[0]]).length
-    exit_ = path.length - Polyline.concat([shapes[-1]]).length
+    # arc length at the end of each lane: the raw concatenation's cumulative length (the
+    # polyline only drops repeated points, which add no length)
+    raw = np.array([p for sh in shapes for p in sh], dtype=float)
+    cum = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(raw, axis=0).T))])
+    ends = np.cumsum([len(sh) for sh in shapes]) - 1
+    starts = ends - np.array([len(sh) - 1 for sh in shapes])
+    spans = tuple((ln.getID(), float(cum[a]), float(cum[b]), ln.getEdge().getFunction() != "internal")
+                  for ln, a, b in zip(chain, starts, ends))
+    i_entry = len(upstream)
+    i_exit = i_entry + 1 + len(vias)
+    # the junction's ends as lengths of the parts before / after it (for one-edge arms and
+    # exits the very arithmetic of the movements before arms were chained)
+    entry = Polyline.concat(shapes[:i_entry + 1]).length
+    exit_ = path.length - Polyline.concat(shapes[i_exit:]).length
+    edges = tuple(dict.fromkeys(ln.getEdge().getID() for ln in chain if ln.getEdge().getFunction() != "internal"))
     return Movement(command, lane.getEdge().getID(), to_lane.getEdge().getID(),
-                    tuple(ln.getID() for ln in chain), path, entry, exit_)
+                    tuple(ln.getID() for ln in chain), path, entry, exit_, edges, i_entry, spans)

@@ -216,7 +216,8 @@ class AgentPlan:
     vtype: str
     movement: Movement
     depart_pos_m: float
-    """Front bumper position on the approach lane at insertion (m from the lane start)."""
+    """Front bumper position at insertion: arc length on the movement's path (m from the
+    start of its arm; on a one-edge arm, from the start of the approach lane)."""
     max_speed_mps: float | None
     conflicts: bool
     """Whether this agent's path comes within touching distance of the ego's path."""
@@ -313,19 +314,35 @@ class SceneFit:
     """Per agent of the preset: the factor on its start range; None for a follower
     (role behind, scaled per trial from the ego's start) or an agent the junction lacks."""
     placed: tuple[bool, ...]
-    """Per agent: whether the junction has its arm and movement."""
+    """Per agent: whether the agent plays (the junction has its arm and a movement its class
+    may use, and the room it needs)."""
+    left_out: tuple[str, ...] = ()
+    """Why agents that the junction has an arm for are left out (no room for a follower,
+    an arm too short for an agent's start), one note each."""
 
     @property
     def adapted(self) -> bool:
-        return self.ego_scale < 1.0 or any(s is not None and s < 1.0 for s in self.scales)
+        return self.ego_scale < 1.0 or any(s is not None and s < 1.0 for s in self.scales) or bool(self.left_out)
 
 
 def _fit_factor(space_m: float, hi_m: float) -> float:
     return 1.0 if hi_m <= 0.0 or space_m >= hi_m else max(space_m, 0.0) / hi_m
 
 
-def _scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float) -> SceneFit:
-    ego_app = junction.ego_approach(ego_bearing_deg)
+def _agent_movement(junction: Junction, app, spec: AgentSpec):
+    """The movement an agent of ``spec`` takes from approach ``app``: the arm's movement
+    for its command, or a lane-level alternative its class may use; None if it has none."""
+    if app is None or spec.command not in app.movements:
+        return None
+    m = app.movements[spec.command]
+    vclass = VEHICLE_TYPES[spec.vtype][0]
+    if junction.allows(m, vclass):
+        return m
+    return next((a for a in junction.alternatives(m) if junction.allows(a, vclass)), None)
+
+
+def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
+    ego_app = junction.ego_approach(ego)
     if preset.command not in ego_app.movements:
         return SceneFit(preset.name, f"junction {junction.junction_id!r} has no {preset.command} movement "
                         f"from the ego's approach {ego_app.edge_id!r} (it has: {', '.join(ego_app.commands)})",
@@ -336,29 +353,43 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float) 
               and roles.get("behind") is not None and s.command in roles["behind"].movements]
     room = max(behind, default=-FOLLOWER_ROOM_M) + FOLLOWER_ROOM_M
     ego_scale = _fit_factor(lane_len - EGO_TYPE[1] - room, preset.ego_start_m[1])
-    reasons = []
+    no_follower = False
+    if ego_scale < MIN_RANGE_SCALE and behind:
+        # no room for a follower: the scene plays without it if the ego's start fits alone
+        alone = _fit_factor(lane_len - EGO_TYPE[1], preset.ego_start_m[1])
+        if alone >= MIN_RANGE_SCALE:
+            ego_scale, no_follower, behind = alone, True, []
+    reasons, left_out = [], []
+    if no_follower:
+        left_out.append(f"followers (the ego's approach {ego_app.edge_id!r}, {lane_len:.1f} m, has no room behind it)")
     if ego_scale < MIN_RANGE_SCALE:
         reasons.append(f"the ego's approach {ego_app.edge_id!r} ({lane_len:.1f} m) is too short for its start "
                        f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
     scales, placed = [], []
     for k, spec in enumerate(preset.agents):
         app = _approach_of(roles, spec.role)
-        ok = app is not None and spec.command in app.movements
-        placed.append(ok)
+        am = _agent_movement(junction, app, spec)
+        ok = am is not None and not (no_follower and spec.role == "behind")
         if not ok or spec.role in ("behind", "ahead"):
+            placed.append(ok)
             scales.append(None)
             continue
-        am = app.movements[spec.command]
         s = _fit_factor(am.entry_s_m - VEHICLE_TYPES[spec.vtype][1], spec.start_m[1])
+        if s < MIN_RANGE_SCALE:  # this agent's start does not fit its arm: it is left out
+            left_out.append(f"agent {k} ({spec.vtype}, {spec.role}: needs {spec.start_m[1] * MIN_RANGE_SCALE:.0f} m "
+                            f"of approach {app.edge_id!r}, which is {am.entry_s_m:.1f} m)")
+            placed.append(False)
+            scales.append(None)
+            continue
+        placed.append(True)
         scales.append(s)
-        if s < MIN_RANGE_SCALE:
-            reasons.append(f"agent {k} ({spec.vtype}, {spec.role}) needs {spec.start_m[1]:.0f} m of "
-                           f"approach {app.edge_id!r} ({am.entry_s_m:.1f} m)")
+    if preset.agents and not any(placed) and left_out and not reasons:
+        reasons.append("no agent of the scene fits the junction's arms (" + "; ".join(left_out) + ")")
     reason = f"scene {preset.name} cannot be played: " + "; ".join(reasons) if reasons else ""
-    return SceneFit(preset.name, reason, ego_scale, tuple(scales), tuple(placed))
+    return SceneFit(preset.name, reason, ego_scale, tuple(scales), tuple(placed), tuple(left_out))
 
 
-def scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float = 270.0) -> SceneFit:
+def scene_fit(preset: ScenePreset, junction: Junction, ego: str | float | None = None) -> SceneFit:
     """The start-range rule: how ``preset`` adapts to ``junction``'s approach lengths.
 
     The presets' ranges are written for arms of about 100 m. On a shorter approach lane a
@@ -366,17 +397,23 @@ def scene_fit(preset: ScenePreset, junction: Junction, ego_bearing_deg: float = 
     ``k = (lane length - vehicle length) / hi`` (``k = 1`` where it fits), so the agent's
     rear never starts before the lane does and the agents' order of arrival is kept; the
     draw is the same, only scaled, so a junction where everything fits plays exactly the
-    preset. The ego's range keeps ``FOLLOWER_ROOM_M`` plus a follower's length free
+    preset. Lengths are those of the arms, edges upstream of the junction included
+    (:data:`sumo_bridge.junction.ARM_CHAIN_M`). An agent is placed only where its class may
+    use every lane of its movement (or of a lane-level alternative). The ego's range keeps ``FOLLOWER_ROOM_M`` plus a follower's length free
     behind it; a follower (role ``behind``) scales its gap to the ego per trial so it
     starts on the lane, and is left out of a trial where that gap would be below
-    ``MIN_FOLLOWER_GAP_M``. Agents that the separation rule (``MIN_START_GAP_M``) would push
+    ``MIN_FOLLOWER_GAP_M``; where the ego's arm has no room for a follower at all, the scene
+    plays without its followers (the ego's range then keeps no room behind it), and an agent
+    whose range would have to shrink below ``MIN_RANGE_SCALE`` on its arm is left out
+    (``left_out`` says which and why; a scene left with no agent cannot be played). Agents that the separation rule (``MIN_START_GAP_M``) would push
     off the lane start are left out of that trial. A scene whose ranges would have to
     shrink below ``MIN_RANGE_SCALE`` cannot be played (``reason`` says why).
     """
-    key = (preset, junction.net_file, junction.junction_id, float(ego_bearing_deg))
+    ego = ego if isinstance(ego, str) or ego is None else float(ego)
+    key = (preset, junction.net_file, junction.junction_id, ego)
     fit = _FITS.get(key)
     if fit is None:
-        fit = _FITS[key] = _scene_fit(preset, junction, float(ego_bearing_deg))
+        fit = _FITS[key] = _scene_fit(preset, junction, ego)
     return fit
 
 
@@ -384,24 +421,29 @@ _FITS: dict[tuple, SceneFit] = {}
 
 
 def make_trial(preset: ScenePreset, junction: Junction, seed: int,
-               trial_cfg: TrialConfig = TrialConfig(), ego_bearing_deg: float = 270.0) -> TrialSpec:
+               trial_cfg: TrialConfig = TrialConfig(), ego: str | float | None = None) -> TrialSpec:
     """Sample the concrete trial of ``preset`` on ``junction`` for ``seed``.
 
-    Start ranges follow :func:`scene_fit`. Raises :class:`SceneError` if the scene cannot
+    ``ego`` names the ego's approach (:meth:`~sumo_bridge.junction.Junction.ego_approach`:
+    an edge id, a bearing, or None for the arm nearest south). Start ranges follow
+    :func:`scene_fit`; the ego's start speed is capped by its lane's speed limit, and a
+    start that falls inside a node upstream of the junction moves back to the lane before
+    it (SUMO inserts on normal lanes only). Raises :class:`SceneError` if the scene cannot
     be played on the junction (no such ego command, or approaches far too short); agents
     whose role or command the junction lacks are left out.
     """
     if not isinstance(seed, (int, np.integer)) or seed < 0:
         raise SceneError(f"a trial seed must be a non-negative integer, got {seed!r}")
-    fit = scene_fit(preset, junction, ego_bearing_deg)
+    fit = scene_fit(preset, junction, ego)
     if fit.reason:
         raise SceneError(fit.reason)
     rng = np.random.default_rng(int(seed))
-    ego_app = junction.ego_approach(ego_bearing_deg)
+    ego_app = junction.ego_approach(ego)
     move = ego_app.movements[preset.command]
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    ego_pos = move.entry_s_m - ego_d
+    ego_pos = move.depart_s(move.entry_s_m - ego_d)
+    ego_v = min(ego_v, junction.speed_limit(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
     gx, gy, _ = move.path.point_at(goal_s)
 
@@ -412,7 +454,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         if not fit.placed[k]:
             continue
         app = _approach_of(roles, spec.role)
-        am = app.movements[spec.command]
+        am = _agent_movement(junction, app, spec)
         length = VEHICLE_TYPES[spec.vtype][1]
         if spec.role == "ahead":
             pos = ego_pos + max(draw, MIN_START_GAP_M, _leader_room(ego_v, spec.max_speed_mps)) + length
@@ -425,6 +467,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
             pos = ego_pos - gap
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
+        pos = am.depart_s(pos)
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
         others = [m for c, m in app.movements.items() if c != spec.command]
         possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
@@ -458,7 +501,7 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
             if limit is not None and pos > limit:
                 if i == -1:
                     raise SceneError("an agent starts in front of the ego on its lane")
-                pos = limit
+                pos = agents[i].movement.depart_s(limit)
                 if pos < length:
                     out[i] = None  # no room left on this lane
                     continue
@@ -476,7 +519,7 @@ SAMPLER_LEADER_SPEED_MPS = (3.0, 7.0)
 
 
 def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "random",
-                 ego_bearing_deg: float = 270.0, leader_prob: float = 0.0) -> ScenePreset:
+                 ego: str | float | None = None, leader_prob: float = 0.0) -> ScenePreset:
     """A random scene preset for ``junction`` (training traffic beside the paper's scenes).
 
     The ego's command is uniform over those its approach has; 0-8 agents
@@ -491,7 +534,7 @@ def sample_scene(rng: np.random.Generator, junction: Junction, name: str = "rand
     vehicle up to and through the junction; it is drawn after the others, so the rest of
     the scene is the one ``leader_prob=0`` draws. Deterministic for the generator's state.
     """
-    ego_app = junction.ego_approach(ego_bearing_deg)
+    ego_app = junction.ego_approach(ego)
     command = str(rng.choice(ego_app.commands))
     roles = junction.roles(ego_app)
     role_names = [r for r in ROLES if r in roles]

@@ -70,3 +70,15 @@ def assert_equal_runs(a: Path, b: Path) -> None:
     assert (a / "summary.csv").read_bytes() == (b / "summary.csv").read_bytes()
     assert (a / "traces.csv.gz").read_bytes() == (b / "traces.csv.gz").read_bytes()
     assert not (b / "traces.part.csv").exists()
+
+
+def netconvert(folder: Path, nodes: str, edges: str) -> Path:
+    """A net built by SUMO's netconvert from plain-XML ``nodes`` and ``edges`` in ``folder``."""
+    from sumolib import checkBinary
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "n.nod.xml").write_text(nodes)
+    (folder / "n.edg.xml").write_text(edges)
+    out = folder / "n.net.xml"
+    subprocess.run([checkBinary("netconvert"), "-n", str(folder / "n.nod.xml"), "-e", str(folder / "n.edg.xml"),
+                    "-o", str(out), "--no-warnings"], check=True, capture_output=True)
+    return out

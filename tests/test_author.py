@@ -6,7 +6,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from helpers import AUTHOR, REPO
+from helpers import AUTHOR, REPO, netconvert
 BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
 
 CASES = {
@@ -96,20 +96,10 @@ def test_benchmark_runs_expert_and_gcil_on_an_authored_net(nets, tmp_path, name)
     assert (tmp_path / "r" / "topdown_hard-left_trial0.png").exists()
 
 
-def _netconvert(folder: Path, nodes: str, edges: str) -> Path:
-    from sumolib import checkBinary
-    (folder / "n.nod.xml").write_text(nodes)
-    (folder / "n.edg.xml").write_text(edges)
-    out = folder / "n.net.xml"
-    subprocess.run([checkBinary("netconvert"), "-n", str(folder / "n.nod.xml"), "-e", str(folder / "n.edg.xml"),
-                    "-o", str(out), "--no-warnings"], check=True, capture_output=True)
-    return out
-
-
-def _cross(prefix: str, cx: float, node_type: str) -> tuple[list[str], list[str]]:
+def _cross(prefix: str, cx: float, node_type: str, arm: float = 60) -> tuple[list[str], list[str]]:
     nodes = [f'<node id="{prefix}" x="{cx}" y="0" type="{node_type}"/>']
     edges = []
-    for k, (dx, dy) in enumerate([(60, 0), (0, 60), (-60, 0), (0, -60)]):
+    for k, (dx, dy) in enumerate([(arm, 0), (0, arm), (-arm, 0), (0, -arm)]):
         nodes.append(f'<node id="{prefix}{k}" x="{cx + dx}" y="{dy}"/>')
         edges += [f'<edge id="{prefix}{k}i" from="{prefix}{k}" to="{prefix}"/>',
                   f'<edge id="{prefix}{k}o" from="{prefix}" to="{prefix}{k}"/>']
@@ -122,10 +112,10 @@ def bad_nets(tmp_path_factory):
     (root / "sig").mkdir()
     (root / "two").mkdir()
     n, e = _cross("C", 0, "traffic_light")
-    signalled = _netconvert(root / "sig", "<nodes>" + "".join(n) + "</nodes>", "<edges>" + "".join(e) + "</edges>")
+    signalled = netconvert(root / "sig", "<nodes>" + "".join(n) + "</nodes>", "<edges>" + "".join(e) + "</edges>")
     n1, e1 = _cross("P", 0, "priority")
     n2, e2 = _cross("Q", 500, "priority")
-    several = _netconvert(root / "two", "<nodes>" + "".join(n1 + n2) + "</nodes>",
+    several = netconvert(root / "two", "<nodes>" + "".join(n1 + n2) + "</nodes>",
                           "<edges>" + "".join(e1 + e2) + "</edges>")
     (root / "malformed.net.xml").write_text('<net version="1.20"><edge id="a"')
     (root / "routes.xml").write_text("<routes/>")

@@ -14,7 +14,7 @@ from sumo_bridge.junction import Junction
 from sumo_bridge.policies import BlindPolicy
 from sumo_bridge.scenes import MIN_START_GAP_M, SCENES, TEST_SCENES, VEHICLE_TYPES, get_scene, make_trial, scene_fit
 
-from helpers import AUTHOR, REPO
+from helpers import AUTHOR, REPO, netconvert
 BENCH = [sys.executable, str(REPO / "evaluation" / "benchmark.py")]
 
 
@@ -70,7 +70,20 @@ def _author(root, name, *args):
 def short_nets(tmp_path_factory):
     root = tmp_path_factory.mktemp("short")
     return {"short": _author(root, "short", "--arms", "0", "90", "180", "270", "--lengths", "55"),
-            "stub": _author(root, "stub", "--arms", "0", "90", "180", "270", "--lengths", "30")}
+            "stub": _stub(root / "stub")}
+
+
+def _stub(folder):
+    """A four-arm junction whose arms (16 m, dead ends) cannot hold the ego's start."""
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>']
+    edges = []
+    for k, (dx, dy) in enumerate([(16, 0), (0, 16), (-16, 0), (0, -16)]):
+        nodes.append(f'<node id="A{k}" x="{dx}" y="{dy}"/>')
+        edges += [f'<edge id="A{k}i" from="A{k}" to="C"/>', f'<edge id="A{k}o" from="C" to="A{k}"/>']
+    net = netconvert(folder, "<nodes>" + "".join(nodes) + "</nodes>", "<edges>" + "".join(edges) + "</edges>")
+    res = subprocess.run(AUTHOR + ["check", str(net)], capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    return net, res.stdout
 
 
 def test_the_shipped_junctions_play_the_presets_unscaled(test_junction, train_junction):
