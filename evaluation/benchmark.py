@@ -87,7 +87,14 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--trials", type=int, default=None, help="trials per scene (default: 70; ablation: 35)")
     ap.add_argument("--seed", type=int, default=0, help="run seed; every trial seed derives from it (default: 0)")
     ap.add_argument("--net", help="run on this .net.xml instead of the shipped test junction")
-    ap.add_argument("--junction", help="junction id in --net when it has several candidates")
+    ap.add_argument("--junction", nargs="+", default=None,
+                    help="junction id(s) of --net to play, or all (every unsignalled junction with three or more "
+                         "arms; scenes a junction cannot hold are left out, `author.py check NET --all` says why)")
+    ap.add_argument("--sample", type=int, default=None,
+                    help="play N of the --junction list (default all of them), drawn with --seed")
+    ap.add_argument("--ego-approach", default=None,
+                    help="the ego's approach edge, or all (every approach of each junction; default: the arm "
+                         "nearest south)")
     ap.add_argument("--checkpoint", nargs="+", default=None,
                     help="checkpoint files replacing the shipped ones of their model kind (and graph)")
     ap.add_argument("--checkpoint-set", default=None,
@@ -110,6 +117,20 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 
 @dataclass(frozen=True)
+class Site:
+    """One place a run plays: a junction, the ego's approach, and the scenes played there."""
+
+    junction: str
+    approach: str
+    cells: tuple
+    """(density, command) pairs of the run that this approach has and can hold."""
+    junction_type: str
+    arms: int
+    skipped: tuple = ()
+    """(scene, why) of the run's scenes this site cannot play."""
+
+
+@dataclass(frozen=True)
 class RunPlan:
     """A validated benchmark run: what to play, with what, where the results go."""
 
@@ -126,6 +147,7 @@ class RunPlan:
     net_label: str
     """The network as recorded in the results (relative to the repository when inside it)."""
     junction: str
+    """The junction played (a run over several: the first; see ``sites``)."""
     out: Path
     ablation: bool
     agent_mode: str = "follow"
@@ -138,6 +160,20 @@ class RunPlan:
     """The Ray cluster to join (``--address``); None starts a local Ray."""
     trial_wall_s: float = DEFAULT_TRIAL_WALL_S
     """Wall-clock seconds a trial may take (``--trial-wall-s``); past it the trial is an ``error`` row."""
+    sites: tuple = ()
+    """Every :class:`Site` played (junction, the ego's approach, its scenes)."""
+    junction_option: tuple | None = None
+    """``--junction`` as given (None: the net's only junction)."""
+    ego_approach: str | None = None
+    """``--ego-approach`` as given (None: the arm nearest south)."""
+    sample: int | None = None
+    """``--sample`` as given."""
+
+    @property
+    def several(self) -> bool:
+        """Whether the run plays more than one (junction, approach) site."""
+        return len(self.sites) > 1 or self.junction_option is not None and "all" in self.junction_option \
+            or self.ego_approach == "all" or self.sample is not None
 
     @property
     def trial_config(self):
@@ -169,9 +205,9 @@ def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, .
     return densities, commands, names, 70 if args.trials is None else args.trials, None
 
 
-def _playable_commands(junction, net: Path, commands: list[str]) -> list[str]:
+def _playable_commands(junction, net: Path, commands: list[str], approach: str | None = None) -> list[str]:
     """The requested commands the junction has from the ego's approach (a note for the rest)."""
-    available = junction.ego_approach().commands
+    available = junction.ego_approach(approach).commands
     skipped = [c for c in commands if c not in available]
     if skipped:
         print(f"note: junction {junction.junction_id!r} of {_label(net)} has no {' or '.join(skipped)} movement "
@@ -183,11 +219,12 @@ def _playable_commands(junction, net: Path, commands: list[str]) -> list[str]:
     return commands
 
 
-def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list[str]) -> None:
+def _refuse_unplayable(junction, net: Path, densities: list[str], commands: list[str],
+                       approach: str | None = None) -> None:
     """One line naming every requested scene the junction cannot hold (the start-range rule
     of :func:`sumo_bridge.scenes.scene_fit`), before any trial runs."""
     from sumo_bridge.scenes import get_scene, scene_fit, scene_name
-    bad = [(scene_name(d, c), scene_fit(get_scene(scene_name(d, c)), junction).reason)
+    bad = [(scene_name(d, c), scene_fit(get_scene(scene_name(d, c)), junction, approach).reason)
            for d in densities for c in commands]
     bad = [(s, r) for s, r in bad if r]
     if bad:
@@ -236,9 +273,13 @@ def plan(args) -> RunPlan:
         raise ConfigError("--seed must be a non-negative integer")
     workers = _workers(args)
     net = Path(args.net) if args.net else (TRAIN_NET if densities == ["train"] else TEST_NET)
-    junction = Junction.from_net(net, args.junction)  # not a network / no junction: fails here
-    commands = _playable_commands(junction, net, commands)
-    _refuse_unplayable(junction, net, densities, commands)
+    sites = _sites(args, net, densities, commands)
+    if len(sites) == 1 and not (args.junction and "all" in args.junction) and args.ego_approach != "all" \
+            and args.sample is None:  # one junction, one approach: every requested scene, or one line
+        junction = Junction.from_net(net, sites[0].junction)
+        commands = _playable_commands(junction, net, commands, sites[0].approach)
+        _refuse_unplayable(junction, net, densities, commands, sites[0].approach)
+        sites = [_site(junction, junction.approach(sites[0].approach), densities, commands)]
     specs = M.resolve(names, args.checkpoint, graphs, args.checkpoint_set)
     if args.out is not None and not args.out.strip():
         raise ConfigError("--out is empty; give the results folder to write, or leave --out out for "
@@ -251,15 +292,69 @@ def plan(args) -> RunPlan:
     if not 0 < args.trial_wall_s <= 86400:
         raise ConfigError(f"--trial-wall-s must be 0-86400 seconds, got {args.trial_wall_s}")
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
-                   junction.junction_id, out, bool(args.ablation), args.agent_mode, not args.no_traces,
-                   args.executor, args.address, float(args.trial_wall_s))
+                   sites[0].junction, out, bool(args.ablation), args.agent_mode, not args.no_traces,
+                   args.executor, args.address, float(args.trial_wall_s), tuple(sites),
+                   tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
+
+
+def _site(junction, approach, densities: list[str], commands: list[str]) -> Site:
+    from sumo_bridge.scenes import get_scene, scene_fit, scene_name
+    cells, skipped = [], []
+    for d in densities:
+        for c in commands:
+            name = scene_name(d, c)
+            if c not in approach.movements:
+                skipped.append((name, f"no {c} movement from {approach.edge_id}"))
+                continue
+            reason = scene_fit(get_scene(name), junction, approach.edge_id).reason
+            if reason:
+                skipped.append((name, reason.split(": ", 1)[1]))
+            else:
+                cells.append((d, c))
+    return Site(junction.junction_id, approach.edge_id, tuple(cells), junction.junction_type,
+                len(junction.approaches), tuple(skipped))
+
+
+def _sites(args, net: Path, densities: list[str], commands: list[str]) -> list[Site]:
+    """Every (junction, approach) the options name, with the scenes each can play; junctions
+    that cannot be read as one (a malformed part of the net) are noted and left out."""
+    from sumo_bridge.errors import NetworkError
+    from sumo_bridge.junction import Junction, ego_approaches, select_junctions
+    if args.ego_approach is not None and not args.ego_approach.strip():
+        raise ConfigError("--ego-approach is empty; give an approach edge id or all")
+    ids = select_junctions(net, args.junction, args.sample, args.seed)  # bad ids, --sample 0: one line
+    if args.ego_approach not in (None, "all") and len(ids) > 1:
+        raise ConfigError("--ego-approach EDGE names one junction's approach; give one --junction, or use "
+                          "--ego-approach all")
+    sites, bad = [], []
+    for jid in ids:
+        try:
+            j = Junction.from_net(net, jid)
+        except NetworkError as exc:
+            if len(ids) == 1:
+                raise
+            bad.append(f"{jid} ({str(exc).split(': ', 1)[-1][:80]})")
+            continue
+        for a in ego_approaches(j, args.ego_approach):
+            sites.append(_site(j, a, densities, commands))
+    if bad:
+        print(f"note: {len(bad)} junction(s) left out, they cannot be read: {'; '.join(bad[:3])}", file=sys.stderr)
+    if len(sites) > 1:
+        played = sum(len(s.cells) for s in sites)
+        total = sum(len(s.cells) + len(s.skipped) for s in sites)
+        print(f"note: {len(sites)} (junction, approach) sites; {played} of {total} (site, scene) cells can be "
+              "played, the rest are left out (`author.py check NET --all` says why)", file=sys.stderr)
+        if not played:
+            raise ConfigError(f"none of the {len(sites)} (junction, approach) sites can play the requested scenes")
+    return sites
 
 
 def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
-    return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, p.junction,
-                traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s)
-            for spec in p.specs for d in p.densities for c in p.commands for i in range(p.trials)]
+    return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, site.junction,
+                traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s,
+                approach=site.approach)
+            for spec in p.specs for site in p.sites for d, c in site.cells for i in range(p.trials)]
 
 
 def run_config(p: RunPlan) -> dict:
@@ -277,14 +372,18 @@ def run_config(p: RunPlan) -> dict:
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
             "ego_config": asdict(EgoConfig()), "trial_config": asdict(p.trial_config),
-            "expert_config": asdict(ExpertConfig()), "trial_wall_s": p.trial_wall_s}
+            "expert_config": asdict(ExpertConfig()), "trial_wall_s": p.trial_wall_s,
+            **({"junctions": list(p.junction_option) if p.junction_option else None, "ego_approach": p.ego_approach,
+                "sample": p.sample, "sites": [{"junction": s.junction, "approach": s.approach, "type": s.junction_type,
+                                               "arms": s.arms, "scenes": [f"{d}-{c}" for d, c in s.cells]}
+                                              for s in p.sites]} if p.several else {})}
 
 
 def _with_defaults(config: dict) -> dict:
     """A recorded configuration with the keys later versions added, at the value the run
     used then (folders written before ``--trial-wall-s`` existed had no limit: the default
     is what resuming them now applies, so they compare equal)."""
-    return {"trial_wall_s": DEFAULT_TRIAL_WALL_S, **config}
+    return {"trial_wall_s": DEFAULT_TRIAL_WALL_S, **config}  # sites etc. are recorded only by runs that have them
 
 
 def _previous_run(run_path: Path) -> dict:
@@ -529,11 +628,17 @@ def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> i
         (out / "traces.part.csv").unlink(missing_ok=True)
     summary = summarise(R.read_trials(trials_path))
     R.write_summary(out / "summary.csv", summary)
+    sites = meta["config"].get("sites")
+    if sites:  # a run over several junctions or approaches: per junction, and by kind
+        played = [r for r in R.read_trials(trials_path) if r["outcome"] != "error"]
+        R.write_csv(out / "summary_by_junction.csv", R.SITE_SUMMARY_FIELDS, R.summarise_sites(played, sites))
     meta["finished"] = datetime.now(timezone.utc).isoformat(timespec="seconds")
     meta["wall_s_last_session"] = round(wall_s, 1)
     meta["outcomes"] = {o: sum(1 for r in rows if r["outcome"] == o) for o in sorted({r["outcome"] for r in rows})}
     (out / "run.json").write_text(json.dumps(meta, indent=2) + "\n")
     print(R.format_table2(summary) if p.ablation else R.format_table1(summary))
+    if sites:
+        print(R.format_sites([r for r in rows if r["outcome"] != "error"], sites))
     errors = meta["outcomes"].get("error", 0)
     print(f"{len(rows)} trials in {meta['wall_s_last_session']} s with {p.workers} workers"
           + f"; results in {_label(out)}")
@@ -567,7 +672,12 @@ def _execute(p: RunPlan, argv: list[str], resume: bool, progress: bool) -> int:
     meta = _open_run(p, argv, resume)
     trials_path = p.out / "trials.csv"
     jobs = jobs_for(p)
-    done = {R.key_of(r): r for r in R.read_trials(trials_path)}
+    saved = R.read_trials(trials_path)
+    if not p.several:  # rows written before trials recorded their junction and approach
+        for r in saved:
+            r["junction"] = r["junction"] or p.sites[0].junction
+            r["approach"] = r["approach"] or p.sites[0].approach
+    done = {R.key_of(r): r for r in saved}
     _check_rows(done, jobs, trials_path)
     wanted = {j.key for j in jobs}
     if trials_path.exists():  # drop a torn line before appending

@@ -23,28 +23,41 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from sumo_bridge.errors import ConfigError
-from sumo_bridge.metrics import SUMMARY_FIELDS
+from sumo_bridge.metrics import GROUP_KEYS, SUMMARY_FIELDS
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES, OUTCOMES
 
-TRIAL_KEY = ("method", "graph", "density", "command", "trial")
+TRIAL_KEY = ("method", "graph", "density", "command", "trial", "junction", "approach")
+SITE_FIELDS = ("junction", "approach")
+"""Where a trial was played: the junction id and the ego's approach edge (files written
+before runs could play several junctions have neither: read as empty)."""
 TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "scene", "collision_with",
                             "collision_vclass", "collision_kind", "sumo_collision_step", "error", "wall_s")
 WALL_CLOCK_FIELDS = ("wall_s",)
 TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
+N_KEY = len(TRIAL_KEY)
+
+
+def _with_site(row: list) -> list:
+    """A trace row of a file written before the site columns existed, with them empty."""
+    if len(row) == len(TRACE_FIELDS) - len(SITE_FIELDS):
+        return row[:5] + [""] * len(SITE_FIELDS) + row[5:]
+    return row
 PAPER_ORDER = ("forward", "right", "left")  # the column order of the paper's Table 1
 
 
 def key_of(row: dict) -> tuple:
-    return (row["method"], row["graph"], row["density"], row["command"], int(row["trial"]))
+    return (row["method"], row["graph"], row["density"], row["command"], int(row["trial"]),
+            row.get("junction") or "", row.get("approach") or "")
 
 
 def sort_key(row: dict, method_order: list[tuple[str, str]]) -> tuple:
-    """Canonical order: methods as the run lists them ((method, graph) pairs), then density,
-    command, trial."""
+    """Canonical order: methods as the run lists them ((method, graph) pairs), then junction
+    and approach, density, command, trial."""
     mg = (row["method"], row["graph"])
     m = method_order.index(mg) if mg in method_order else len(method_order)
     d = DENSITIES.index(row["density"]) if row["density"] in DENSITIES else len(DENSITIES)
-    return (m, row["method"], row["graph"], d, row["density"], COMMANDS.index(row["command"]), int(row["trial"]))
+    return (m, row["method"], row["graph"], row.get("junction") or "", row.get("approach") or "", d, row["density"],
+            COMMANDS.index(row["command"]), int(row["trial"]))
 
 
 def _fmt(v) -> str:
@@ -91,6 +104,8 @@ def read_trials(path: Path) -> list[dict]:
         if len(values) != len(header):
             continue
         r = dict(zip(header, values))
+        for k in SITE_FIELDS:
+            r.setdefault(k, "")
         if any(r.get(k) is None for k in TRIAL_FIELDS) or r["outcome"] not in OUTCOMES:
             continue
         try:
@@ -201,7 +216,8 @@ def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
             r = csv.reader(fh)
             next(r, None)
             for row in r:
-                rows.setdefault(tuple(row[:5]), []).append(row)
+                row = _with_site(row)
+                rows.setdefault(tuple(row[:N_KEY]), []).append(row)
     if part.exists():
         # each trial's trace is one contiguous block; a later block of the same trial (a
         # rerun after an interruption cut the first one short) replaces the earlier one
@@ -212,7 +228,7 @@ def fold_traces(out: Path, keep: set, method_order: list[str]) -> None:
                 if len(row) != len(TRACE_FIELDS):
                     prev = None  # a resume marker or a damaged line: the next row starts a block
                     continue
-                key = tuple(row[:5])
+                key = tuple(row[:N_KEY])
                 if key != prev:
                     fresh[key] = []
                     prev = key
@@ -245,6 +261,9 @@ def read_traces(path: Path):
     except (OSError, EOFError, ValueError, UnicodeDecodeError, pd.errors.ParserError) as exc:
         raise ConfigError(f"{path} is not a readable traces file ({type(exc).__name__}); run the benchmark "
                           "again to write it") from None
+    for k in SITE_FIELDS:  # a file written before runs could play several junctions
+        if k not in df.columns:
+            df.insert(TRACE_FIELDS.index(k), k, "")
     missing = [c for c in TRACE_FIELDS if c not in df.columns]
     if missing:
         raise ConfigError(f"{path} is not a benchmark traces file (no column {missing[0]})")
@@ -301,4 +320,57 @@ def format_table2(summary: list[dict]) -> str:
                      f"{'[' + format(s['success_lo'], '.1f') + ', ' + format(s['success_hi'], '.1f') + ']':>14s} "
                      f"{s['collision_rate']:6.1f} "
                      + (f"{'-':>6s}" if math.isnan(s['nav_time_mean_s']) else f"{s['nav_time_mean_s']:6.1f}"))
+    return "\n".join(lines)
+
+
+SITE_SUMMARY_KEYS = ("method", "graph", "junction", "density")
+SITE_SUMMARY_FIELDS = SITE_SUMMARY_KEYS + ("junction_type", "arms") + SUMMARY_FIELDS[len(GROUP_KEYS):]
+
+
+def summarise_sites(rows: list[dict], sites: list[dict]) -> list[dict]:
+    """A run over several junctions per (method, junction, density), pooled over the
+    junction's approaches and commands, with its type and arm count from ``sites``
+    (run.json's ``config.sites``)."""
+    from sumo_bridge.metrics import summarise
+    kind = {s["junction"]: (s["type"], s["arms"]) for s in sites}
+    out = []
+    for r in summarise(rows, SITE_SUMMARY_KEYS):
+        t, arms = kind.get(r["junction"], ("", ""))
+        out.append({**r, "junction_type": t, "arms": arms})
+    return out
+
+
+def format_sites(rows: list[dict], sites: list[dict]) -> str:
+    """Success (%) with its 95 % interval per method, by junction type and arm count, pooled
+    over the junctions of each kind; then the number of junctions where each learned method
+    is below the blind driver."""
+    from sumo_bridge.metrics import summarise
+    kind = {s["junction"]: f"{s['type']} {s['arms']}-arm" for s in sites}
+    tagged = [{**r, "kind": kind.get(r["junction"], "?")} for r in rows]
+    summary = summarise(tagged, ("method", "graph", "kind"))
+    methods = list(dict.fromkeys((s["method"], s["graph"]) for s in summary))
+    kinds = sorted({s["kind"] for s in summary})
+    n_j = {k: len({r["junction"] for r in tagged if r["kind"] == k}) for k in kinds}
+    head = f"{'junction kind':28s} {'jn':>3s} " + " ".join(f"{(m if not g or g == 'n-close' else m + '[' + g + ']'):>20s}"
+                                                    for m, g in methods)
+    lines = [head, "-" * len(head)]
+    for k in kinds:
+        cells = []
+        for m, g in methods:
+            c = next((s for s in summary if (s["method"], s["graph"], s["kind"]) == (m, g, k)), None)
+            cells.append(f"{'-':>20s}" if c is None or not c["n"] else
+                         f"{c['success_rate']:5.1f} [{c['success_lo']:4.1f}-{c['success_hi']:5.1f}]".rjust(20))
+        lines.append(f"{k:28s} {n_j[k]:3d} " + " ".join(cells))
+    lines.append("success rate (%) [95 % Wilson interval] pooled over the junctions of each kind, their approaches "
+                 "and scenes; jn: junctions")
+    per = summarise(rows, ("method", "graph", "junction"))
+    blind = {s["junction"]: s["success_rate"] for s in per if s["method"] == "blind" and s["n"]}
+    if blind:
+        for m, g in methods:
+            if m in ("blind", "expert"):
+                continue
+            below = [s["junction"] for s in per if (s["method"], s["graph"]) == (m, g) and s["n"]
+                     and s["junction"] in blind and s["success_rate"] < blind[s["junction"]]]
+            lines.append(f"{m}: below the blind driver at {len(below)} of {len(blind)} junctions"
+                         + (f" ({', '.join(below[:6])})" if below else ""))
     return "\n".join(lines)

@@ -34,10 +34,13 @@ class Job:
     """How the agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
     wall_limit_s: float | None = None
     """Wall-clock seconds the trial may take (None: no limit)."""
+    approach: str | None = None
+    """The ego's approach edge (None: the arm nearest south)."""
 
     @property
     def key(self) -> tuple:
-        return (self.method.name, self.method.graph, self.density, self.command, self.trial)
+        return (self.method.name, self.method.graph, self.density, self.command, self.trial,
+                self.junction or "", self.approach or "")
 
 
 _STATE: dict = {}
@@ -92,21 +95,23 @@ def net_path(recorded: str) -> str:
     return recorded if Path(recorded).is_absolute() else str(REPO / recorded)
 
 
-def benchmark_trial(net: str, junction_id: str | None, agent_mode: str, scene: str, seed: int):
-    """(TrialSpec, TrialConfig) of the benchmark's trial of ``scene`` with ``seed`` on ``net``:
-    what every worker plays, and what a replay or a bare re-run must rebuild."""
+def benchmark_trial(net: str, junction_id: str | None, agent_mode: str, scene: str, seed: int,
+                    approach: str | None = None):
+    """(TrialSpec, TrialConfig) of the benchmark's trial of ``scene`` with ``seed`` on ``net``
+    (its junction ``junction_id``, the ego on ``approach``): what every worker plays, and
+    what a replay or a bare re-run must rebuild."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene, make_trial
     cfg = TrialConfig(agent_mode=agent_mode)
-    return make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg), cfg
+    return make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg, ego=approach or None), cfg
 
 
 def base_row(job: Job) -> dict:
     """The columns of a trial row that the job alone decides."""
     return {"method": job.method.name, "graph": job.method.graph, "density": job.density,
             "command": job.command, "trial": job.trial, "seed": job.seed, "net": job.net_label,
-            "scene": f"{job.density}-{job.command}"}
+            "scene": f"{job.density}-{job.command}", "junction": job.junction or "", "approach": job.approach or ""}
 
 
 def run_job(job: Job) -> tuple[dict, list[tuple]]:
@@ -118,7 +123,7 @@ def run_job(job: Job) -> tuple[dict, list[tuple]]:
     row = base_row(job)
     traces: list[tuple] = []
     try:
-        spec, cfg = benchmark_trial(job.net, job.junction, job.agent_mode, row["scene"], job.seed)
+        spec, cfg = benchmark_trial(job.net, job.junction, job.agent_mode, row["scene"], job.seed, job.approach)
         policy = _policy(job.method)
         full = job.traces and job.trial == 0
         res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full,

@@ -27,7 +27,8 @@ from sumo_bridge.errors import ConfigError
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None):
+def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None,
+          junction: str | None = None, approach: str | None = None):
     """(MethodSpec, the trial's row) for the request; one line naming the choices otherwise."""
     specs = config.get("methods")
     if not isinstance(specs, list) or not specs or not all(isinstance(m, dict) and isinstance(m.get("method"), str)
@@ -49,7 +50,12 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
     m = cands[0]
     density, _, command = scene.partition("-")
     row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
-                and r["density"] == density and r["command"] == command and r["trial"] == str(trial)), None)
+                and r["density"] == density and r["command"] == command and r["trial"] == str(trial)
+                and junction in (None, r["junction"]) and approach in (None, r["approach"])), None)
+    if row is None and (junction or approach):
+        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method} at junction {junction or 'any'}, "
+                          f"approach {approach or 'any'}; junctions: "
+                          + ", ".join(sorted({r['junction'] for r in rows})[:12]))
     if row is None:
         raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method}; scenes: "
                           + ", ".join(sorted({f"{r['density']}-{r['command']}" for r in rows})))
@@ -77,10 +83,11 @@ def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: i
     if gui:
         check_gui()
     net = net_path(config["net"])
-    trial, cfg = benchmark_trial(net, config.get("junction"), config.get("agent_mode", "follow"), row["scene"],
-                                 int(row["seed"]))
+    junction = row.get("junction") or config.get("junction")  # a run over several junctions: the row's
+    trial, cfg = benchmark_trial(net, junction, config.get("agent_mode", "follow"), row["scene"],
+                                 int(row["seed"]), row.get("approach") or None)
     from sumo_bridge.junction import Junction
-    center = Junction.from_net(net, config.get("junction")).center
+    center = Junction.from_net(net, junction).center
     policy = build(spec)
     frames, view = [], None if gui else TopDown(size_px)
     with Simulation(net, cfg, backend="traci" if gui else "libsumo", gui=gui) as sim:
@@ -122,6 +129,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trial", type=int, default=0, help="trial index in the scene (default: 0)")
     ap.add_argument("--method", default=None, help="method of the run (needed when it holds several)")
     ap.add_argument("--graph", default=None, help="gcil graph strategy (ablation runs)")
+    ap.add_argument("--junction", default=None, help="the trial's junction (runs over several junctions)")
+    ap.add_argument("--approach", default=None, help="the trial's ego approach edge (runs over several approaches)")
     ap.add_argument("--gif", default=None, help="write the animation here (default: DIR/watch_<method>_<scene>_<trial>.gif)")
     ap.add_argument("--every", type=int, default=2, help="draw every N-th step (default: 2, i.e. 5 frames per s)")
     ap.add_argument("--size", type=int, default=360, help="frame size in pixels (default: 360)")
@@ -132,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
     d = Path(args.dir)
     run = open_run(d)
     config, rows = run.config, run.trials
-    spec, row = _pick(config, rows, args.scene, args.trial, args.method, args.graph)
+    spec, row = _pick(config, rows, args.scene, args.trial, args.method, args.graph, args.junction, args.approach)
     res, frames = replay(config, spec, row, args.every, args.size, args.gui)
     saved = f"{row['outcome']} after {row['steps']} steps"
     got = f"{res.outcome} after {res.steps} steps"

@@ -180,13 +180,17 @@ def collision_kind(ego: EgoState, agent: AgentState) -> str:
 
 
 def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialConfig | None = None,
-          ego_cfg: EgoConfig = EgoConfig()) -> None:
+          ego_cfg: EgoConfig = EgoConfig()) -> float:
     """Add routes and agents, step; then add the ego (optionally) and step again.
 
     Agents are inserted one step before the ego and told to ignore it (at the junction
     only, or everywhere in ``cfg.agent_mode == "paper"``) before it exists.
 
-    Raises :class:`SimulationError` if SUMO leaves any of them pending.
+    Agents SUMO cannot insert (no room on a short, crowded arm) are left out of the trial.
+    The ego is inserted at its start speed; where SUMO refuses it (it checks stopping for a
+    node the arm crosses more strictly than the scene's cap) at half that, and so on, the
+    last try standing. Returns the ego's start speed; raises :class:`SimulationError` if
+    SUMO refuses even that.
     """
     api = sim.api
     routes = set()
@@ -210,31 +214,50 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
         if a.max_speed_mps is not None:
             api.vehicle.setMaxSpeed(a.vehicle_id, a.max_speed_mps)
     sim.step()
-    _check_inserted(api, spec)
+    missing = _not_inserted(api, spec)  # SUMO found no room (a crowded short arm of a city): left out
+    for vid in missing:
+        if vid in api.simulation.getPendingVehicles():
+            api.vehicle.remove(vid)
     paper = (cfg or sim.cfg).agent_mode == "paper"
     for a in spec.agents:
+        if a.vehicle_id in missing:
+            continue
         # agents never yield to the ego at the junction; in the paper's mode they do not
         # follow it either (docs/method.md, section 8). Set before the ego exists, so not
         # even their insertion sees it
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
         if paper:
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
-    if with_ego:
-        rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
-        api.vehicle.add(EGO_ID, rid, typeID=EGO_TYPE[0], departLane=lane, departPos=pos,
-                        departSpeed=repr(spec.ego_speed_mps))
+    speed = spec.ego_speed_mps
+    if not with_ego:
+        return speed
+    rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
+    for attempt in range(EGO_INSERT_TRIES):
+        api.vehicle.add(EGO_ID, rid, typeID=EGO_TYPE[0], departLane=lane, departPos=pos, departSpeed=repr(speed))
         if not paper:
             # followers plan with their leader's deceleration: tell them how hard the ego brakes
             api.vehicle.setDecel(EGO_ID, ego_cfg.max_brake_mps2)
             api.vehicle.setEmergencyDecel(EGO_ID, ego_cfg.max_brake_mps2)
-    sim.step()
-    _check_inserted(api, spec)
+        sim.step()
+        if EGO_ID in api.vehicle.getIDList():
+            return speed
+        if EGO_ID in api.simulation.getPendingVehicles():
+            api.vehicle.remove(EGO_ID)
+        # refused at this speed (SUMO's insertion checks are stricter than the scene's cap
+        # where an arm crosses a node it must yield at): try slower, the same way every run
+        speed = 0.5 * speed if attempt < EGO_INSERT_TRIES - 2 else 0.0
+    raise SimulationError(f"scene {spec.scene} seed {spec.seed}: SUMO could not insert the ego "
+                          f"(on {spec.movement.locate(spec.ego_depart_pos_m)[0]}, even standing)")
 
 
-def _check_inserted(api, spec: TrialSpec) -> None:
-    pending = list(api.simulation.getPendingVehicles())
-    if pending:
-        raise SimulationError(f"scene {spec.scene} seed {spec.seed}: SUMO could not insert {', '.join(pending)}")
+EGO_INSERT_TRIES = 4
+"""Insertions of the ego tried, each at half the speed of the one before, the last standing."""
+
+
+def _not_inserted(api, spec: TrialSpec) -> set[str]:
+    """Agents of ``spec`` SUMO has not inserted (pending, or dropped with an error)."""
+    present = set(api.vehicle.getIDList())
+    return {a.vehicle_id for a in spec.agents if a.vehicle_id not in present}
 
 
 MOVE_MATCH_THRESHOLD_M = 5.0
@@ -431,10 +454,10 @@ class TrialLoop:
         sim.reset(spec.seed, spec.net_file)
         self.api = api = sim.api
         with self.guard():
-            spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
+            v0 = spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
         path = spec.movement.path
         x0, y0, yaw0 = path.point_at(spec.ego_start_s_m)
-        self.ego = EgoState(x0, y0, yaw0, spec.ego_speed_mps)
+        self.ego = EgoState(x0, y0, yaw0, v0)
         self.half_len = 0.5 * ego_cfg.length_m
         self.sizes: dict = {}
         self.plans = {a.vehicle_id: a for a in spec.agents}

@@ -32,6 +32,14 @@ ROLES = ("behind", "right", "opposite", "left")
 (right-hand traffic, seen from the ego driving towards the junction)."""
 DEFAULT_EGO_BEARING_DEG = 270.0
 """The ego comes from the arm nearest south unless an approach is named."""
+NODE_CLEARANCE_M = 1.0
+"""A vehicle never starts closer than this before a node its arm crosses (m); its start
+speed leaves half of it to spare."""
+START_REACTION_S = 1.0
+"""The reaction time SUMO's insertion check adds to a stop (its default ``tau``, s)."""
+START_BRAKE_MPS2 = 4.0
+"""Braking a start speed allows for (m/s^2): below the 4.5 of SUMO's passenger car, whose
+insertion checks use it."""
 _ROLE_ANGLE = {"right": 90.0, "opposite": 180.0, "left": 270.0}
 
 
@@ -74,11 +82,12 @@ class Movement:
         return self.lanes[0]
 
     def depart_s(self, s_m: float) -> float:
-        """``s_m`` moved back, if it falls inside a node upstream of the junction, to the
-        end of the normal lane before it (SUMO inserts vehicles on normal lanes only)."""
+        """``s_m`` moved back, if it falls inside a node upstream of the junction or within
+        :data:`NODE_CLEARANCE_M` before it, to that far before the node (SUMO inserts
+        vehicles on normal lanes only, and not where they could not stop for the node)."""
         for lane, a, b, normal in self.spans:
-            if a <= s_m < b and not normal and b <= self.entry_s_m + 1e-9:
-                return a - 0.01
+            if a - NODE_CLEARANCE_M < s_m < b and not normal and b <= self.entry_s_m + 1e-9:
+                return a - NODE_CLEARANCE_M
         return s_m
 
     def locate(self, s_m: float) -> tuple[str, int, float]:
@@ -155,12 +164,26 @@ class Junction:
         allowed = self.lane_allowed
         return all(vclass in allowed[ln] for ln in movement.lanes if ln in allowed)
 
-    def speed_limit(self, movement: Movement, s_m: float) -> float:
-        """The speed limit of the lane of ``movement`` at arc length ``s_m`` (m/s)."""
-        for lane, a, b, _ in movement.spans:
-            if a - 1e-9 <= s_m <= b:
-                return self.lane_speeds.get(lane, math.inf)
-        return self.lane_speeds.get(movement.approach_lane, math.inf)
+    def start_speed_cap(self, movement: Movement, s_m: float, brake_mps2: float = START_BRAKE_MPS2) -> float:
+        """The highest speed a vehicle may start with at arc length ``s_m`` of ``movement``
+        (m/s): its lane's speed limit, and low enough to brake at ``brake_mps2`` to every
+        slower lane ahead and to a stop before every node it crosses (upstream nodes of
+        a chained arm and the junction itself), as SUMO demands of an inserted vehicle."""
+        cap = math.inf
+        for lane, a, b, normal in movement.spans:
+            if b <= s_m:
+                continue
+            if a > movement.exit_s_m:
+                break
+            d = max(a - s_m, 0.0)
+            if normal:  # brake to a slower lane ahead
+                v = self.lane_speeds.get(lane, math.inf)
+                cap = min(cap, math.sqrt(v * v + 2.0 * brake_mps2 * d) if math.isfinite(v) else math.inf)
+            else:  # stop before a node, reaction time included: v * tau + v^2 / 2b <= d
+                d = max(d - 0.5 * NODE_CLEARANCE_M, 0.0)
+                tau = START_REACTION_S
+                cap = min(cap, brake_mps2 * (math.sqrt(tau * tau + 2.0 * d / brake_mps2) - tau))
+        return cap
 
     def alternatives(self, movement: Movement) -> tuple[Movement, ...]:
         """The other lane-level movements between ``movement``'s edges."""
@@ -532,3 +555,55 @@ def _movement(net, node, command, lane, conn, upstream, lanes: _Lanes) -> Moveme
     edges = tuple(dict.fromkeys(ln.getEdge().getID() for ln in chain if ln.getEdge().getFunction() != "internal"))
     return Movement(command, lane.getEdge().getID(), to_lane.getEdge().getID(),
                     tuple(ln.getID() for ln in chain), path, entry, exit_, edges, i_entry, spans)
+
+
+ALL = "all"
+"""``--junction all`` / ``--ego-approach all``: every candidate junction / every approach."""
+
+
+def select_junctions(net_file: str | Path, junctions: list[str] | None, sample: int | None = None,
+                     seed: int = 0) -> list[str]:
+    """The junction ids a run plays: ``junctions`` as given (``["all"]``: every candidate of
+    the net), then, with ``sample``, that many of them drawn with ``seed`` (sorted). None
+    with no sample: the net's only candidate (a net with several must name them). Unknown or
+    unplayable ids, ``all`` beside ids and ``sample`` below 1 are one-line errors."""
+    from .errors import ConfigError
+    path = str(Path(net_file).resolve())
+    candidates = junction_ids(path)
+    if sample is not None and sample < 1:
+        raise ConfigError(f"--sample must be at least 1 junction, got {sample}")
+    if not junctions:
+        if sample is None:
+            return [Junction.from_net(path).junction_id]  # the only candidate, or a one-line error
+        junctions = [ALL]
+    if ALL in junctions:
+        if len(junctions) > 1:
+            raise ConfigError("--junction all plays every junction; give it alone, or a list of ids")
+        ids = candidates
+        if not ids:
+            raise NetworkError(f"{path} has no unsignalled junction with three or more arms")
+    else:
+        ids = list(dict.fromkeys(junctions))
+        unknown = [j for j in ids if j not in candidates]
+        if unknown:
+            raise ConfigError(f"--junction: {', '.join(map(repr, unknown[:5]))} "
+                              f"{'is not a candidate junction' if len(unknown) == 1 else 'are not candidate junctions'}"
+                              f" of {path} (unsignalled, three or more arms); `author.py check NET --all` lists them")
+    if sample is not None and sample < len(ids):
+        rng = np.random.default_rng(seed)
+        ids = sorted(str(x) for x in rng.choice(np.array(ids, dtype=object), size=sample, replace=False))
+    return ids
+
+
+def ego_approaches(junction: Junction, ego_approach: str | None) -> list[Approach]:
+    """The approaches the ego comes from: ``all`` of them, the named edge, or (None) the
+    arm nearest south."""
+    from .errors import ConfigError
+    if ego_approach == ALL:
+        return list(junction.approaches)
+    if ego_approach is None:
+        return [junction.ego_approach()]
+    try:
+        return [junction.approach(ego_approach)]
+    except SceneError as exc:
+        raise ConfigError(f"--ego-approach: {exc}") from None

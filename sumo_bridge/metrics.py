@@ -64,16 +64,17 @@ def summarise_group(outcomes: list[str], nav_times: list[float]) -> dict:
     return row
 
 
-def summarise(rows: Iterable[dict]) -> list[dict]:
-    """One summary row per group (keys :data:`SUMMARY_FIELDS`), groups in first-seen order."""
+def summarise(rows: Iterable[dict], keys: tuple[str, ...] = GROUP_KEYS) -> list[dict]:
+    """One summary row per group of ``keys`` (default: :data:`SUMMARY_FIELDS`), groups in
+    first-seen order."""
     groups: dict[tuple, tuple[list, list]] = {}
     for r in rows:
-        key = tuple(r[k] for k in GROUP_KEYS)
+        key = tuple(r[k] for k in keys)
         outs, times = groups.setdefault(key, ([], []))
         outs.append(r["outcome"])
         t = r.get("nav_time_s")
         times.append(float(t) if t not in (None, "") else math.nan)
-    return [{**dict(zip(GROUP_KEYS, key)), **summarise_group(o, t)} for key, (o, t) in groups.items()]
+    return [{**dict(zip(keys, key)), **summarise_group(o, t)} for key, (o, t) in groups.items()]
 
 
 # -- training seeds ------------------------------------------------------------------

@@ -426,7 +426,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
 
     ``ego`` names the ego's approach (:meth:`~sumo_bridge.junction.Junction.ego_approach`:
     an edge id, a bearing, or None for the arm nearest south). Start ranges follow
-    :func:`scene_fit`; the ego's start speed is capped by its lane's speed limit, and a
+    :func:`scene_fit`; the ego's start speed is capped by its lane's speed limit and
+    what it can brake for ahead (:meth:`~sumo_bridge.junction.Junction.start_speed_cap`); a
     start that falls inside a node upstream of the junction moves back to the lane before
     it (SUMO inserts on normal lanes only). Raises :class:`SceneError` if the scene cannot
     be played on the junction (no such ego command, or approaches far too short); agents
@@ -443,7 +444,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
     ego_pos = move.depart_s(move.entry_s_m - ego_d)
-    ego_v = min(ego_v, junction.speed_limit(move, ego_pos))
+    ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
     gx, gy, _ = move.path.point_at(goal_s)
 
