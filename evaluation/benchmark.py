@@ -341,11 +341,11 @@ def _sites(args, net: Path, densities: list[str], commands: list[str]) -> list[S
         print(f"note: {len(bad)} junction(s) left out, they cannot be read: {'; '.join(bad[:3])}", file=sys.stderr)
     if len(sites) > 1:
         played = sum(len(s.cells) for s in sites)
-        total = sum(len(s.cells) + len(s.skipped) for s in sites)
-        print(f"note: {len(sites)} (junction, approach) sites; {played} of {total} (site, scene) cells can be "
-              "played, the rest are left out (`author.py check NET --all` says why)", file=sys.stderr)
+        total = played + sum(1 for s in sites for _, why in s.skipped if not why.startswith("no "))
+        print(f"note: {len(sites)} (junction, approach) sites; {played} of {total} (site, scene) cells whose command "
+              "exists can be played, the rest are left out (`author.py check NET --all` says why)", file=sys.stderr)
         if not played:
-            raise ConfigError(f"none of the {len(sites)} (junction, approach) sites can play the requested scenes")
+            raise ConfigError(f"none of the {len(sites)} (junction, approach) sites can play the requested scenes (`author.py check NET --all` says why)")
     return sites
 
 

@@ -4,7 +4,8 @@
     python networks/author.py new --name skew --arms 0 75 180 255 [--lengths 100]
                                   [--lanes 1] [--lane-width 3.2] [--speed 13.89]
                                   [--type priority] [--radius 6] [--major 0 180] [--out DIR]
-    python networks/author.py check NET [--junction ID]
+    python networks/author.py check NET [--junction ID] [--ego-approach EDGE]
+    python networks/author.py check NET --all [--junction ID ...] [--ego-approach EDGE|all] [--csv OUT]
 
 ``new`` writes ``<out>/<name>.nod.xml`` and ``.edg.xml`` (plain XML, editable, rebuilt by
 ``python networks/build.py`` when under ``networks/``), builds ``<name>.net.xml`` with
@@ -17,7 +18,11 @@ arm, so the ego is on a minor road as in the shipped junctions); other arms are 
 ``check`` reads any ``.net.xml`` and reports its usable unsignalled junction, its
 approaches, the commands that exist from each, and which scene densities fit. A file
 that is not a network, a net without an unsignalled junction, several candidates
-without ``--junction`` or an unknown id: one line on stderr and exit 2.
+without ``--junction`` or an unknown id: one line on stderr and exit 2. ``check --all``
+covers every candidate junction from every approach (what ``evaluation/benchmark.py
+--junction all --ego-approach all`` plays): a line per (junction, approach) with its
+scenes that fit, fit scaled (shrunk start ranges, agents left out) or cannot be played
+and why, then the total share of playable (site, scene) triples.
 """
 from __future__ import annotations
 
@@ -142,16 +147,17 @@ def make(name: str, p: dict, folder: Path, made_by: str) -> Path:
     return net
 
 
-def density_fit(junction) -> dict:
+def density_fit(junction, ego: str | None = None) -> dict:
     """scene name -> (why it cannot be played or '', its :class:`~sumo_bridge.scenes.SceneFit`,
-    fewest and most agents placed over CHECK_SEEDS trial seeds)."""
+    fewest and most agents placed over CHECK_SEEDS trial seeds), the ego on approach ``ego``."""
     from sumo_bridge.scenes import SCENES, make_trial, scene_fit
     out = {}
     for name, preset in SCENES.items():
         if preset.net != "test":
             continue
-        fit = scene_fit(preset, junction)
-        counts = [] if fit.reason else [len(make_trial(preset, junction, seed).agents) for seed in range(CHECK_SEEDS)]
+        fit = scene_fit(preset, junction, ego)
+        counts = [] if fit.reason else [len(make_trial(preset, junction, seed, ego=ego).agents)
+                                        for seed in range(CHECK_SEEDS)]
         out[name] = (fit.reason, fit, min(counts, default=0), max(counts, default=0))
     return out
 
@@ -163,12 +169,13 @@ def _fit_status(preset, ego, fit, fewest: int, most: int) -> str:
         return f"skipped: no {preset.command} movement from the ego's approach"
     if fit.reason:
         return f"cannot be played: {fit.reason.split(': ', 1)[1]}"
+    notes_out = [f"left out: {w}" for w in fit.left_out]
     missing = total - sum(fit.placed)
     placed = f"{most}" if fewest == most else f"{fewest}-{most}"
     status = f"fits ({placed} of {total} agents" if fewest < total else f"fits ({total} agents"
     notes = []
     if missing:
-        notes.append(f"{missing} without their arm or movement")
+        notes.append(f"{missing} not placed (no arm, no movement their class may use, or no room)")
     if fewest < total - missing:
         notes.append(f"up to {total - missing - fewest} left out for room in {CHECK_SEEDS} seeds")
     scaled = [f"agent {k} x{s:.2f}" for k, s in enumerate(fit.scales) if s is not None and s < 1.0]
@@ -176,15 +183,99 @@ def _fit_status(preset, ego, fit, fewest: int, most: int) -> str:
         scaled.insert(0, f"ego x{fit.ego_scale:.2f}")
     if scaled:
         notes.append("start ranges scaled: " + ", ".join(scaled))
+    notes += notes_out
     return status + ("; " + "; ".join(notes) if notes else "") + ")"
 
 
-def check_report(net: Path, junction_id: str | None) -> int:
-    from sumo_bridge.junction import Junction
+def coverage(net: Path, junctions: list[str] | None, ego_approach: str | None) -> list[dict]:
+    """Every (junction, approach, test scene) of the net: ``status`` fits / scaled (start
+    ranges shrunk or agents left out) / cannot / no-command, with the reason; a junction
+    that cannot be read is one row with status ``cannot``."""
+    from sumo_bridge.errors import NetworkError
+    from sumo_bridge.junction import Junction, ego_approaches, select_junctions
+    from sumo_bridge.scenes import TEST_SCENES, get_scene, scene_fit
+    rows = []
+    for jid in select_junctions(net, junctions):
+        try:
+            j = Junction.from_net(net, jid)
+        except NetworkError as exc:
+            rows.append({"junction": jid, "type": "", "arms": "", "approach": "", "scene": "", "status": "cannot",
+                         "reason": str(exc).split(": ", 1)[-1]})
+            continue
+        for a in ego_approaches(j, ego_approach):
+            for name in TEST_SCENES:
+                preset = get_scene(name)
+                row = {"junction": jid, "type": j.junction_type, "arms": len(j.approaches), "approach": a.edge_id,
+                       "scene": name}
+                if preset.command not in a.movements:
+                    rows.append({**row, "status": "no-command", "reason": f"no {preset.command} movement"})
+                    continue
+                fit = scene_fit(preset, j, a.edge_id)
+                if fit.reason:
+                    rows.append({**row, "status": "cannot", "reason": fit.reason.split(": ", 1)[1]})
+                elif fit.adapted:
+                    rows.append({**row, "status": "scaled", "reason": "; ".join(
+                        ([f"ego x{fit.ego_scale:.2f}"] if fit.ego_scale < 1 else []) + list(fit.left_out))})
+                else:
+                    rows.append({**row, "status": "fits", "reason": ""})
+    return rows
+
+
+def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | None, csv_out: str | None) -> int:
+    """The coverage table (junction x approach: scenes that fit / are scaled / cannot) and a
+    one-line total; ``csv_out``: every (junction, approach, scene) row with its reason."""
+    import csv
+    import time
+    from collections import Counter
+    t0 = time.perf_counter()
+    if csv_out:  # checked before the work
+        from sumo_bridge.cli import check_output_file
+        check_output_file(csv_out, {"NET": net}, "coverage.csv")
+    rows = coverage(net, junctions, ego_approach)
+    print(f"{'junction':22s} {'type':18s} {'arms':>4s} {'approach':22s} {'fits':>4s} {'scaled':>6s} {'cannot':>6s}  "
+          "first reason it cannot")
+    sites: dict = {}
+    for r in rows:
+        sites.setdefault((r["junction"], r["approach"]), []).append(r)
+    for (jid, app), rs in sites.items():
+        c = Counter(r["status"] for r in rs)
+        why = next((r["reason"] for r in rs if r["status"] == "cannot"), "")
+        print(f"{jid[:22]:22s} {rs[0]['type'][:18]:18s} {str(rs[0]['arms']):>4s} {app[:22]:22s} {c['fits']:4d} "
+              f"{c['scaled']:6d} {c['cannot']:6d}  {why[:90]}")
+    c = Counter(r["status"] for r in rows)
+    exists = c["fits"] + c["scaled"] + c["cannot"]
+    reasons = Counter(_reason_kind(r["reason"]) for r in rows if r["status"] == "cannot")
+    print(f"total: {len({r['junction'] for r in rows})} junctions, {len(sites)} (junction, approach) sites; of "
+          f"{exists} (site, scene) triples whose command exists, {c['fits'] + c['scaled']} can be played "
+          f"({100.0 * (c['fits'] + c['scaled']) / max(exists, 1):.1f} %: {c['fits']} as written, {c['scaled']} "
+          f"scaled), {c['cannot']} cannot"
+          + (" (" + ", ".join(f"{k}: {v}" for k, v in reasons.most_common()) + ")" if reasons else "")
+          + f"; {time.perf_counter() - t0:.1f} s")
+    if csv_out:
+        with open(csv_out, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=("junction", "type", "arms", "approach", "scene", "status", "reason"))
+            w.writeheader()
+            w.writerows(rows)
+        print(f"wrote {csv_out}")
+    return 0
+
+
+def _reason_kind(reason: str) -> str:
+    if "the ego's approach" in reason:
+        return "the ego's arm too short"
+    if "no agent of the scene" in reason:
+        return "no agent fits"
+    if "cannot be read" in reason or "malformed" in reason:
+        return "malformed junction"
+    return "other"
+
+
+def check_report(net: Path, junction_id: str | None, ego_approach: str | None = None) -> int:
+    from sumo_bridge.junction import Junction, ego_approaches
     from sumo_bridge.scenes import SCENES
     from sumo_bridge.vocabulary import COMMANDS
     j = Junction.from_net(net, junction_id)
-    ego = j.ego_approach()
+    ego = ego_approaches(j, ego_approach)[0]
     print(f"{net}: junction {j.junction_id!r} (type {j.junction_type}), {len(j.approaches)} approaches")
     print(f"{'approach':12s} {'bearing':>8s} {'lanes':>5s} {'length m':>9s}  commands")
     for a in j.approaches:
@@ -194,7 +285,7 @@ def check_report(net: Path, junction_id: str | None) -> int:
     roles = j.roles(ego)
     print("roles seen from the ego: " + ", ".join(f"{r} = {a.edge_id}" for r, a in roles.items()))
     print(f"{'scene':15s} status")
-    for name, (_, fit, fewest, most) in density_fit(j).items():
+    for name, (_, fit, fewest, most) in density_fit(j, ego.edge_id).items():
         print(f"{name:15s} {_fit_status(SCENES[name], ego, fit, fewest, most)}")
     missing = [c for c in COMMANDS if c not in ego.commands]
     if missing:
@@ -220,12 +311,26 @@ def main(argv: list[str] | None = None) -> int:
     n.add_argument("--out", help="output folder (default: networks/<name>)")
     c = sub.add_parser("check", help="report what a .net.xml supports")
     c.add_argument("net", help="a SUMO .net.xml")
-    c.add_argument("--junction", help="junction id when the net has several candidates")
+    c.add_argument("--junction", nargs="+", help="junction id when the net has several candidates (with --all: "
+                   "the junctions to cover)")
+    c.add_argument("--ego-approach", default=None, help="the ego's approach edge (default: the arm nearest south); "
+                   "with --all: all covers every approach")
+    c.add_argument("--all", action="store_true", help="a coverage table of every candidate junction: each (junction, "
+                   "approach) with the scenes that fit, are scaled or cannot be played, and a one-line total")
+    c.add_argument("--csv", default=None, help="with --all: write every (junction, approach, scene) row here")
     args = ap.parse_args(argv)
     args.argv = argv
     if args.cmd == "new":
         return new(args)
-    return check_report(Path(args.net), args.junction)
+    if args.all:
+        return coverage_report(Path(args.net), args.junction or ["all"], args.ego_approach or "all", args.csv)
+    if args.csv:
+        raise ConfigError("--csv is for --all")
+    if args.junction and len(args.junction) > 1:
+        raise ConfigError("check reports one junction; for several use --all --junction ID ...")
+    if args.ego_approach == "all":
+        raise ConfigError("--ego-approach all is for --all (the coverage table); give one approach edge here")
+    return check_report(Path(args.net), args.junction[0] if args.junction else None, args.ego_approach)
 
 
 if __name__ == "__main__":

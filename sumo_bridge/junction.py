@@ -81,13 +81,21 @@ class Movement:
         """The lane the chain starts on (the approach lane where the arm is one edge)."""
         return self.lanes[0]
 
-    def depart_s(self, s_m: float) -> float:
+    def depart_s(self, s_m: float, min_s_m: float = 0.0) -> float:
         """``s_m`` moved back, if it falls inside a node upstream of the junction or within
         :data:`NODE_CLEARANCE_M` before it, to that far before the node (SUMO inserts
-        vehicles on normal lanes only, and not where they could not stop for the node)."""
-        for lane, a, b, normal in self.spans:
+        vehicles on normal lanes only, and not where they could not stop for the node); if
+        that would put it before ``min_s_m`` (a vehicle's length: its rear before the arm
+        begins), just past the node instead."""
+        back = s_m
+        for lane, a, b, normal in reversed(self.spans):  # back over nodes with tiny edges between
+            if a - NODE_CLEARANCE_M < back < b and not normal and b <= self.entry_s_m + 1e-9:
+                back = a - NODE_CLEARANCE_M
+        if back >= min_s_m:
+            return back
+        for lane, a, b, normal in self.spans:  # no room behind: just past the node instead
             if a - NODE_CLEARANCE_M < s_m < b and not normal and b <= self.entry_s_m + 1e-9:
-                return a - NODE_CLEARANCE_M
+                s_m = b + 0.01
         return s_m
 
     def locate(self, s_m: float) -> tuple[str, int, float]:

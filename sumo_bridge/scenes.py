@@ -443,7 +443,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     move = ego_app.movements[preset.command]
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    ego_pos = move.depart_s(move.entry_s_m - ego_d)
+    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1])
     ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
     gx, gy, _ = move.path.point_at(goal_s)
@@ -468,7 +468,9 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
             pos = ego_pos - gap
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
-        pos = am.depart_s(pos)
+        pos = am.depart_s(pos, length)
+        if pos < length or pos > am.entry_s_m:
+            continue  # no room for it where its arm begins
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
         others = [m for c, m in app.movements.items() if c != spec.command]
         possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))

@@ -1,0 +1,147 @@
+"""City networks (real netconvert / netgenerate nets, real SUMO): arms chained over several
+edges, lane permissions, the start-speed cap, every approach as the ego's, the coverage
+table, and check and benchmark agreeing on every junction of a generated city."""
+import csv
+import subprocess
+
+import pytest
+
+from sumo_bridge.config import TrialConfig
+from sumo_bridge.episode import run_trial
+from sumo_bridge.expert import ExpertPolicy
+from sumo_bridge.junction import ARM_CHAIN_M, Junction, junction_ids
+from sumo_bridge.scenes import get_scene, make_trial, scene_fit
+
+from helpers import AUTHOR, REPO, bench, netconvert, one_line_exit_2
+
+
+def _edge(eid, a, b, speed="13.89"):
+    return f'<edge id="{eid}" from="{a}" to="{b}" numLanes="1" speed="{speed}"/>'
+
+
+@pytest.fixture(scope="module")
+def chained(tmp_path_factory):
+    """A four-arm priority junction C whose south arm is three edges (nodes G1, G2 are
+    geometry nodes 20 m apart, 60 m in all), whose east arm is a slow street (3 m/s) and
+    whose west arm has a bus-only lane beside a lane bicycles may not use."""
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>', '<node id="G2" x="0" y="-20" type="priority"/>',
+             '<node id="G1" x="0" y="-40" type="priority"/>', '<node id="S" x="0" y="-60"/>',
+             '<node id="N" x="0" y="100"/>', '<node id="E" x="100" y="0"/>', '<node id="W" x="-100" y="0"/>']
+    edges = [_edge("s3", "S", "G1"), _edge("s2", "G1", "G2"), _edge("s1", "G2", "C"),
+             _edge("-s1", "C", "G2"), _edge("-s2", "G2", "G1"), _edge("-s3", "G1", "S"),
+             _edge("nin", "N", "C"), _edge("nout", "C", "N"),
+             _edge("ein", "E", "C", speed="3.0"), _edge("eout", "C", "E", speed="3.0"),
+             '<edge id="win" from="W" to="C" numLanes="2" speed="13.89"><lane index="0" allow="bus"/>'
+             '<lane index="1" disallow="bicycle"/></edge>', _edge("wout", "C", "W")]
+    return netconvert(tmp_path_factory.mktemp("chained"), "<nodes>" + "".join(nodes) + "</nodes>",
+                      "<edges>" + "".join(edges) + "</edges>")
+
+
+def test_an_arm_chains_its_edges_and_vehicles_start_anywhere_on_it(chained, sim):
+    j = Junction.from_net(chained, "C")
+    south = j.approach("s1")
+    assert south.lane_length_m < 20.0 < 45.0 < south.length_m < ARM_CHAIN_M  # one edge is short, the arm is not
+    move = south.movements["left"]
+    assert move.edges[:3] == ("s3", "s2", "s1") and move.from_edge == "s1" and move.approach_lane == "s1_0"
+    assert move.entry_s_m == pytest.approx(south.length_m)
+    # the ego starts 25-32 m before the stop line: on s2 or s3, not on the 15 m approach edge
+    spec = make_trial(get_scene("easy-left"), j, 3, ego="s1")
+    edge, _, pos = move.locate(spec.ego_depart_pos_m)
+    assert edge in ("s2", "s3") and pos >= 0.0
+    res = run_trial(sim, spec, ExpertPolicy(), trial_cfg=TrialConfig())
+    assert res.outcome == "success", res  # SUMO took the chained route and the goal lies on the exit
+    # the goal and the off-route rule follow the exit: the exit north is one 100 m edge
+    assert spec.movement.edges[-1] in ("wout",) and spec.goal_s_m > spec.movement.exit_s_m
+
+
+def test_movements_use_only_lanes_their_class_may_use(chained):
+    j = Junction.from_net(chained, "C")
+    west = j.approach("win")
+    assert all(m.approach_lane == "win_1" for m in west.movements.values())  # lane 0 is bus-only
+    assert j.allows(west.movements["forward"], "passenger") and not j.allows(west.movements["forward"], "bicycle")
+    # the opposite arm of an ego from the east is the west: its bicycle (hard-left agent 4) is not placed
+    fit = scene_fit(get_scene("hard-left"), j, "ein")
+    kinds = [a.vtype for a, ok in zip(get_scene("hard-left").agents, fit.placed) if a.role == "opposite" and ok]
+    assert "bicycle" not in kinds and kinds  # the cars and the van still come from there
+    for seed in range(10):
+        spec = make_trial(get_scene("hard-left"), j, seed, ego="ein")
+        for a in spec.agents:
+            assert j.allows(a.movement, {"bicycle": "bicycle", "car": "passenger", "van": "delivery",
+                                         "truck": "truck", "motorcycle": "motorcycle"}[a.vtype])
+
+
+def test_the_ego_starts_no_faster_than_its_street_allows(chained):
+    j = Junction.from_net(chained, "C")
+    speeds = [make_trial(get_scene("easy-right"), j, seed, ego="ein").ego_speed_mps for seed in range(20)]
+    assert max(speeds) <= 3.0 + 1e-9 and min(speeds) > 0.0
+    fast = [make_trial(get_scene("easy-right"), j, seed, ego="nin").ego_speed_mps for seed in range(20)]
+    assert max(fast) > 5.0  # the preset's 5-8 m/s where the street allows it
+
+
+def test_every_approach_takes_the_ego_role_and_the_others_follow(chained):
+    j = Junction.from_net(chained, "C")
+    for a in j.approaches:
+        roles = j.roles(j.ego_approach(a.edge_id))
+        assert roles["behind"] is a
+        assert {r.edge_id for r in roles.values()} == {b.edge_id for b in j.approaches}  # four arms: all used
+    roles = j.roles(j.ego_approach("s1"))
+    assert (roles["right"].edge_id, roles["opposite"].edge_id, roles["left"].edge_id) == ("ein", "nin", "win")
+
+
+@pytest.fixture(scope="module")
+def city(tmp_path_factory):
+    """A small random city from netgenerate (seeded): short uneven edges, lane counts and
+    priorities drawn at random."""
+    from sumolib import checkBinary
+    out = tmp_path_factory.mktemp("city") / "city.net.xml"
+    subprocess.run([checkBinary("netgenerate"), "--rand", "--rand.iterations", "14", "--seed", "7",
+                    "--default-junction-type", "priority", "--no-turnarounds", "true", "--rand.min-distance", "20",
+                    "--rand.max-distance", "80", "--rand.random-lanenumber", "true", "--rand.random-priority", "true",
+                    "--geometry.remove", "false", "-o", str(out), "--no-warnings"], check=True, capture_output=True)
+    return out
+
+
+def test_check_and_benchmark_agree_on_every_junction_of_a_generated_city(city, tmp_path):
+    table = tmp_path / "cov.csv"
+    res = subprocess.run(AUTHOR + ["check", str(city), "--all", "--csv", str(table)], capture_output=True,
+                         text=True, timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    total = res.stdout.strip().splitlines()[-2]
+    assert total.startswith("total: ") and "can be played" in total
+    rows = list(csv.DictReader(open(table)))
+    assert {r["junction"] for r in rows} == set(junction_ids(city)) and len(junction_ids(city)) >= 4
+    assert all(r["reason"] for r in rows if r["status"] == "cannot")  # every refusal says why
+    playable = {(r["junction"], r["approach"], r["scene"]) for r in rows
+                if r["status"] in ("fits", "scaled") and r["scene"].startswith("easy-")}
+    assert len(playable) >= 10
+    out = tmp_path / "b"
+    res = bench("--net", str(city), "--junction", "all", "--ego-approach", "all", "--density", "easy",
+                "--method", "expert", "--trials", "1", "--out", str(out), "--quiet", timeout=600)
+    assert res.returncode == 0, res.stderr[-500:]
+    played = list(csv.DictReader(open(out / "trials.csv")))
+    assert {(r["junction"], r["approach"], r["scene"]) for r in played} == playable
+    assert not [r for r in played if r["outcome"] == "error"]
+    assert sum(r["outcome"] == "success" for r in played) >= 0.9 * len(played)
+    by_junction = list(csv.DictReader(open(out / "summary_by_junction.csv")))
+    assert {r["junction"] for r in by_junction} == {r["junction"] for r in played}
+    assert all(r["junction_type"] and int(r["arms"]) >= 3 for r in by_junction)
+    assert "junction kind" in res.stdout
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--junction", "nosuch", "alsonot"], "are not candidate junctions"),
+    (["--junction", "all", "--sample", "0"], "--sample must be at least 1"),
+    (["--junction", "all", "--ego-approach", "nosuch"], "--ego-approach EDGE names one junction"),
+])
+def test_bad_site_options_are_one_line(city, tmp_path, argv, needle):
+    one_line_exit_2(bench("--net", str(city), "--density", "easy", "--method", "blind", "--out",
+                          str(tmp_path / "o"), *argv), needle)
+    assert not (tmp_path / "o").exists()
+
+
+def test_an_unknown_approach_is_one_line_in_benchmark_and_check(chained, tmp_path):
+    one_line_exit_2(bench("--net", str(chained), "--junction", "C", "--ego-approach", "nosuch", "--density", "easy",
+                          "--method", "blind", "--out", str(tmp_path / "o")), "is not an approach of junction")
+    res = subprocess.run(AUTHOR + ["check", str(chained), "--junction", "C", "--ego-approach", "nosuch"],
+                         capture_output=True, text=True, timeout=60, cwd=REPO)
+    one_line_exit_2(res, "is not an approach of junction")
