@@ -280,6 +280,7 @@ def plan(args) -> RunPlan:
         commands = _playable_commands(junction, net, commands, sites[0].approach)
         _refuse_unplayable(junction, net, densities, commands, sites[0].approach)
         sites = [_site(junction, junction.approach(sites[0].approach), densities, commands)]
+    _cut_nets(net, sites)
     specs = M.resolve(names, args.checkpoint, graphs, args.checkpoint_set)
     if args.out is not None and not args.out.strip():
         raise ConfigError("--out is empty; give the results folder to write, or leave --out out for "
@@ -295,6 +296,19 @@ def plan(args) -> RunPlan:
                    sites[0].junction, out, bool(args.ablation), args.agent_mode, not args.no_traces,
                    args.executor, args.address, float(args.trial_wall_s), tuple(sites),
                    tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
+
+
+def _cut_nets(net: Path, sites) -> None:
+    """Cut each junction's neighbourhood out of a large net once, before the workers start
+    (:func:`sumo_bridge.localnet.play_net`; cached, so a rerun finds them)."""
+    from sumo_bridge.localnet import play_net
+    ids = list(dict.fromkeys(s.junction for s in sites if s.cells))
+    t0 = time.perf_counter()
+    for jid in ids:
+        play_net(net, jid)
+    if len(ids) > 1 and time.perf_counter() - t0 > 1.0:
+        print(f"note: cut {len(ids)} junction neighbourhoods out of {_label(net)} in {time.perf_counter() - t0:.0f} s "
+              "(cached for the next run)", file=sys.stderr)
 
 
 def _site(junction, approach, densities: list[str], commands: list[str]) -> Site:

@@ -102,9 +102,11 @@ def benchmark_trial(net: str, junction_id: str | None, agent_mode: str, scene: s
     what a replay or a bare re-run must rebuild."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.junction import Junction
+    from sumo_bridge.localnet import play_net
     from sumo_bridge.scenes import get_scene, make_trial
     cfg = TrialConfig(agent_mode=agent_mode)
-    return make_trial(get_scene(scene), Junction.from_net(net, junction_id), seed, cfg, ego=approach or None), cfg
+    junction = Junction.from_net(play_net(net, junction_id), junction_id)  # a city: the net cut around it
+    return make_trial(get_scene(scene), junction, seed, cfg, ego=approach or None), cfg
 
 
 def base_row(job: Job) -> dict:
