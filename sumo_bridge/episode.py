@@ -230,6 +230,7 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
     speed = spec.ego_speed_mps
     if not with_ego:
+        sim.step()  # the step the ego's insertion takes: a trial's agents move the same with or without it
         return speed
     rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
     for attempt in range(EGO_INSERT_TRIES):
