@@ -57,7 +57,7 @@ def validate(p: dict) -> dict:
     for key in ("arms", "lengths"):
         if not all(math.isfinite(float(x)) for x in p[key]):
             raise ConfigError(f"--{key} must be finite numbers, got {' '.join(str(x) for x in p[key])}")
-    for key in ("lane_width", "speed", "radius"):
+    for key in ("lane_width", "radius"):
         if not math.isfinite(float(p[key])):
             raise ConfigError(f"--{key.replace('_', '-')} must be a finite number, got {p[key]}")
     arms = [float(a) % 360.0 for a in p["arms"]]
@@ -74,11 +74,13 @@ def validate(p: dict) -> dict:
         raise ConfigError(f"--lengths takes one value or one per arm ({len(arms)}), got {len(lengths)}")
     if min(lengths) < 30.0:
         raise ConfigError("--lengths must be at least 30 m (scenes need room for the agents)")
-    if not 1 <= p["lanes"] <= 4:
+    lanes = _per_arm(p["lanes"], len(arms), "lanes")
+    speeds = _per_arm(p["speed"], len(arms), "speed")
+    if not all(float(n).is_integer() and 1 <= n <= 4 for n in lanes):
         raise ConfigError("--lanes must be 1 to 4 per direction")
     if not 2.5 <= p["lane_width"] <= 5.0:
         raise ConfigError("--lane-width must be within 2.5-5.0 m")
-    if not 2.0 <= p["speed"] <= 40.0:
+    if not all(math.isfinite(float(v)) and 2.0 <= v <= 40.0 for v in speeds):
         raise ConfigError("--speed must be within 2-40 m/s")
     if p["type"] not in UNSIGNALLED:
         raise ConfigError(f"--type {p['type']!r} is not an unsignalled junction type; known: {', '.join(UNSIGNALLED)}")
@@ -98,7 +100,22 @@ def validate(p: dict) -> dict:
         i, j = arm_of(p["major"][0]), arm_of(p["major"][1])
         if i == j:
             raise ConfigError("--major takes two different arms")
-    return {**p, "arms": arms, "lengths": lengths, "major": [arms[i], arms[j]]}
+    # one value for every arm stays a number (the parameters of junctions authored before)
+    one = {k: v[0] if len(set(v)) == 1 else [int(x) if k == "lanes" else float(x) for x in v]
+           for k, v in (("lanes", lanes), ("speed", speeds))}
+    return {**p, "arms": arms, "lengths": lengths, "major": [arms[i], arms[j]],
+            "lanes": int(one["lanes"]) if not isinstance(one["lanes"], list) else one["lanes"],
+            "speed": float(one["speed"]) if not isinstance(one["speed"], list) else one["speed"]}
+
+
+def _per_arm(value, n: int, name: str) -> list:
+    """One value per arm from one value or a list of one or ``n`` values."""
+    values = list(value) if isinstance(value, (list, tuple)) else [value]
+    if len(values) == 1:
+        values = values * n
+    if len(values) != n:
+        raise ConfigError(f"--{name} takes one value or one per arm ({n}), got {len(values)}")
+    return values
 
 
 def plain_xml(p: dict) -> tuple[str, str]:
@@ -107,14 +124,16 @@ def plain_xml(p: dict) -> tuple[str, str]:
              f'<!-- authored by networks/author.py: arms {p["arms"]} deg, lengths {p["lengths"]} m -->',
              "<nodes>", f'    <node id="C" x="0.00" y="0.00" type="{p["type"]}" radius="{p["radius"]:g}"/>']
     edges = ['<?xml version="1.0" encoding="UTF-8"?>', "<edges>"]
+    n = len(p["arms"])
+    lanes, speeds = _per_arm(p["lanes"], n, "lanes"), _per_arm(p["speed"], n, "speed")
     for k, (bearing, length) in enumerate(zip(p["arms"], p["lengths"])):
         a = math.radians(bearing)
         nid = f"A{k}"
         nodes.append(f'    <node id="{nid}" x="{length * math.cos(a):.2f}" y="{length * math.sin(a):.2f}" type="priority"/>')
         prio = 2 if bearing in p["major"] else 1
         for eid, frm, to in ((f"{nid}_in", nid, "C"), (f"{nid}_out", "C", nid)):
-            edges.append(f'    <edge id="{eid}" from="{frm}" to="{to}" numLanes="{p["lanes"]}" '
-                         f'speed="{p["speed"]:g}" width="{p["lane_width"]:g}" priority="{prio}"/>')
+            edges.append(f'    <edge id="{eid}" from="{frm}" to="{to}" numLanes="{lanes[k]}" '
+                         f'speed="{speeds[k]:g}" width="{p["lane_width"]:g}" priority="{prio}"/>')
     nodes.append("</nodes>")
     edges.append("</edges>")
     return "\n".join(nodes) + "\n", "\n".join(edges) + "\n"
@@ -359,9 +378,11 @@ def main(argv: list[str] | None = None) -> int:
     n.add_argument("--arms", nargs="+", type=float, required=True,
                    help="arm bearings in degrees, counter-clockwise from east (3 to 6)")
     n.add_argument("--lengths", nargs="+", type=float, default=[100.0], help="arm lengths (m): one or one per arm")
-    n.add_argument("--lanes", type=int, default=1, help="lanes per direction (default: 1)")
+    n.add_argument("--lanes", nargs="+", type=int, default=[1],
+                   help="lanes per direction: one or one per arm (default: 1)")
     n.add_argument("--lane-width", type=float, default=3.2, help="lane width (m, default: 3.2)")
-    n.add_argument("--speed", type=float, default=13.89, help="speed limit (m/s, default: 13.89)")
+    n.add_argument("--speed", nargs="+", type=float, default=[13.89],
+                   help="speed limit (m/s): one or one per arm (default: 13.89)")
     n.add_argument("--type", default="priority", help=f"junction type ({', '.join(UNSIGNALLED)}; default: priority)")
     n.add_argument("--radius", type=float, default=6.0, help="corner radius (m, default: 6)")
     n.add_argument("--major", nargs=2, type=float, help="bearings of the two arms of the major road")

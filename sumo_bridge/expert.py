@@ -41,6 +41,20 @@ from .geometry import _point_xy, _scan
 from .pursuit import PursuitConfig, pursuit_steer
 
 _VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
+_VCLASS_ACCEL = {"motorcycle": 3.5}
+"""Acceleration assumed for a stopped agent's earliest arrival where its class pulls away
+much harder than ``ExpertConfig.agent_accel_mps2`` (m/s^2; the motorcycle's own maximum).
+On a wide junction (a two-lane major road crossed from one-lane minor arms, networks/asym)
+the ego's crossing takes long enough that a motorcycle waiting to turn left from the
+opposite arm, pulling away at 3.5 m/s^2, arrived before the 2.0 the expert assumed: 13 of
+100 hard-forward trials were head-on collisions, none with this. Not while a follower
+presses the ego (it then waits as little as it can: with the class's value throughout,
+hard-forward in the paper's agent mode fell from 100 to 47 % on the test junction)."""
+
+
+def agent_accel(vclass: str, cfg: "ExpertConfig") -> float:
+    """The acceleration the expert assumes for an agent of ``vclass`` (m/s^2)."""
+    return _VCLASS_ACCEL.get(vclass, cfg.agent_accel_mps2)
 
 
 @dataclass(frozen=True)
@@ -194,7 +208,8 @@ class _TrialTable:
         plan, cfg = self.plans[a.id], self.expert.cfg
         cands = self.expert._candidates(plan)
         self._cand_of.append((len(self._cinfo), len(cands)))
-        self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)))
+        self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
+                            agent_accel(a.vclass, cfg)))
         for m in cands:
             z = self.expert._zones_of(self.movement, m, a.width, packed=True)
             self._cinfo.append((self._n_pts, len(m.path._s), m.entry_s_m, self._n_zones, len(z)))
@@ -222,7 +237,7 @@ class _TrialTable:
     def arrays(self) -> tuple:
         if self._arrays is None:
             c = np.ascontiguousarray
-            self._arrays = (np.array(self._sizes, dtype=float).reshape(-1, 3),
+            self._arrays = (np.array(self._sizes, dtype=float).reshape(-1, 4),
                             np.array(self._cand_of, dtype=np.int64).reshape(-1, 2),
                             c(np.concatenate(self._pts)) if self._pts else np.zeros((0, 2)),
                             c(np.concatenate(self._sl)) if self._sl else np.zeros(0),
@@ -483,12 +498,12 @@ def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep):
 
 
 @njit(cache=True)
-def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
+def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, pressed=False):
     """The crossing agents' movements as :func:`_decide` takes them (``zones``, ``rows``):
     the oracle's ``_agent_moves`` over the trial table. An agent with several
     candidate movements is on the nearest (the first of equals) and, once past its
     junction entry, on any within ``lane_match_m`` or its distance; before it, on all."""
-    lane_match, accel = p[LANE_MATCH_M], p[AGENT_ACCEL_MPS2]
+    lane_match = p[LANE_MATCH_M]
     n_rows, n_zones = 0, 0
     for i in range(agents.shape[0]):
         if cross[i]:
@@ -512,7 +527,10 @@ def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p):
             if not keep[j] or nz == 0:
                 continue
             rows[r, 0], rows[r, 1], rows[r, 2] = s_c[j], agents[i, 3], sizes[k, 0]
-            rows[r, 3], rows[r, 4], rows[r, 5] = sizes[k, 2], accel, nz
+            # a class's own pull-away (sizes[k, 3]) only from a standstill: the start it makes
+            # when the way clears; moving agents are assumed at agent_accel_mps2
+            rows[r, 3], rows[r, 5] = sizes[k, 2], nz
+            rows[r, 4] = sizes[k, 3] if agents[i, 3] < p[STOPPED_MPS] and not pressed else p[AGENT_ACCEL_MPS2]
             z0 = int(cinfo[c0 + j, 3])
             zones[zr:zr + nz] = zall[z0:z0 + nz]
             r += 1
@@ -536,6 +554,6 @@ def _decide_all(agents, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall,
             dims[i, 0], dims[i, 1], dims[i, 2] = sizes[idx[i], 0], sizes[idx[i], 1], 1.0
     target, close, cross = _leaders(s, lat, head, agents, dims, s_e, 0.5 * p[EGO_LENGTH_M], p[EGO_WIDTH_M], ego_speed,
                                     v_pref, p[MIN_GAP_M], p[HEADWAY_S], p[COMFORT_BRAKE_MPS2], p[FOLLOWER_HORIZON_S])
-    zones, rows = _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p)
+    zones, rows = _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, close)
     target, must = _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, close, p)
     return target, must, close

@@ -515,9 +515,16 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
                 out.append((command, conn))
         return out
 
+    # every lane-level way between two edges, where there are several: several approach
+    # lanes, or one approach lane fanning out to several exit lanes (SUMO's vehicle picks
+    # its own, so an expert must allow for each)
+    pairs: dict[str, list] = {}
     for lane in road:
         for command, conn in conns(lane):
-            if len(road) > 1:
+            pairs.setdefault(conn.getTo().getID(), []).append((command, lane, conn))
+    for to_edge, ways in pairs.items():
+        if len(road) > 1 or len(ways) > 1:
+            for command, lane, conn in ways:
                 m = _movement(net, node, command, lane, conn, up(lane), lanes)
                 lane_movements.setdefault((m.from_edge, m.to_edge), []).append(m)
     for command in COMMANDS:

@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from sumo_bridge.conflict import CLIP_M, LAT_CLIP_M, MIN_SPEED_MPS, T_CLIP_S, _MAP, _clip
-from sumo_bridge.expert import _VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover
+from sumo_bridge.expert import _VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover, agent_accel
 from sumo_bridge.features import CONFLICT_FEATURES, LOOKAHEAD_M, ROUTE_CLIP_M, ROUTE_FEATURES
 from sumo_bridge.geometry import Projection
 
@@ -115,7 +115,7 @@ class Crossing(NamedTuple):
 def target_speed_reference(expert, obs) -> tuple[float, float, bool]:
     """:meth:`target_speed` in plain Python (the reference the compiled path is tested against)."""
     target, followers_close, crossing = _leaders_and_followers(expert, obs)
-    crossing = _crossing_zones(expert, obs, crossing)
+    crossing = _crossing_zones(expert, obs, crossing, followers_close)
     v_go = _go_speed(expert, obs, target, crossing)
     must_stop_at = _stop_distance(expert, obs, crossing, v_go, followers_close)
     if must_stop_at < math.inf:
@@ -176,18 +176,22 @@ def _agent_moves(expert, a, plan) -> list:
     return moves
 
 
-def _crossing_zones(expert, obs, crossing) -> list:
+def _crossing_zones(expert, obs, crossing, followers_close: bool = False) -> list:
     """Per crossing agent and movement it may be on, once: (agent, its progress on that
     path, top speed, acceleration, zones). On a multi-lane road the agent may be on
     another lane than planned: SUMO changes lanes from one step to the next, so before
     its junction entry every lane-level movement between its edges counts; inside the
     junction the nearest one and any within ``lane_match_m``. With ``intent="any"`` the
-    movements to the agent's other exits count the same way."""
+    movements to the agent's other exits count the same way. A stopped agent pulls away at
+    its class's acceleration unless a follower presses the ego (then, like a moving one,
+    at ``agent_accel_mps2``)."""
     cfg, ego_move = expert.cfg, obs.movement
     out = []
     for a, plan in crossing:
         top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
-        out += [Crossing(a, p.s_m, top, cfg.agent_accel_mps2, expert._zones_of(ego_move, m, a.width))
+        accel = agent_accel(a.vclass, cfg) if a.speed < cfg.stopped_mps and not followers_close \
+            else cfg.agent_accel_mps2
+        out += [Crossing(a, p.s_m, top, accel, expert._zones_of(ego_move, m, a.width))
                 for m, p in _agent_moves(expert, a, plan)]
     return out
 
