@@ -156,30 +156,58 @@ class _Columns:
         return out
 
 
-def _episodes(nets: list[str | None], presets, episodes: int, seed: int, random_scenes: int,
+def sites(nets: list[str | None], junctions: list[str] | None = None, ego_approach: str | None = None,
+          sample: int | None = None, seed: int = 0) -> list[tuple]:
+    """``(net, junction id or None, ego approach or None)`` of every place episodes play:
+    each net's only junction from its default approach, or with ``junctions`` (ids or
+    ``all``, ``sample`` of them by ``seed``) and ``ego_approach`` (an edge or ``all``) every
+    junction and approach they name (:func:`sumo_bridge.junction.select_junctions`)."""
+    from sumo_bridge.junction import Junction, ego_approaches, select_junctions
+    if junctions is None and ego_approach is None and sample is None:
+        return [(net, None, None) for net in nets]
+    out = []
+    for net in nets:
+        if net is None:
+            raise GcilError("--junction / --ego-approach / --sample need --net")
+        for jid in select_junctions(net, junctions, sample, seed):
+            j = Junction.from_net(net, jid)
+            for a in ego_approaches(j, ego_approach) if ego_approach is not None else [None]:
+                out.append((net, jid, None if a is None else a.edge_id))
+    return out
+
+
+def _episodes(nets: list, presets, episodes: int, seed: int, random_scenes: int,
               leader_prob: float = 0.0):
-    """(net index, net, preset, trial seed, episode index) of every episode, in order.
+    """(site index, net, preset, trial seed, episode index, junction, approach) of every
+    episode, in order. ``nets``: nets (each its only junction from its default approach)
+    or :func:`sites` tuples.
 
     ``None`` as a net plays each preset on its shipped net. Random scenes are sampled
-    per (run seed, net index, episode) on each net, so adding a net never changes the
-    scenes of the others; ``leader_prob`` is :func:`~sumo_bridge.scenes.sample_scene`'s."""
+    per (run seed, site index, episode) on each site, so adding a net never changes the
+    scenes of the others; ``leader_prob`` is :func:`~sumo_bridge.scenes.sample_scene`'s.
+    A junction of a large net plays on its neighbourhood (:mod:`sumo_bridge.localnet`)."""
     from sumo_bridge import shipped_net
     from sumo_bridge.junction import Junction
+    from sumo_bridge.localnet import play_net
     from sumo_bridge.scenes import sample_scene, scene_fit
 
-    for n, net in enumerate(nets):
+    for n, site in enumerate(nets):
+        net, jid, app = site if isinstance(site, tuple) else (site, None, None)
         for preset in presets:
             path = net or str(shipped_net(preset.net))
-            fit = scene_fit(preset, Junction.from_net(path))
+            play = play_net(path, jid)
+            fit = scene_fit(preset, Junction.from_net(play, jid), app)
             if fit.reason:
                 continue  # the junction lacks the command or the room: nothing to demonstrate
             for i in range(episodes):
-                yield n, path, preset, seed + i, i
+                yield n, play, preset, seed + i, i, jid, app
         if net is not None:
-            junction = Junction.from_net(net)
+            play = play_net(net, jid)
+            junction = Junction.from_net(play, jid)
             for i in range(random_scenes):
                 rng = np.random.default_rng([seed, n, i, 7])
-                yield n, net, sample_scene(rng, junction, f"random-{i}", leader_prob=leader_prob), seed + i, i
+                yield n, play, sample_scene(rng, junction, f"random-{i}", ego=app, leader_prob=leader_prob), \
+                    seed + i, i, jid, app
 
 
 def shared_expert(ego_cfg, expert_cfg):
@@ -218,8 +246,8 @@ def _play(entries, make_recorder, ego_cfg, trial_cfg, sim) -> list:
     from sumo_bridge.scenes import make_trial
 
     out = []
-    for n, net, preset, trial_seed, i in entries:
-        spec = make_trial(preset, Junction.from_net(net), trial_seed, trial_cfg)
+    for n, net, preset, trial_seed, i, jid, app in entries:
+        spec = make_trial(preset, Junction.from_net(net, jid), trial_seed, trial_cfg, ego=app)
         recorder = make_recorder(n, preset, i)
         try:
             res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
@@ -276,7 +304,7 @@ def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc:
     finally:
         bar.close()
     data, total_steps = _Columns(), 0
-    for (n, net, preset, trial_seed, i), (rows, outcome) in zip(plan, results):
+    for (n, net, preset, trial_seed, i, *_), (rows, outcome) in zip(plan, results):
         if rows is None:
             print(f"warning: left out {preset.name} seed {trial_seed} on {net}: {outcome}", file=sys.stderr)
             continue
@@ -288,7 +316,8 @@ def record(plan, make_recorder, ego_cfg, trial_cfg, progress: bool = True, desc:
 def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[str] | None,
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
-            address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0) -> dict:
+            address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0,
+            junctions: list[str] | None = None, ego_approach: str | None = None, sample: int | None = None) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -298,7 +327,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
 
     presets = [get_scene(s) for s in scenes]
     ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig(intent=expert_intent)
-    plan = list(_episodes(nets or [None], presets, episodes, seed, random_scenes if nets else 0, leader_prob))
+    where = sites(nets or [None], junctions, ego_approach, sample, seed)
+    plan = list(_episodes(where, presets, episodes, seed, random_scenes if nets else 0, leader_prob))
     if not plan:
         raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
 
@@ -312,6 +342,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     arrays = data.arrays()
     meta = {"schema_version": D.SCHEMA_VERSION, "made_by": "python -m gcil.collect " + " ".join(argv),
             "seed": seed, "episodes_per_scene": episodes, "scenes": scenes, "nets": nets,
+            **({"junctions": junctions, "ego_approach": ego_approach, "sample": sample,
+                "sites": [list(x) for x in where]} if (junctions, ego_approach, sample) != (None, None, None) else {}),
             "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob,
             "noise_prob_per_s": noise_prob, "noise_max": noise_max,
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
@@ -355,10 +387,14 @@ def _checked(args) -> Path:
         raise GcilError("--random-scenes takes a count >= 0 and needs --net")
     if not 0.0 <= args.leader_prob <= 1.0:
         raise GcilError(f"--leader-prob must be within [0, 1], got {args.leader_prob}")
+    if (args.junction or args.ego_approach or args.sample is not None) and not args.net:
+        raise GcilError("--junction, --ego-approach and --sample need --net")
     if args.net:
         from sumo_bridge.junction import Junction
         for net in args.net:
-            Junction.from_net(net)
+            if args.junction is None and args.sample is None:
+                Junction.from_net(net)
+        sites(args.net, args.junction, args.ego_approach, args.sample, args.seed)  # bad ids / approach: one line
     return out
 
 
@@ -373,6 +409,11 @@ def main(argv: list[str] | None = None) -> int:
                     help="scene presets (default: the three training scenes)")
     ap.add_argument("--net", nargs="+", help="play the scenes on these .net.xml files instead of their shipped nets "
                     "(several: every scene on every net)")
+    ap.add_argument("--junction", nargs="+", default=None,
+                    help="with --net: the junction ids to play, or all (every candidate of each net)")
+    ap.add_argument("--sample", type=int, default=None, help="with --net: N of the --junction list, by --seed")
+    ap.add_argument("--ego-approach", default=None,
+                    help="with --net: the ego's approach edge, or all (every approach of each junction)")
     ap.add_argument("--random-scenes", type=int, default=0,
                     help="with --net: also this many sampled scenes per net (sumo_bridge.scenes.sample_scene)")
     ap.add_argument("--leader-prob", type=float, default=0.0, help="share of sampled scenes given a slower leader "
@@ -392,7 +433,8 @@ def main(argv: list[str] | None = None) -> int:
         summary = collect(out, args.scenes, args.episodes, args.seed, args.net, args.noise_prob,
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
                           random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
-                          address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob)
+                          address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob,
+                          junctions=args.junction, ego_approach=args.ego_approach, sample=args.sample)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

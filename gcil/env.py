@@ -156,14 +156,20 @@ class JunctionEnv(gym.Env):
                  density: str | None = None, command: str | None = None, features: str = "paper",
                  graph: str = "n-close", max_agents: int = 10, agent_mode: str = "follow", expert: bool = True,
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
-                 backend: str = "libsumo", timeout_s: float = 40.0) -> None:
+                 backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None) -> None:
         from sumo_bridge.junction import Junction
+        from sumo_bridge.localnet import play_net
         from sumo_bridge.scenes import get_scene
         if scene is None:  # a benchmark scene: whichever of density and command is missing, the default
             density, command = density or DEFAULT_DENSITY, command or DEFAULT_COMMAND
         self.scene = _scene_choice(scene, density, command)
         self.net = str(Path(net).resolve())
-        self.junction = Junction.from_net(self.net, junction)
+        # a junction of a large net plays on its neighbourhood (sumo_bridge.localnet)
+        self.junction = Junction.from_net(play_net(self.net, junction), junction)
+        if ego_approach is not None and not isinstance(ego_approach, str):
+            raise ConfigError(f"ego_approach must be an approach edge id, got {ego_approach!r}")
+        self.ego_approach = None if ego_approach is None else self.junction.ego_approach(ego_approach).edge_id
+        """The ego's approach edge (None: the arm nearest south)."""
         self.preset = None if self.scene == RANDOM_SCENE else get_scene(self.scene)
         self.features, self.graph = check_feature_set(features), check_strategy(graph)
         if type(max_agents) is not int or not 1 <= max_agents <= MAX_AGENTS:
@@ -232,11 +238,12 @@ class JunctionEnv(gym.Env):
     def _make_spec(self, seed: int):
         from sumo_bridge.scenes import make_trial, sample_scene
         if self.preset is not None:
-            return make_trial(self.preset, self.junction, seed, self.trial_cfg)
+            return make_trial(self.preset, self.junction, seed, self.trial_cfg, ego=self.ego_approach)
         rng = np.random.default_rng(seed)
         for _ in range(100):  # a sampled scene the junction cannot hold is drawn again
             try:
-                return make_trial(sample_scene(rng, self.junction), self.junction, seed, self.trial_cfg)
+                return make_trial(sample_scene(rng, self.junction, ego=self.ego_approach), self.junction, seed,
+                                  self.trial_cfg, ego=self.ego_approach)
             except SceneError:
                 continue
         raise SceneError(f"no random scene fits junction {self.junction.junction_id} of {self.net}")

@@ -3,6 +3,7 @@ edges, lane permissions, the start-speed cap, every approach as the ego's, the c
 table, and check and benchmark agreeing on every junction of a generated city."""
 import csv
 import subprocess
+import sys
 
 import pytest
 
@@ -145,3 +146,27 @@ def test_an_unknown_approach_is_one_line_in_benchmark_and_check(chained, tmp_pat
     res = subprocess.run(AUTHOR + ["check", str(chained), "--junction", "C", "--ego-approach", "nosuch"],
                          capture_output=True, text=True, timeout=60, cwd=REPO)
     one_line_exit_2(res, "is not an approach of junction")
+
+
+def test_collect_and_the_env_play_any_junction_and_approach(city, tmp_path):
+    import numpy as np
+
+    from gcil.env import JunctionEnv
+    from sumo_bridge.junction import Junction
+    out = tmp_path / "d.npz"
+    res = subprocess.run([sys.executable, "-m", "gcil.collect", "--net", str(city), "--junction", "all", "--sample",
+                          "2", "--ego-approach", "all", "--scenes", "easy-left", "--episodes", "1", "--out", str(out),
+                          "--quiet"], capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert res.returncode == 0, res.stderr[-400:]
+    data = np.load(out)
+    import json
+    meta = json.loads(str(data["meta"]))
+    assert len(meta["sites"]) >= 4 and {s[1] for s in meta["sites"]} and all(s[2] for s in meta["sites"])
+    jid = junction_ids(city)[0]
+    edge = Junction.from_net(city, jid).approaches[-1].edge_id
+    env = JunctionEnv(net=city, junction=jid, scene="random", ego_approach=edge, expert=False)
+    try:
+        env.reset(seed=3)
+        assert env.spec_trial.movement.from_edge == edge
+    finally:
+        env.close()
