@@ -86,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     whole = Junction.from_net(net, jid)
     local = Junction.from_net(cut, jid)
     iso = Junction.from_net(TEST_NET)
-    from networks.author import coverage
+    from sumo_bridge.scenes import coverage
     t0 = time.perf_counter()
     rows = coverage(net, ["all"], "all")
     check_s = time.perf_counter() - t0

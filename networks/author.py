@@ -263,40 +263,6 @@ def _fit_status(preset, ego, fit, fewest: int, most: int) -> str:
     return status + ("; " + "; ".join(notes) if notes else "") + ")"
 
 
-def coverage(net: Path, junctions: list[str] | None, ego_approach: str | None) -> list[dict]:
-    """Every (junction, approach, test scene) of the net: ``status`` fits / scaled (start
-    ranges shrunk or agents left out) / cannot / no-command, with the reason; a junction
-    that cannot be read is one row with status ``cannot``."""
-    from sumo_bridge.errors import NetworkError
-    from sumo_bridge.junction import Junction, ego_approaches, select_junctions
-    from sumo_bridge.scenes import TEST_SCENES, get_scene, scene_fit
-    rows = []
-    for jid in select_junctions(net, junctions):
-        try:
-            j = Junction.from_net(net, jid)
-        except NetworkError as exc:
-            rows.append({"junction": jid, "type": "", "arms": "", "approach": "", "scene": "", "status": "cannot",
-                         "reason": str(exc).split(": ", 1)[-1]})
-            continue
-        for a in ego_approaches(j, ego_approach):
-            for name in TEST_SCENES:
-                preset = get_scene(name)
-                row = {"junction": jid, "type": j.junction_type, "arms": len(j.approaches), "approach": a.edge_id,
-                       "scene": name}
-                if preset.command not in a.movements:
-                    rows.append({**row, "status": "no-command", "reason": f"no {preset.command} movement"})
-                    continue
-                fit = scene_fit(preset, j, a.edge_id)
-                if fit.reason:
-                    rows.append({**row, "status": "cannot", "reason": fit.reason.split(": ", 1)[1]})
-                elif fit.adapted:
-                    rows.append({**row, "status": "scaled", "reason": "; ".join(
-                        ([f"ego x{fit.ego_scale:.2f}"] if fit.ego_scale < 1 else []) + list(fit.left_out))})
-                else:
-                    rows.append({**row, "status": "fits", "reason": ""})
-    return rows
-
-
 def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | None, csv_out: str | None) -> int:
     """The coverage table (junction x approach: scenes that fit / are scaled / cannot) and a
     one-line total; ``csv_out``: every (junction, approach, scene) row with its reason."""
@@ -307,6 +273,7 @@ def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | 
     if csv_out:  # checked before the work
         from sumo_bridge.cli import check_output_file
         check_output_file(csv_out, {"NET": net}, "coverage.csv")
+    from sumo_bridge.scenes import coverage
     rows = coverage(net, junctions, ego_approach)
     print(f"{'junction':22s} {'type':18s} {'arms':>4s} {'approach':22s} {'fits':>4s} {'scaled':>6s} {'cannot':>6s}  "
           "first reason it cannot")

@@ -2,7 +2,7 @@
 # Regenerates every reference folder under results/ from the shipped checkpoints
 # (gcil/checkpoints/family, the default, and gcil/checkpoints/paper, the paper's recipe;
 # both reproduced by `python -m gcil.ship --set family|paper`). Run from the repository
-# root with the project installed; about 15 minutes on 2 cores.
+# root with the project installed; about 25 minutes on 2 cores.
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
 # agents ignore the ego everywhere, as in the paper). Checkpoints: the default set
@@ -50,7 +50,7 @@ $PY -m evaluation.survey --policy expert blind --seeds 70 --csv results/rule_bas
     --summary-csv results/rule_based/summary.csv > /dev/null
 # the expert (the upper bound and the labeller) and the blind driver on six junctions, both agent modes
 fresh expert_junctions
-for net in test skew rbl80 twolane tee five; do
+for net in test skew rbl80 twolane tee five asym; do
   for mode in follow paper; do
     $B --density all --method expert blind --net "networks/$net/$net.net.xml" --agent-mode $mode --no-traces \
        --out "results/expert_junctions/$net-$mode" > /dev/null
@@ -58,6 +58,13 @@ for net in test skew rbl80 twolane tee five; do
 done
 $PY evaluation/tables.py results/expert_junctions/*-follow results/expert_junctions/*-paper \
     --out results/expert_junctions/README.md
+# a generated city (networks/city: author.py city --kind rand --size 30 --seed 1): its coverage, then every
+# junction from every approach, 10 trials per scene, every method
+fresh city; mkdir -p results/city
+$PY networks/author.py check networks/city/city-rand-s1.net.xml --all --csv results/city/coverage.csv \
+    > results/city/coverage.txt
+$B --net networks/city/city-rand-s1.net.xml --junction all --ego-approach all --density all --trials 10 \
+   --method gcil nn-cil set-cil attn-cil expert blind --no-traces --out results/city > results/city/report.txt
 
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \

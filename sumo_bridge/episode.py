@@ -185,7 +185,6 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
 
     Agents are inserted one step before the ego and told to ignore it (at the junction
     only, or everywhere in ``cfg.agent_mode == "paper"``) before it exists.
-
     Agents SUMO cannot insert (no room on a short, crowded arm) are left out of the trial.
     The ego is inserted at its start speed; where SUMO refuses it (it checks stopping for a
     node the arm crosses more strictly than the scene's cap) at half that, and so on, the
@@ -193,19 +192,7 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     SUMO refuses even that.
     """
     api = sim.api
-    routes = set()
-
-    def place(m, pos: float) -> tuple[str, str, str]:
-        """(route id, lane index, position on the lane) of a vehicle on ``m`` at arc length
-        ``pos``: its route holds every edge of the movement from the one it starts on."""
-        edge, index, lane_pos = m.locate(pos)
-        edges = m.route_from(edge)
-        rid = "r_" + "_".join(edges)
-        if rid not in routes:
-            api.route.add(rid, list(edges))
-            routes.add(rid)
-        return rid, str(index), repr(lane_pos)
-
+    place = _Placer(api)
     # Front-most first: a vehicle inserted ahead of one already on the lane could be
     # refused because the one behind could not brake for it.
     for a in sorted(spec.agents, key=lambda a: a.movement.entry_s_m - a.depart_pos_m):
@@ -228,10 +215,32 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
         if paper:
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
-    speed = spec.ego_speed_mps
     if not with_ego:
         sim.step()  # the step the ego's insertion takes: a trial's agents move the same with or without it
-        return speed
+        return spec.ego_speed_mps
+    return _insert_ego(sim, spec, place, paper, ego_cfg)
+
+
+class _Placer:
+    """(route id, lane index, position on the lane) of a vehicle on a movement at an arc
+    length: its route holds every edge of the movement from the one it starts on."""
+
+    def __init__(self, api) -> None:
+        self.api, self.routes = api, set()
+
+    def __call__(self, m, pos: float) -> tuple[str, str, str]:
+        edge, index, lane_pos = m.locate(pos)
+        edges = m.route_from(edge)
+        rid = "r_" + "_".join(edges)
+        if rid not in self.routes:
+            self.api.route.add(rid, list(edges))
+            self.routes.add(rid)
+        return rid, str(index), repr(lane_pos)
+
+
+def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: EgoConfig) -> float:
+    """Insert the ego (see :func:`spawn`); its start speed."""
+    api, speed = sim.api, spec.ego_speed_mps
     rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
     for attempt in range(EGO_INSERT_TRIES):
         api.vehicle.add(EGO_ID, rid, typeID=EGO_TYPE[0], departLane=lane, departPos=pos, departSpeed=repr(speed))

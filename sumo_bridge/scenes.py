@@ -513,6 +513,40 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
     return tuple(a for a in out if a is not None)
 
 
+# --- coverage of a network ---------------------------------------------------------------
+def coverage(net, junctions: list[str] | None, ego_approach: str | None) -> list[dict]:
+    """Every (junction, approach, test scene) of the net: ``status`` fits / scaled (start
+    ranges shrunk or agents left out) / cannot / no-command, with the reason; a junction
+    that cannot be read is one row with status ``cannot``."""
+    from .errors import NetworkError
+    from .junction import ego_approaches, select_junctions
+    rows = []
+    for jid in select_junctions(net, junctions):
+        try:
+            j = Junction.from_net(net, jid)
+        except NetworkError as exc:
+            rows.append({"junction": jid, "type": "", "arms": "", "approach": "", "scene": "", "status": "cannot",
+                         "reason": str(exc).split(": ", 1)[-1]})
+            continue
+        for a in ego_approaches(j, ego_approach):
+            for name in TEST_SCENES:
+                preset = get_scene(name)
+                row = {"junction": jid, "type": j.junction_type, "arms": len(j.approaches), "approach": a.edge_id,
+                       "scene": name}
+                if preset.command not in a.movements:
+                    rows.append({**row, "status": "no-command", "reason": f"no {preset.command} movement"})
+                    continue
+                fit = scene_fit(preset, j, a.edge_id)
+                if fit.reason:
+                    rows.append({**row, "status": "cannot", "reason": fit.reason.split(": ", 1)[1]})
+                elif fit.adapted:
+                    rows.append({**row, "status": "scaled", "reason": "; ".join(
+                        ([f"ego x{fit.ego_scale:.2f}"] if fit.ego_scale < 1 else []) + list(fit.left_out))})
+                else:
+                    rows.append({**row, "status": "fits", "reason": ""})
+    return rows
+
+
 # --- randomised traffic -----------------------------------------------------------------
 SAMPLER_TYPES = ("car", "van", "truck", "motorcycle", "bicycle")
 SAMPLER_TYPE_WEIGHTS = (0.45, 0.15, 0.1, 0.15, 0.15)
