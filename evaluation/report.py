@@ -340,6 +340,28 @@ def summarise_sites(rows: list[dict], sites: list[dict]) -> list[dict]:
     return out
 
 
+def _per_junction(per: list[dict], methods: list, kind: dict) -> str:
+    """Success (%) per junction and method (pooled over its approaches and scenes), lowest
+    learned result first."""
+    def label(m, g):
+        return m if not g or g == "n-close" else f"{m}[{g}]"
+    cell = {(s["junction"], s["method"], s["graph"]): s for s in per}
+    juncs = sorted({s["junction"] for s in per},
+                   key=lambda j: min((cell[(j, m, g)]["success_rate"] for m, g in methods
+                                      if (j, m, g) in cell and cell[(j, m, g)]["n"] and m not in ("expert", "blind")),
+                                     default=100.0))
+    head = f"{'junction':22s} {'kind':26s} {'n':>5s} " + " ".join(f"{label(m, g):>9s}" for m, g in methods)
+    lines = [head, "-" * len(head)]
+    for j in juncs:
+        n = max((cell[(j, m, g)]["n"] for m, g in methods if (j, m, g) in cell), default=0)
+        vals = [cell.get((j, m, g)) for m, g in methods]
+        lines.append(f"{j[:22]:22s} {kind.get(j, '?')[:26]:26s} {n:5d} " + " ".join(
+            f"{'-':>9s}" if v is None or not v["n"] else f"{v['success_rate']:9.1f}" for v in vals))
+    lines.append("success rate (%) per junction over its approaches and scenes (n: trials per method), lowest "
+                 "learned result first")
+    return "\n".join(lines)
+
+
 def format_sites(rows: list[dict], sites: list[dict]) -> str:
     """Success (%) with its 95 % interval per method, by junction type and arm count, pooled
     over the junctions of each kind; then the number of junctions where each learned method
@@ -364,6 +386,7 @@ def format_sites(rows: list[dict], sites: list[dict]) -> str:
     lines.append("success rate (%) [95 % Wilson interval] pooled over the junctions of each kind, their approaches "
                  "and scenes; jn: junctions")
     per = summarise(rows, ("method", "graph", "junction"))
+    lines += ["", _per_junction(per, methods, kind)]
     blind = {s["junction"]: s["success_rate"] for s in per if s["method"] == "blind" and s["n"]}
     if blind:
         for m, g in methods:

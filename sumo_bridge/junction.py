@@ -603,7 +603,8 @@ def select_junctions(net_file: str | Path, junctions: list[str] | None, sample: 
         if unknown:
             raise ConfigError(f"--junction: {', '.join(map(repr, unknown[:5]))} "
                               f"{'is not a candidate junction' if len(unknown) == 1 else 'are not candidate junctions'}"
-                              f" of {path} (unsignalled, three or more arms); `author.py check NET --all` lists them")
+                              f" of {path} (unsignalled, three or more arms); candidates: "
+                              f"{_few(', '.join(candidates)) or 'none'}")
     if sample is not None and sample < len(ids):
         rng = np.random.default_rng(seed)
         ids = sorted(str(x) for x in rng.choice(np.array(ids, dtype=object), size=sample, replace=False))
