@@ -6,8 +6,8 @@ from evaluation import report as R
 
 
 def _trace(trial, n, value):
-    return [("gcil", "n-close", "hard", "left", str(trial), "ego", f"{0.1 * i:.2f}", "1", "2", "0", "3",
-             value, value) for i in range(n)]
+    return [("gcil", "n-close", "hard", "left", str(trial), "C", "S_in", "ego", f"{0.1 * i:.2f}", "1", "2", "0",
+             "3", value, value) for i in range(n)]
 
 
 def test_fold_keeps_the_last_block_of_a_rerun_trial_and_only_finished_trials(tmp_path):
@@ -18,7 +18,7 @@ def test_fold_keeps_the_last_block_of_a_rerun_trial_and_only_finished_trials(tmp
         fh.write("\n")
         w.writerows(_trace(1, 2, "0.7"))        # trial 1, never finished: no row in trials.csv
         w.writerows(_trace(0, 4, "0.9"))        # trial 0 rerun after --resume
-    keep = {("gcil", "n-close", "hard", "left", 0)}
+    keep = {("gcil", "n-close", "hard", "left", 0, "C", "S_in")}
     R.fold_traces(tmp_path, keep, [("gcil", "n-close")])
     with gzip.open(tmp_path / "traces.csv.gz", "rt", newline="") as fh:
         rows = list(csv.reader(fh))
