@@ -64,7 +64,8 @@ fresh city; mkdir -p results/city
 $PY networks/author.py check networks/city/city-rand-s1.net.xml --all --csv results/city/coverage.csv \
     > results/city/coverage.txt
 $B --net networks/city/city-rand-s1.net.xml --junction all --ego-approach all --density all --trials 10 \
-   --method gcil nn-cil set-cil attn-cil expert blind --no-traces --out results/city > results/city/report.txt
+   --method gcil nn-cil set-cil attn-cil expert blind --no-traces --out results/city > results/city/report.txt \
+   || [ $? -eq 3 ]  # exit 3: some trials are error rows (counted in the report; results/README.md says which)
 
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \

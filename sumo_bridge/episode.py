@@ -180,7 +180,7 @@ def collision_kind(ego: EgoState, agent: AgentState) -> str:
 
 
 def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialConfig | None = None,
-          ego_cfg: EgoConfig = EgoConfig()) -> float:
+          ego_cfg: EgoConfig = EgoConfig()) -> tuple[float, float]:
     """Add routes and agents, step; then add the ego (optionally) and step again.
 
     Agents are inserted one step before the ego and told to ignore it (at the junction
@@ -188,8 +188,9 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     Agents SUMO cannot insert (no room on a short, crowded arm) are left out of the trial.
     The ego is inserted at its start speed; where SUMO refuses it (it checks stopping for a
     node the arm crosses more strictly than the scene's cap) at half that, and so on, the
-    last try standing. Returns the ego's start speed; raises :class:`SimulationError` if
-    SUMO refuses even that.
+    last try standing, then standing a few metres further back. Returns the ego's start speed
+    and front position (arc length on its path); raises :class:`SimulationError` if SUMO
+    refuses every try.
     """
     api = sim.api
     place = _Placer(api)
@@ -217,7 +218,7 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
     if not with_ego:
         sim.step()  # the step the ego's insertion takes: a trial's agents move the same with or without it
-        return spec.ego_speed_mps
+        return spec.ego_speed_mps, spec.ego_depart_pos_m
     return _insert_ego(sim, spec, place, paper, ego_cfg)
 
 
@@ -238,11 +239,17 @@ class _Placer:
         return rid, str(index), repr(lane_pos)
 
 
-def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: EgoConfig) -> float:
-    """Insert the ego (see :func:`spawn`); its start speed."""
-    api, speed = sim.api, spec.ego_speed_mps
-    rid, lane, pos = place(spec.movement, spec.ego_depart_pos_m)
-    for attempt in range(EGO_INSERT_TRIES):
+def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: EgoConfig) -> tuple[float, float]:
+    """Insert the ego (see :func:`spawn`); its start speed and front position (arc length)."""
+    api, speed, s = sim.api, spec.ego_speed_mps, spec.ego_depart_pos_m
+    move, length = spec.movement, EGO_TYPE[1]
+    rid, lane, pos = place(move, s)
+    for attempt in range(EGO_INSERT_TRIES + EGO_BACK_TRIES):
+        if attempt >= EGO_INSERT_TRIES:  # refused even standing: a few metres further back, standing
+            s = move.depart_s(s - EGO_BACK_STEP_M, -math.inf, length)
+            if s < length:
+                break
+            rid, lane, pos = place(move, s)
         api.vehicle.add(EGO_ID, rid, typeID=EGO_TYPE[0], departLane=lane, departPos=pos, departSpeed=repr(speed))
         if not paper:
             # followers plan with their leader's deceleration: tell them how hard the ego brakes
@@ -250,7 +257,7 @@ def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: E
             api.vehicle.setEmergencyDecel(EGO_ID, ego_cfg.max_brake_mps2)
         sim.step()
         if EGO_ID in api.vehicle.getIDList():
-            return speed
+            return speed, s
         if EGO_ID in api.simulation.getPendingVehicles():
             api.vehicle.remove(EGO_ID)
         # refused at this speed (SUMO's insertion checks are stricter than the scene's cap
@@ -262,6 +269,10 @@ def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: E
 
 EGO_INSERT_TRIES = 4
 """Insertions of the ego tried, each at half the speed of the one before, the last standing."""
+EGO_BACK_TRIES = 4
+EGO_BACK_STEP_M = 3.0
+"""Refused even standing (seen next to a node on a generated city's short edges), the ego is
+tried standing this much further back along its arm, this many times."""
 
 
 def _not_inserted(api, spec: TrialSpec) -> set[str]:
@@ -464,9 +475,9 @@ class TrialLoop:
         sim.reset(spec.seed, spec.net_file)
         self.api = api = sim.api
         with self.guard():
-            v0 = spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
+            v0, front0 = spawn(sim, spec, cfg=cfg, ego_cfg=ego_cfg)
         path = spec.movement.path
-        x0, y0, yaw0 = path.point_at(spec.ego_start_s_m)
+        x0, y0, yaw0 = path.point_at(front0 - 0.5 * EGO_TYPE[1])  # spec.ego_start_s_m unless SUMO refused it
         self.ego = EgoState(x0, y0, yaw0, v0)
         self.half_len = 0.5 * ego_cfg.length_m
         self.sizes: dict = {}

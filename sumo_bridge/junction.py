@@ -35,6 +35,9 @@ DEFAULT_EGO_BEARING_DEG = 270.0
 NODE_CLEARANCE_M = 1.0
 """A vehicle never starts closer than this before a node its arm crosses (m); its start
 speed leaves half of it to spare."""
+REAR_CLEARANCE_M = 2.5
+"""A vehicle starting just past a node keeps its rear this far clear of it (m; SUMO's
+``minGap``): closer, SUMO may leave the ego pending behind the node's traffic for good."""
 START_REACTION_S = 1.0
 """The reaction time SUMO's insertion check adds to a stop (its default ``tau``, s)."""
 START_BRAKE_MPS2 = 4.0
@@ -81,22 +84,36 @@ class Movement:
         """The lane the chain starts on (the approach lane where the arm is one edge)."""
         return self.lanes[0]
 
-    def depart_s(self, s_m: float, min_s_m: float = 0.0) -> float:
-        """``s_m`` moved back, if it falls inside a node upstream of the junction or within
-        :data:`NODE_CLEARANCE_M` before it, to that far before the node (SUMO inserts
-        vehicles on normal lanes only, and not where they could not stop for the node); if
-        that would put it before ``min_s_m`` (a vehicle's length: its rear before the arm
-        begins), just past the node instead."""
-        back = s_m
-        for lane, a, b, normal in reversed(self.spans):  # back over nodes with tiny edges between
-            if a - NODE_CLEARANCE_M < back < b and not normal and b <= self.entry_s_m + 1e-9:
-                back = a - NODE_CLEARANCE_M
+    def depart_s(self, s_m: float, min_s_m: float = 0.0, length_m: float = 0.0) -> float:
+        """Where a vehicle ``length_m`` long whose front is drawn at ``s_m`` starts: moved
+        back, if its front falls inside a node upstream of the junction or within
+        :data:`NODE_CLEARANCE_M` before it, or its rear within :data:`REAR_CLEARANCE_M` after
+        such a node, to that far
+        before the node (SUMO inserts vehicles on normal lanes only, not where they could not
+        stop for a node, and a vehicle reaching back into a node meets its traffic); if that
+        would put it before ``min_s_m`` (its rear before the arm begins), just past the node
+        instead. Unchanged where the arm is one edge."""
+        nodes = [(a, b) for _, a, b, normal in self.spans if not normal and b <= self.entry_s_m + 1e-9]
+        if not nodes:
+            return s_m
+
+        gap = REAR_CLEARANCE_M if length_m > 0.0 else 0.0
+
+        def clash(front):  # the vehicle, and its minimum gap behind, overlap a node (or stand too close)
+            return next(((a, b) for a, b in reversed(nodes) if a - NODE_CLEARANCE_M < front and front - length_m - gap < b),
+                        None)
+
+        back, hit = s_m, clash(s_m)
+        while hit is not None and back >= min_s_m:  # back over nodes with tiny edges between
+            back = hit[0] - NODE_CLEARANCE_M
+            hit = clash(back)
         if back >= min_s_m:
             return back
-        for lane, a, b, normal in self.spans:  # no room behind: just past the node instead
-            if a - NODE_CLEARANCE_M < s_m < b and not normal and b <= self.entry_s_m + 1e-9:
-                s_m = b + 0.01
-        return s_m
+        ahead, hit = s_m, clash(s_m)
+        while hit is not None:  # no room behind: just past the node instead, the rear clear of it
+            ahead = hit[1] + length_m + 0.01
+            hit = clash(ahead)
+        return ahead
 
     def locate(self, s_m: float) -> tuple[str, int, float]:
         """``(edge id, lane index, position on the lane)`` of arc length ``s_m`` of the arm

@@ -14,6 +14,7 @@ on the ego's own arm) the gap between the ego's front bumper and the leader's re
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -443,7 +444,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     move = ego_app.movements[preset.command]
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1])
+    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
     ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
     gx, gy, _ = move.path.point_at(goal_s)
@@ -468,7 +469,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
             pos = ego_pos - gap
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
-        pos = am.depart_s(pos, length)
+        pos = am.depart_s(pos, length, length)
         if pos < length or pos > am.entry_s_m:
             continue  # no room for it where its arm begins
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
@@ -504,7 +505,7 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
             if limit is not None and pos > limit:
                 if i == -1:
                     raise SceneError("an agent starts in front of the ego on its lane")
-                pos = agents[i].movement.depart_s(limit)
+                pos = agents[i].movement.depart_s(limit, -math.inf, agents[i].length_m)
                 if pos < length:
                     out[i] = None  # no room left on this lane
                     continue
