@@ -458,45 +458,40 @@ def _pick(conns, lane_of, ref_index: int):
 
 def _upstream(net, node, lane) -> list:
     """The lanes before ``lane`` along its arm (see :data:`ARM_CHAIN_M`), in driving order."""
-    chain: list = []
-    total = lane.getLength()
-    seen = {lane.getEdge().getID()}
-    cur = lane
-    while total < ARM_CHAIN_M:
-        start = cur.getEdge().getFromNode()
-        if start is node or start.getType() in SIGNALLED_TYPES:
-            break
-        conns = [c for e, cs in cur.getEdge().getIncoming().items()
-                 if e.getFunction() != "internal" and e.getID() not in seen
-                 for c in cs if c.getToLane().getID() == cur.getID()]
-        c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
-        if c is None:
-            break
-        vias, _ = _vias(net, c)
-        prev = c.getFromLane()
-        chain[:0] = [prev] + vias
-        total += prev.getLength() + sum(v.getLength() for v in vias)
-        seen.add(prev.getEdge().getID())
-        cur = prev
-    return chain
+    return _chain(net, node, lane, upstream=True)
 
 
 def _downstream(net, node, lane) -> list:
     """The lanes after exit lane ``lane`` along its road (see :data:`EXIT_CHAIN_M`)."""
+    return _chain(net, node, lane, upstream=False)
+
+
+def _chain(net, node, lane, upstream: bool) -> list:
+    """The lanes a road continues with from ``lane``, away from junction ``node``: upstream
+    (towards where traffic comes from) to :data:`ARM_CHAIN_M`, or downstream to
+    :data:`EXIT_CHAIN_M`; each step through one node along :func:`_pick`'s connection, the
+    node's internal lanes included, in driving order."""
     chain: list = []
     total = lane.getLength()
     seen = {lane.getEdge().getID()}
     cur = lane
-    while total < EXIT_CHAIN_M:
-        end = cur.getEdge().getToNode()
-        if end is node or end.getType() in SIGNALLED_TYPES:
+    while total < (ARM_CHAIN_M if upstream else EXIT_CHAIN_M):
+        far = cur.getEdge().getFromNode() if upstream else cur.getEdge().getToNode()
+        if far is node or far.getType() in SIGNALLED_TYPES:
             break
-        conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
-        c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())
+        if upstream:
+            conns = [c for e, cs in cur.getEdge().getIncoming().items()
+                     if e.getFunction() != "internal" and e.getID() not in seen
+                     for c in cs if c.getToLane().getID() == cur.getID()]
+            c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
+        else:
+            conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
+            c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())
         if c is None:
             break
-        vias, nxt = _vias(net, c)
-        chain += vias + [nxt]
+        vias, to_lane = _vias(net, c)
+        nxt = c.getFromLane() if upstream else to_lane
+        chain = [nxt] + vias + chain if upstream else chain + vias + [nxt]
         total += nxt.getLength() + sum(v.getLength() for v in vias)
         seen.add(nxt.getEdge().getID())
         cur = nxt
