@@ -111,7 +111,7 @@ class Movement:
             return back
         ahead, hit = s_m, clash(s_m)
         while hit is not None:  # no room behind: just past the node instead, the rear clear of it
-            ahead = hit[1] + length_m + 0.01
+            ahead = hit[1] + length_m + gap + 0.01
             hit = clash(ahead)
         return ahead
 

@@ -170,3 +170,28 @@ def test_collect_and_the_env_play_any_junction_and_approach(city, tmp_path):
         assert env.spec_trial.movement.from_edge == edge
     finally:
         env.close()
+
+
+def test_a_start_moved_off_a_node_ends_outside_every_node():
+    """Random arms of short edges and nodes (pure, no SUMO): the start rule always ends, and
+    a front never stays inside a node nor within the clearance before it."""
+    import random
+
+    import numpy as np
+
+    from sumo_bridge.geometry import Polyline
+    from sumo_bridge.junction import NODE_CLEARANCE_M, Movement
+    rng = random.Random(0)
+    for _ in range(500):
+        spans, s = [], 0.0
+        for k in range(rng.randint(1, 6)):
+            for lane, size, normal in ((f"e{k}_0", rng.uniform(0.1, 15), True), (f":n{k}_0", rng.uniform(0.5, 20), False)):
+                spans.append((lane, s, s + size, normal))
+                s += size
+        spans.append(("a_0", s, s + rng.uniform(0.1, 15), True))
+        entry = spans[-1][2]
+        m = Movement("forward", "a", "x", tuple(x[0] for x in spans), Polyline(np.array([[0.0, 0.0], [entry, 0.0]])),
+                     entry, entry + 10.0, (), len(spans) - 1, tuple(spans))
+        for _ in range(5):
+            front = m.depart_s(rng.uniform(0.0, entry), rng.choice([0.0, 4.5, -np.inf]), rng.choice([0.0, 4.5, 7.5]))
+            assert not any(a - NODE_CLEARANCE_M < front < b for _, a, b, normal in spans if not normal)
