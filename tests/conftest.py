@@ -4,6 +4,17 @@ from sumo_bridge import TEST_NET, TRAIN_NET
 from sumo_bridge.junction import Junction
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _net_cache(tmp_path_factory):
+    """Cut-out city neighbourhoods (sumo_bridge.localnet) go to a temporary cache, never the
+    user's; subprocesses inherit it."""
+    import os
+    mp = pytest.MonkeyPatch()
+    mp.setenv("GCIL_SUMO_CACHE", str(tmp_path_factory.mktemp("nets")))
+    yield
+    mp.undo()
+
+
 @pytest.fixture(scope="session")
 def sim():
     """One libsumo simulation for the whole session (libsumo: one per process)."""
