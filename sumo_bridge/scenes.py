@@ -469,7 +469,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
             pos = ego_pos - gap
         else:
             pos = am.entry_s_m - draw * fit.scales[k]
-        pos = am.depart_s(pos, length, length)
+        pos = am.depart_s(pos, -math.inf, length)  # off a node: back only (forward could close on the ego)
         if pos < length or pos > am.entry_s_m:
             continue  # no room for it where its arm begins
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
