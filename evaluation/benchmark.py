@@ -311,6 +311,10 @@ def _cut_nets(net: Path, sites) -> None:
               "(cached for the next run)", file=sys.stderr)
 
 
+NO_MOVEMENT = "the approach has no "
+"""How a site's skipped scene without the ego's command starts (not counted as unplayable)."""
+
+
 def _site(junction, approach, densities: list[str], commands: list[str]) -> Site:
     from sumo_bridge.scenes import get_scene, scene_fit, scene_name
     cells, skipped = [], []
@@ -318,7 +322,7 @@ def _site(junction, approach, densities: list[str], commands: list[str]) -> Site
         for c in commands:
             name = scene_name(d, c)
             if c not in approach.movements:
-                skipped.append((name, f"no {c} movement from {approach.edge_id}"))
+                skipped.append((name, f"{NO_MOVEMENT}{c} movement from {approach.edge_id}"))
                 continue
             reason = scene_fit(get_scene(name), junction, approach.edge_id).reason
             if reason:
@@ -355,7 +359,7 @@ def _sites(args, net: Path, densities: list[str], commands: list[str]) -> list[S
         print(f"note: {len(bad)} junction(s) left out, they cannot be read: {'; '.join(bad[:3])}", file=sys.stderr)
     if len(sites) > 1:
         played = sum(len(s.cells) for s in sites)
-        total = played + sum(1 for s in sites for _, why in s.skipped if not why.startswith("no "))
+        total = played + sum(1 for s in sites for _, why in s.skipped if not why.startswith(NO_MOVEMENT))
         print(f"note: {len(sites)} (junction, approach) sites; {played} of {total} (site, scene) cells whose command "
               "exists can be played, the rest are left out (`author.py check NET --all` says why)", file=sys.stderr)
         if not played:
