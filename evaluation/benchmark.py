@@ -127,7 +127,8 @@ class Site:
     junction_type: str
     arms: int
     skipped: tuple = ()
-    """(scene, why) of the run's scenes this site cannot play."""
+    """(scene, status, why) of the run's scenes this site does not play (status ``no-command``
+    or ``cannot``, :func:`sumo_bridge.scenes.scene_status`)."""
 
 
 @dataclass(frozen=True)
@@ -311,22 +312,15 @@ def _cut_nets(net: Path, sites) -> None:
               "(cached for the next run)", file=sys.stderr)
 
 
-NO_MOVEMENT = "the approach has no "
-"""How a site's skipped scene without the ego's command starts (not counted as unplayable)."""
-
-
 def _site(junction, approach, densities: list[str], commands: list[str]) -> Site:
-    from sumo_bridge.scenes import get_scene, scene_fit, scene_name
+    from sumo_bridge.scenes import get_scene, scene_name, scene_status
     cells, skipped = [], []
     for d in densities:
         for c in commands:
             name = scene_name(d, c)
-            if c not in approach.movements:
-                skipped.append((name, f"{NO_MOVEMENT}{c} movement from {approach.edge_id}"))
-                continue
-            reason = scene_fit(get_scene(name), junction, approach.edge_id).reason
-            if reason:
-                skipped.append((name, reason.split(": ", 1)[1]))
+            status, reason = scene_status(get_scene(name), junction, approach)
+            if status in ("no-command", "cannot"):
+                skipped.append((name, status, reason))
             else:
                 cells.append((d, c))
     return Site(junction.junction_id, approach.edge_id, tuple(cells), junction.junction_type,
@@ -359,7 +353,7 @@ def _sites(args, net: Path, densities: list[str], commands: list[str]) -> list[S
         print(f"note: {len(bad)} junction(s) left out, they cannot be read: {'; '.join(bad[:3])}", file=sys.stderr)
     if len(sites) > 1:
         played = sum(len(s.cells) for s in sites)
-        total = played + sum(1 for s in sites for _, why in s.skipped if not why.startswith(NO_MOVEMENT))
+        total = played + sum(1 for s in sites for _, status, _ in s.skipped if status == "cannot")
         print(f"note: {len(sites)} (junction, approach) sites; {played} of {total} (site, scene) cells whose command "
               "exists can be played, the rest are left out (`author.py check NET --all` says why)", file=sys.stderr)
         if not played:

@@ -516,15 +516,19 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
             ups[lane.getID()] = _upstream(net, node, lane)
         return ups[lane.getID()]
 
-    def conns(lane):
-        out = []
-        for conn in lane.getOutgoing():
-            command = DIRECTION_TO_COMMAND.get(conn.getDirection())
-            if command is None:
-                continue
-            vias, to_lane = _vias(net, conn)
-            if all(ln.allows(VCLASS) for ln in vias + [to_lane]):
-                out.append((command, conn))
+    usable: dict[str, list] = {}
+
+    def conns(lane):  # (command, connection) a passenger car may take from ``lane``, once per lane
+        out = usable.get(lane.getID())
+        if out is None:
+            out = usable[lane.getID()] = []
+            for conn in lane.getOutgoing():
+                command = DIRECTION_TO_COMMAND.get(conn.getDirection())
+                if command is None:
+                    continue
+                vias, to_lane = _vias(net, conn)
+                if all(ln.allows(VCLASS) for ln in vias + [to_lane]):
+                    out.append((command, conn))
         return out
 
     # every lane-level way between two edges, where there are several: several approach

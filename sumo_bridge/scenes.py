@@ -534,18 +534,24 @@ def coverage(net, junctions: list[str] | None, ego_approach: str | None) -> list
                 preset = get_scene(name)
                 row = {"junction": jid, "type": j.junction_type, "arms": len(j.approaches), "approach": a.edge_id,
                        "scene": name}
-                if preset.command not in a.movements:
-                    rows.append({**row, "status": "no-command", "reason": f"no {preset.command} movement"})
-                    continue
-                fit = scene_fit(preset, j, a.edge_id)
-                if fit.reason:
-                    rows.append({**row, "status": "cannot", "reason": fit.reason.split(": ", 1)[1]})
-                elif fit.adapted:
-                    rows.append({**row, "status": "scaled", "reason": "; ".join(
-                        ([f"ego x{fit.ego_scale:.2f}"] if fit.ego_scale < 1 else []) + list(fit.left_out))})
-                else:
-                    rows.append({**row, "status": "fits", "reason": ""})
+                status, reason = scene_status(preset, j, a)
+                rows.append({**row, "status": status, "reason": reason})
     return rows
+
+
+def scene_status(preset: ScenePreset, junction: Junction, approach) -> tuple[str, str]:
+    """``(status, reason)`` of ``preset`` with the ego on ``approach`` (an
+    :class:`~sumo_bridge.junction.Approach`): ``no-command``, ``cannot`` (why), ``scaled``
+    (start ranges shrunk or agents left out: which) or ``fits``; what ``check --all`` tables
+    and what the benchmark plays (every scene but ``no-command`` and ``cannot``)."""
+    if preset.command not in approach.movements:
+        return "no-command", f"no {preset.command} movement"
+    fit = scene_fit(preset, junction, approach.edge_id)
+    if fit.reason:
+        return "cannot", fit.reason.split(": ", 1)[1]
+    if fit.adapted:
+        return "scaled", "; ".join(([f"ego x{fit.ego_scale:.2f}"] if fit.ego_scale < 1 else []) + list(fit.left_out))
+    return "fits", ""
 
 
 # --- randomised traffic -----------------------------------------------------------------
