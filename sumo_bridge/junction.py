@@ -518,18 +518,10 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
 
     usable: dict[str, list] = {}
 
-    def conns(lane):  # (command, connection) a passenger car may take from ``lane``, once per lane
-        out = usable.get(lane.getID())
-        if out is None:
-            out = usable[lane.getID()] = []
-            for conn in lane.getOutgoing():
-                command = DIRECTION_TO_COMMAND.get(conn.getDirection())
-                if command is None:
-                    continue
-                vias, to_lane = _vias(net, conn)
-                if all(ln.allows(VCLASS) for ln in vias + [to_lane]):
-                    out.append((command, conn))
-        return out
+    def conns(lane):
+        if lane.getID() not in usable:
+            usable[lane.getID()] = _usable(net, lane)
+        return usable[lane.getID()]
 
     # every lane-level way between two edges, where there are several: several approach
     # lanes, or one approach lane fanning out to several exit lanes (SUMO's vehicle picks
@@ -562,6 +554,20 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
     px, py, _ = arm.point_at(max(0.0, arm.length - 20.0))
     bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
     return Approach(edge.getID(), bearing, first.getLength(), len(road), movements, arm.length)
+
+
+def _usable(net, lane) -> list:
+    """(command, connection) of every way through the junction a passenger car may take from
+    ``lane`` (every lane of it, internal ones and the exit, allows the class)."""
+    out = []
+    for conn in lane.getOutgoing():
+        command = DIRECTION_TO_COMMAND.get(conn.getDirection())
+        if command is None:
+            continue
+        vias, to_lane = _vias(net, conn)
+        if all(ln.allows(VCLASS) for ln in vias + [to_lane]):
+            out.append((command, conn))
+    return out
 
 
 def _movement(net, node, command, lane, conn, upstream, lanes: _Lanes) -> Movement:
