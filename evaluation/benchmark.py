@@ -111,7 +111,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
                     help="write no traces.csv.gz (tables only; plots.py needs the traces)")
     ap.add_argument("--trial-wall-s", type=float, default=DEFAULT_TRIAL_WALL_S,
                     help=f"wall-clock seconds a trial may take before it becomes an error row (a policy that "
-                         f"stalls); default {DEFAULT_TRIAL_WALL_S:.0f}, recorded in run.json")
+                         f"stalls; checked between steps, and with two or more workers a worker stuck inside "
+                         f"one call is ended a little later); default {DEFAULT_TRIAL_WALL_S:.0f}, recorded in run.json")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
     return ap.parse_args(argv)
 
@@ -506,8 +507,11 @@ def _run_serial(pending, record, inflight: Path) -> None:
         (inflight / str(os.getpid())).unlink(missing_ok=True)
 
 
-def _pool_once(pending, record, workers: int, inflight: Path) -> bool:
-    """Run ``pending`` in worker processes; False if a worker died (the rest stay pending)."""
+def _pool_once(pending, record, workers: int, inflight: Path) -> str:
+    """Run ``pending`` in worker processes: "ok" when all were played, "died" if a worker
+    died (the rest stay pending), "stalled" if the watchdog ended a worker whose trial hung
+    inside one call (that trial recorded as an error row). However it ends, interrupted
+    too, no worker outlives it."""
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     from concurrent.futures.process import BrokenProcessPool
@@ -515,22 +519,71 @@ def _pool_once(pending, record, workers: int, inflight: Path) -> bool:
     from evaluation.runner import _init_worker, run_tracked
     ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)),
                              mp_context=mp.get_context("spawn"), initializer=_init_worker)
-    ok = True
+    by_key = {j.key: j for j in pending}
+    state, clean = "ok", False
     try:
         waiting = {ex.submit(run_tracked, j, str(inflight)) for j in pending}
         while waiting:
             finished, waiting = wait(waiting, timeout=1.0, return_when=FIRST_COMPLETED)
             for f in finished:
                 record(*f.result())
-            if not finished and _a_worker_died(ex):
-                raise BrokenProcessPool("a worker process died")
+            if not finished:
+                if _end_stalled(ex, inflight, by_key, record):
+                    state = "stalled"
+                    raise BrokenProcessPool("the watchdog ended a worker")
+                if _a_worker_died(ex):
+                    raise BrokenProcessPool("a worker process died")
+        clean = True
     except BrokenProcessPool:
-        ok = False
-        for proc in list((getattr(ex, "_processes", None) or {}).values()):
-            proc.kill()  # the pool's queues may be left locked by the dead worker: end every worker
-    finally:
-        ex.shutdown(wait=ok, cancel_futures=True)
-    return ok
+        state = "stalled" if state == "stalled" else "died"
+    finally:  # the pool's queues may be left locked by a dead worker, a policy may hang: end every worker
+        _end_workers(ex, grace_s=10.0 if clean else 0.0)
+    return state
+
+
+STALL_GRACE_S = 5.0
+"""A worker whose trial has run longer than its ``--trial-wall-s`` plus this (or a quarter
+of the limit, whichever is more) is stuck inside one call (the limit itself is checked
+between steps): the watchdog ends it and the trial becomes an error row."""
+
+
+def stall_limit_s(wall_limit_s: float) -> float:
+    return wall_limit_s + max(STALL_GRACE_S, 0.25 * wall_limit_s)
+
+
+def _end_stalled(ex, inflight: Path, jobs: dict, record) -> bool:
+    """Kill the workers whose trial (noted in ``inflight`` as it started) has run past
+    :func:`stall_limit_s`; each such trial is recorded as an error row. Whether any was."""
+    from evaluation.runner import stalled_row
+    procs = {p.pid: p for p in list((getattr(ex, "_processes", None) or {}).values())}
+    now, ended = time.time(), False
+    for f in list(inflight.glob("*")):
+        try:
+            pid, started, key = int(f.name), f.stat().st_mtime, tuple(json.loads(f.read_text()))
+        except (OSError, ValueError, TypeError):
+            continue
+        job = jobs.get(key)
+        if job is None or pid not in procs or job.wall_limit_s is None:
+            continue
+        if now - started > stall_limit_s(job.wall_limit_s):
+            procs[pid].kill()
+            f.unlink(missing_ok=True)
+            record(*stalled_row(job, now - started))
+            ended = True
+    return ended
+
+
+def _end_workers(ex, grace_s: float) -> None:
+    """Shut the pool down; workers still alive after ``grace_s`` (a policy thread that keeps
+    one alive, a trial stuck in pure Python after an interrupt) are killed."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    ex.shutdown(wait=False, cancel_futures=True)
+    deadline = time.monotonic() + grace_s
+    for proc in procs:
+        proc.join(max(0.0, deadline - time.monotonic()))
+        if proc.exitcode is None:
+            proc.kill()
+            proc.join(5.0)
 
 
 def _a_worker_died(ex) -> bool:
@@ -543,23 +596,26 @@ def _a_worker_died(ex) -> bool:
 def _run_pool(pending, record, workers: int, inflight: Path, done: dict, deaths: dict) -> bool:
     """Run ``pending`` in worker processes. When a worker dies, the trials it was playing
     (``inflight``) are retried in a new pool, each up to :data:`RETRIES` times, then
-    become ``error`` rows (as on Ray); False only if workers die without a trial to blame."""
+    become ``error`` rows (as on Ray); False only if workers die without a trial to blame.
+    A worker ended by the watchdog blames no other trial."""
     from evaluation.runner import died_row, read_inflight
     from gcil.parallel import RETRIES
     blameless = 0
     while pending:
         for f in inflight.glob("*"):
             f.unlink(missing_ok=True)
-        if _pool_once(pending, record, workers, inflight):
+        state = _pool_once(pending, record, workers, inflight)
+        if state == "ok":
             return True
-        suspects = {k for k in read_inflight(inflight) if k not in done}
-        blameless = 0 if suspects else blameless + 1
-        if blameless > RETRIES:
-            return False
-        for k in suspects:
-            deaths[k] = deaths.get(k, 0) + 1
-        for j in [j for j in pending if j.key not in done and deaths.get(j.key, 0) > RETRIES]:
-            record(*died_row(j, deaths[j.key]))
+        if state == "died":
+            suspects = {k for k in read_inflight(inflight) if k not in done}
+            blameless = 0 if suspects else blameless + 1
+            if blameless > RETRIES:
+                return False
+            for k in suspects:
+                deaths[k] = deaths.get(k, 0) + 1
+            for j in [j for j in pending if j.key not in done and deaths.get(j.key, 0) > RETRIES]:
+                record(*died_row(j, deaths[j.key]))
         pending = [j for j in pending if j.key not in done]
     return True
 
@@ -651,6 +707,9 @@ def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> i
     print(R.format_table2(summary) if p.ablation else R.format_table1(summary))
     if sites:
         print(R.format_sites([r for r in rows if r["outcome"] != "error"], sites))
+    clamped = R.format_clamped(rows)
+    if clamped:
+        print(clamped, file=sys.stderr)
     errors = meta["outcomes"].get("error", 0)
     print(f"{len(rows)} trials in {meta['wall_s_last_session']} s with {p.workers} workers"
           + f"; results in {_label(out)}")
@@ -731,4 +790,5 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    from sumo_bridge.cli import leave
+    leave(main())

@@ -31,7 +31,11 @@ SITE_FIELDS = ("junction", "approach")
 """Where a trial was played: the junction id and the ego's approach edge (files written
 before runs could play several junctions have neither: read as empty)."""
 TRIAL_FIELDS = TRIAL_KEY + ("seed", "outcome", "nav_time_s", "steps", "net", "scene", "collision_with",
-                            "collision_vclass", "collision_kind", "sumo_collision_step", "error", "wall_s")
+                            "collision_vclass", "collision_kind", "sumo_collision_step", "clamped_steps", "error",
+                            "wall_s")
+LATER_FIELDS = SITE_FIELDS + ("clamped_steps",)
+"""Columns files written by earlier versions lack: read as empty (``clamped_steps``: the
+steps whose action was outside [-1, 1] and applied clipped; empty where not counted)."""
 WALL_CLOCK_FIELDS = ("wall_s",)
 TRACE_FIELDS = TRIAL_KEY + ("actor", "t_s", "x", "y", "yaw", "speed", "steer", "throttle")
 N_KEY = len(TRIAL_KEY)
@@ -104,7 +108,7 @@ def read_trials(path: Path) -> list[dict]:
         if len(values) != len(header):
             continue
         r = dict(zip(header, values))
-        for k in SITE_FIELDS:
+        for k in LATER_FIELDS:
             r.setdefault(k, "")
         if any(r.get(k) is None for k in TRIAL_FIELDS) or r["outcome"] not in OUTCOMES:
             continue
@@ -114,6 +118,8 @@ def read_trials(path: Path) -> list[dict]:
             for k in ("nav_time_s", "steps", "wall_s"):
                 if r[k] != "":
                     float(r[k])
+            if r["clamped_steps"] != "":
+                int(r["clamped_steps"])
         except ValueError:
             continue
         rows.append(r)
@@ -397,3 +403,20 @@ def format_sites(rows: list[dict], sites: list[dict]) -> str:
             lines.append(f"{m}: below the blind driver at {len(below)} of {len(blind)} junctions"
                          + (f" ({', '.join(below[:6])})" if below else ""))
     return "\n".join(lines)
+
+
+def format_clamped(rows: list[dict]) -> str:
+    """One note line per method whose actions were clipped into [-1, 1] in some trials
+    (``clamped_steps``), or "" when none were: a policy's out-of-range outputs are never silent."""
+    per: dict[str, list[int]] = {}
+    for r in rows:
+        n = int(r.get("clamped_steps") or 0)
+        if n:
+            per.setdefault(_label_method(r), []).append(n)
+    return "\n".join(f"note: {m}: actions outside [-1, 1] were applied clipped in {len(v)} trial(s), {sum(v)} "
+                     f"step(s) in all (most in one trial: {max(v)}); see the clamped_steps column"
+                     for m, v in per.items())
+
+
+def _label_method(row: dict) -> str:
+    return row["method"] + (f" ({row['graph']})" if row.get("graph") else "")

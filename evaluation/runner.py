@@ -162,7 +162,8 @@ def _run_job(job: Job) -> tuple[dict, list[tuple]]:
                         wall_limit_s=job.wall_limit_s)
         row.update(outcome=res.outcome, nav_time_s=res.nav_time_s, steps=res.steps,
                    collision_with=res.collision_with, collision_vclass=res.collision_vclass,
-                   collision_kind=res.collision_kind, sumo_collision_step=res.sumo_collision_step, error="")
+                   collision_kind=res.collision_kind, sumo_collision_step=res.sumo_collision_step,
+                   clamped_steps=res.clamped_steps, error="")
         if job.traces and res.log is not None:
             k = job.key
             for t, steer, thr, x, y, yaw, v in res.log:
@@ -189,8 +190,11 @@ def _run_job(job: Job) -> tuple[dict, list[tuple]]:
 def run_tracked(job: Job, inflight: str) -> tuple[dict, list[tuple]]:
     """:func:`run_job`, the trial's key written to ``inflight/<pid>`` first: when a worker
     process dies (a segfault in a policy, a kill), the run reads which trial it was playing."""
-    Path(inflight, str(os.getpid())).write_text(json.dumps(list(job.key)))
-    return run_job(job)
+    note = Path(inflight, str(os.getpid()))
+    note.write_text(json.dumps(list(job.key)))  # its time: when the trial started (the watchdog reads it)
+    out = run_job(job)
+    note.unlink(missing_ok=True)  # not in finally: a process that dies mid-trial leaves it
+    return out
 
 
 def read_inflight(inflight: Path) -> set[tuple]:
@@ -208,6 +212,15 @@ def died_row(job: Job, deaths: int) -> tuple[dict, list]:
     """The error row of a trial whose worker process died every time it played it."""
     row = {**base_row(job), "outcome": "error", "steps": 0, "wall_s": 0.0, "worker": "",
            "error": f"the worker process died playing this trial ({deaths} times; a crash in the policy or SUMO)"}
+    return row, []
+
+
+def stalled_row(job: Job, ran_s: float) -> tuple[dict, list]:
+    """The error row of a trial the watchdog ended: stuck inside one call (of the policy or
+    SUMO) past its wall-clock limit, where the limit's check between steps cannot see it."""
+    row = {**base_row(job), "outcome": "error", "steps": 0, "wall_s": round(ran_s, 1), "worker": "",
+           "error": f"the trial took more than its {job.wall_limit_s:g} s of wall-clock time (--trial-wall-s) "
+                    f"inside one call of the policy or SUMO; its worker was ended after {ran_s:.0f} s"}
     return row, []
 
 

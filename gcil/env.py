@@ -53,7 +53,8 @@ id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
 ``collision_with`` (after a collision), ``expert_action`` (the expert's (steer,
 throttle) for the returned observation, float64 so that driving by it replays the expert exactly; zeros after the last step; off with
 ``expert=False``), ``seed``, ``scene``, ``step``, ``t_s``, ``s_m`` (arc length along the
-reference path) and ``goal_s_m``. ``env.unwrapped.observation`` is the bridge's
+reference path), ``goal_s_m`` and ``clamped_steps`` (steps so far whose action was outside
+[-1, 1], applied clipped). ``env.unwrapped.observation`` is the bridge's
 :class:`~sumo_bridge.episode.Observation` (privileged state included), for policies
 written against the benchmark's ``act(observation, command)`` interface.
 
@@ -286,7 +287,8 @@ class JunctionEnv(gym.Env):
         res = loop.res
         info = {"outcome": loop.outcome, "collision_kind": res.collision_kind, "collision_with": res.collision_with,
                 "seed": spec.seed, "scene": spec.scene, "step": loop.k,
-                "t_s": loop.k * self.trial_cfg.step_length_s, "s_m": loop.proj.s_m, "goal_s_m": spec.goal_s_m}
+                "t_s": loop.k * self.trial_cfg.step_length_s, "s_m": loop.proj.s_m, "goal_s_m": spec.goal_s_m,
+                "clamped_steps": res.clamped_steps}
         if self._expert is not None:
             if obs is None:
                 info["expert_action"] = np.zeros(2)

@@ -29,6 +29,29 @@ def guarded(main: Callable[..., int]) -> Callable[..., int]:
     return run
 
 
+def leave(status: int, wait_s: float = 2.0) -> None:
+    """Exit with ``status`` once the work is done, even when a thread a user's policy
+    started (not a daemon) would keep the interpreter alive: such threads get ``wait_s``,
+    then the process ends without them (files are closed by then; a note says so)."""
+    import threading
+    stray = [t for t in threading.enumerate() if t is not threading.main_thread() and not t.daemon]
+    if stray:
+        import time
+        deadline = time.monotonic() + wait_s
+        for t in stray:
+            t.join(max(0.0, deadline - time.monotonic()))
+        alive = [t.name for t in stray if t.is_alive()]
+        if alive:
+            print(f"note: ended with {len(alive)} thread(s) still running ({', '.join(alive[:3])}), started by "
+                  "the policy", file=sys.stderr)
+            import atexit
+            atexit._run_exitfuncs()  # what a normal exit runs (a local Ray's shutdown, ...)
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(status)
+    sys.exit(status)
+
+
 def add_parallel_options(ap, what: str, default_workers: int | None, executors: bool = True) -> None:
     """``--workers`` (and with ``executors`` ``--executor`` / ``--address``), declared once for
     every tool that plays trials in parallel: the benchmark, the collector, DAgger's rollouts,

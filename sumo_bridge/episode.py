@@ -157,6 +157,8 @@ class TrialResult:
     """First step at which SUMO itself reported a collision involving the ego."""
     sumo_collision_with: str | None = None
     min_goal_distance_m: float = math.inf
+    clamped_steps: int = 0
+    """Steps whose action had a value outside [-1, 1] (applied clipped to the range)."""
     message: str = ""
     loop_wall_s: float = 0.0
     """Wall-clock time of the closed loop, excluding reset and spawn (s)."""
@@ -524,6 +526,8 @@ class TrialLoop:
         """Apply one action and step; the next observation, or None when the trial ended."""
         if self.outcome is not None:
             raise SimulationError(f"trial {self.spec.scene} seed {self.spec.seed} has ended ({self.outcome})")
+        if steer > 1.0 or steer < -1.0 or throttle > 1.0 or throttle < -1.0:
+            self.res.clamped_steps += 1  # the bicycle model clips it: counted, never silent
         ego = self.ego = kin_step(self.ego, steer, throttle, self.ego_cfg, self.dt)
         half = self.half_len
         self._move(EGO_ID, "", 0, ego.x + half * math.cos(ego.yaw), ego.y + half * math.sin(ego.yaw),

@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 import torch
 
+from helpers import BENCH as BENCH_CMD
 from helpers import REPO, bench, one_line_exit_2
 
 POLICIES = textwrap.dedent("""
@@ -50,6 +51,9 @@ POLICIES = textwrap.dedent("""
     def blind():
         return Wrapped(lambda a: a)
 
+    def loud():
+        return Wrapped(lambda a: (a[0], 2.0))  # finite, out of range: applied clipped, counted
+
     def exits():
         raise SystemExit(0)
 
@@ -79,13 +83,29 @@ def test_a_non_finite_action_is_an_error_row_naming_the_step(policies, tmp_path)
 
 def test_numpy_and_torch_actions_play_as_floats(policies, tmp_path):
     out = tmp_path / "run"
-    res = bench(*ONE, "--method", *(f"{policies}:{f}" for f in ("float32", "array", "tensor", "blind")),
+    res = bench(*ONE, "--method", *(f"{policies}:{f}" for f in ("float32", "array", "tensor", "blind", "loud")),
                 "--out", str(out))
     assert res.returncode == 0, res.stderr
     t = pd.read_csv(out / "trials.csv")
-    assert len(t) == 8 and (t["outcome"] != "error").all(), t["error"]
+    assert len(t) == 10 and (t["outcome"] != "error").all(), t["error"]
     # the same trials for every form of the action (float32 rounding may change a trajectory, never the loop)
     assert len({tuple(s) for s in t.groupby("method")["seed"].apply(list)}) == 1
+    loud = t["method"].str.endswith(":loud")
+    assert (t.loc[loud, "clamped_steps"] == t.loc[loud, "steps"]).all() and (t.loc[loud, "steps"] > 0).all()
+    assert (t.loc[~loud, "clamped_steps"] == 0).all()
+    note = [ln for ln in res.stderr.splitlines() if "outside [-1, 1]" in ln]
+    assert len(note) == 1 and ":loud: " in note[0] and "in 2 trial(s)" in note[0], res.stderr
+
+
+def test_a_trials_file_from_before_the_clamped_column_reads_it_as_empty(tmp_path):
+    from evaluation.report import TRIAL_FIELDS, read_trials, write_csv
+    row = {k: "" for k in TRIAL_FIELDS} | {"method": "blind", "density": "easy", "command": "left", "trial": "0",
+                                           "seed": "7", "outcome": "success", "steps": "12", "clamped_steps": "3"}
+    old = [k for k in TRIAL_FIELDS if k not in ("clamped_steps", "junction", "approach")]
+    write_csv(tmp_path / "old.csv", old, [row])
+    write_csv(tmp_path / "new.csv", TRIAL_FIELDS, [row])
+    assert [r["clamped_steps"] for r in read_trials(tmp_path / "old.csv")] == [""]
+    assert [r["clamped_steps"] for r in read_trials(tmp_path / "new.csv")] == ["3"]
 
 
 def _nan_checkpoint(tmp_path, what):
@@ -410,6 +430,84 @@ def test_a_trial_past_its_wall_clock_limit_is_an_error_row(tmp_path):
     t = pd.read_csv(out / "trials.csv")
     assert (t["outcome"] == "error").all() and t["error"].str.contains("more than its 1 s of wall-clock").all()
     assert json.loads((out / "run.json").read_text())["config"]["trial_wall_s"] == 1.0
+
+
+HANGS = textwrap.dedent("""
+    import threading
+    import time
+
+    from sumo_bridge.policies import BlindPolicy
+
+    class Stuck:
+        def __init__(self, how):
+            self.inner, self.how = BlindPolicy(), how
+
+        def act(self, obs, command):
+            if obs.step == 3:
+                if self.how == "sleep":
+                    time.sleep(3600)  # inside one call: the check between steps never comes
+                while True:  # pure Python
+                    pass
+            return self.inner.act(obs, command)
+
+    def sleeps():
+        return Stuck("sleep")
+
+    def spins():
+        return Stuck("spin")
+
+    def threaded():
+        threading.Thread(target=time.sleep, args=(3600,), name="policy-helper").start()  # not a daemon
+        return BlindPolicy()
+""")
+
+
+@pytest.fixture(scope="module")
+def hangs(tmp_path_factory):
+    path = tmp_path_factory.mktemp("hang") / "hangs.py"
+    path.write_text(HANGS)
+    return path
+
+
+def test_a_worker_stuck_inside_one_call_is_ended_and_its_trial_an_error_row(hangs, tmp_path):
+    out = tmp_path / "run"
+    res = bench("--density", "easy", "--command", "left", "--trials", "2", "--workers", "2", "--quiet",
+                "--method", f"{hangs}:sleeps", "blind", "--trial-wall-s", "1", "--out", str(out), timeout=240)
+    assert res.returncode == 3, res.stderr
+    t = pd.read_csv(out / "trials.csv", keep_default_na=False)
+    stuck = t[t["method"].str.endswith(":sleeps")]
+    assert len(stuck) == 2 and (stuck["outcome"] == "error").all(), stuck
+    assert stuck["error"].str.contains("inside one call of the policy or SUMO; its worker was ended").all()
+    assert (t.loc[t["method"] == "blind", "outcome"] != "error").all() and len(t) == 4
+
+
+def test_sigterm_ends_workers_stuck_in_pure_python(hangs, tmp_path):
+    import signal
+    import time
+    from helpers import children, left_behind
+    proc = subprocess.Popen(BENCH_CMD + ["--density", "easy", "--command", "left", "--trials", "4", "--workers", "2",
+                                         "--quiet", "--method", f"{hangs}:spins", "--out", str(tmp_path / "run")],
+                            cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    deadline, inflight = time.time() + 60, tmp_path / "run" / ".inflight"
+    while time.time() < deadline and len(list(inflight.glob("*"))) < 2:
+        time.sleep(0.2)  # until both workers are inside their trials
+    time.sleep(1.0)
+    kids = children(proc.pid)
+    proc.send_signal(signal.SIGTERM)
+    err = proc.communicate(timeout=60)[1]
+    assert proc.returncode == 143 and "Traceback" not in err, err
+    assert kids and not left_behind(kids)
+
+
+@pytest.mark.parametrize("workers", ["1", "2"])
+def test_a_policy_thread_does_not_keep_the_run_alive(hangs, tmp_path, workers):
+    out = tmp_path / "run"
+    res = bench(*ONE[:-3], "--workers", workers, "--quiet", "--method", f"{hangs}:threaded", "--out", str(out),
+                timeout=120)
+    assert res.returncode == 0, res.stderr
+    assert len(pd.read_csv(out / "trials.csv")) == 2
+    if workers == "1":  # in this process: said; in workers: they are ended with the pool
+        assert "thread(s) still running (policy-helper" in res.stderr
 
 
 def test_a_folder_from_before_the_wall_clock_limit_resumes(policies, tmp_path):
