@@ -241,16 +241,22 @@ def _play(entries, make_recorder, ego_cfg, trial_cfg, sim) -> list:
     """Play ``entries`` of a plan in ``sim``: per episode (rows, outcome) or (None, the
     SUMO error) for one SUMO cannot play."""
     from sumo_bridge.episode import run_trial
-    from sumo_bridge.errors import SimulationError
+    from sumo_bridge.errors import SceneError, SimulationError
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import make_trial
+    from sumo_bridge.sim import sumo_quiet
 
     out = []
     for n, net, preset, trial_seed, i, jid, app in entries:
-        spec = make_trial(preset, Junction.from_net(net, jid), trial_seed, trial_cfg, ego=app)
+        try:
+            spec = make_trial(preset, Junction.from_net(net, jid), trial_seed, trial_cfg, ego=app)
+        except SceneError as exc:  # a sampled scene this site cannot hold: no episode, said in the summary
+            out.append((None, str(exc)))
+            continue
         recorder = make_recorder(n, preset, i)
         try:
-            res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
+            with sumo_quiet():  # SUMO's notes on insertions it refuses (handled by the episode)
+                res = run_trial(sim, spec, recorder, ego_cfg, trial_cfg, record=False)
         except SimulationError as exc:
             out.append((None, str(exc)))
             continue

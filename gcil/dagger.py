@@ -71,22 +71,6 @@ class MixtureRecorder(Recorder):
         return self.learner.act_features(x_ego, x_agents, obs.positions(), command), True
 
 
-def concat(datasets: list[dict]) -> dict:
-    """One dataset's arrays from several (episode and agent indices renumbered)."""
-    out: dict[str, list] = {}
-    ep0, row0 = 0, 0
-    for arrays in datasets:
-        for k, v in arrays.items():
-            if k == "episode":
-                v = v + ep0
-            elif k == "agent_offsets":
-                v = (v + row0)[1:] if out.get(k) else v + row0
-            out.setdefault(k, []).append(v)
-        ep0 += len(arrays["episode_seed"])
-        row0 += len(arrays["agent_features"])
-    return {k: np.concatenate(v) for k, v in out.items()}
-
-
 class MixtureFactory:
     """The recorder of each DAgger episode: the beta-mixture of the expert and the
     learner at ``checkpoint``, its draws keyed by (seed, iteration, net, episode), so they
@@ -234,7 +218,7 @@ def run(args, argv: list[str]) -> list[dict]:
             beta = args.beta ** i
             base = D.load(args.data if i == 0 else out / f"data-{i - 1}.npz")
             fresh = {} if i == 0 else _rollouts(args, out / f"iter-{i - 1}.pt", beta, i)
-            arrays = base.arrays if i == 0 else concat([base.arrays, fresh])
+            arrays = base.arrays if i == 0 else D.concat([base.arrays, fresh])
             meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i}
             D.save(out / f"data-{i}.npz", arrays, meta)
             if i == 0 and args.init:

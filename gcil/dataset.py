@@ -118,3 +118,38 @@ def load(path: str | Path) -> Dataset:
         raise DatasetError(f"{path} has an unknown dataset schema (version {meta.get('schema_version')!r}, "
                            f"expected {SCHEMA_VERSION})")
     return Dataset(arrays, meta)
+
+
+def concat(datasets: list[dict]) -> dict:
+    """One dataset's arrays from several (episode and agent indices renumbered); an
+    optional array is kept only when every part has it."""
+    keys = [k for k in datasets[0] if all(k in a for a in datasets)]
+    out: dict[str, list] = {k: [] for k in keys}
+    ep0, row0 = 0, 0
+    for arrays in datasets:
+        for k in keys:
+            v = arrays[k]
+            if k == "episode":
+                v = v + ep0
+            elif k == "agent_offsets":
+                v = (v + row0)[1:] if out[k] else v + row0
+            out[k].append(v)
+        ep0 += len(arrays["episode_seed"])
+        row0 += len(arrays["agent_features"])
+    return {k: np.concatenate(v) for k, v in out.items()}
+
+
+def load_many(paths: list) -> Dataset:
+    """Several dataset files as one (:func:`concat`, in the order given); ``meta`` is the
+    first file's, with ``parts``: each file's path, SHA-256, episodes and command line."""
+    parts = [load(p) for p in paths]
+    if len(parts) == 1:
+        return parts[0]
+    feats = {json.dumps({k: v for k, v in d.meta.items() if k.endswith("_features")}, sort_keys=True) for d in parts}
+    if len(feats) > 1:
+        raise DatasetError(f"{', '.join(map(str, paths))} hold different feature definitions; "
+                           "collect them with the same gcil version")
+    meta = dict(parts[0].meta)
+    meta["parts"] = [{"path": str(p), "sha256": file_hash(p), "episodes": d.num_episodes,
+                      "made_by": d.meta.get("made_by")} for p, d in zip(paths, parts)]
+    return Dataset(concat([d.arrays for d in parts]), meta)

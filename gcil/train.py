@@ -261,12 +261,18 @@ def check_values(ds: D.Dataset, data_path: Path, feature_set: str) -> None:
                             f"{int(np.argwhere(bad)[0][0])}); collect the data again")
 
 
-def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainConfig,
+def train(data_path: Path | list[Path], kind: str, graph: str | None, out: Path, cfg: TrainConfig,
           argv: list[str], progress: bool = True, feature_set: str = "paper", hparams: dict | None = None) -> dict:
-    ds = D.load(data_path)
+    """Train one checkpoint on ``data_path`` (a dataset file, or several trained on as one)."""
+    paths = [Path(p) for p in data_path] if isinstance(data_path, (list, tuple)) else [Path(data_path)]
+    ds = D.load_many(paths)
     check_features(ds, feature_set)
-    check_values(ds, data_path, feature_set)
-    digest = D.file_hash(data_path)
+    check_values(ds, " + ".join(map(str, paths)), feature_set)
+    if len(paths) == 1:
+        source = {"path": str(paths[0]), "sha256": D.file_hash(paths[0])}
+    else:
+        source = {"path": [p["path"] for p in ds.meta["parts"]], "sha256": [p["sha256"] for p in ds.meta["parts"]],
+                  "parts": ds.meta["parts"]}
     rng = np.random.default_rng(cfg.seed)
     torch.manual_seed(cfg.seed)
     gen = torch.Generator().manual_seed(cfg.seed)
@@ -289,7 +295,7 @@ def train(data_path: Path, kind: str, graph: str | None, out: Path, cfg: TrainCo
                         f"(see {curve_path}); check the data's features and labels or give a smaller --lr")
     model.load_state_dict(best_state)
     meta = {"made_by": "python -m gcil.train " + " ".join(argv), "train_config": asdict(cfg),
-            "dataset": {"path": str(data_path), "sha256": digest, "steps": ds.num_steps,
+            "dataset": {**source, "steps": ds.num_steps,
                         "episodes": ds.num_episodes, "collected_by": ds.meta.get("made_by")},
             "split": {"train_steps": int(train_mask.sum()), "val_steps": int(val_mask.sum()),
                       "val_episodes": sorted(int(e) for e in np.unique(ds["episode"][val_mask]))},
@@ -405,7 +411,8 @@ def add_model_options(ap: argparse.ArgumentParser, model_default: str | None = N
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(prog="python -m gcil.train", description=__doc__.splitlines()[0])
-    ap.add_argument("--data", required=True, help="dataset from `python -m gcil.collect`")
+    ap.add_argument("--data", required=True, nargs="+", help="dataset from `python -m gcil.collect`; several: "
+                    "trained on as one (episodes of every file, in the order given)")
     add_model_options(ap)
     ap.add_argument("--out", required=True, help="checkpoint file to write (.pt)")
     d = TrainConfig()
@@ -440,7 +447,7 @@ def main(argv: list[str] | None = None) -> int:
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)
     try:
-        res = train(Path(args.data), kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features,
+        res = train([Path(d) for d in args.data], kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features,
                     hparams=hparams)
     except OSError as exc:
         curve = out.with_name(out.name + ".curve.csv")

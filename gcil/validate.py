@@ -1,6 +1,7 @@
 """Score checkpoints in closed loop on validation junctions, to choose among them.
 
     python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv] [--by-scene]
+    python -m gcil.validate CKPT... --val-net CITY... --junction all --ego-approach all [--sample N]
     python -m gcil.validate --summary out.csv... [--out table.md]
 
 Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
@@ -45,31 +46,38 @@ def check_held_out(nets: list[str]) -> None:
             raise ConfigError(f"validation net {net} not found; give .net.xml files (e.g. from networks/family.py)")
 
 
-def play(checkpoint: Path, nets: list[str], trials: int, seed: int) -> list[dict]:
-    """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and net): its
-    net, scene, density, outcome and collision kind, in play order."""
+def play(checkpoint: Path, nets: list, trials: int, seed: int) -> list[dict]:
+    """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and site): its
+    net, junction, approach, scene, density, outcome and collision kind, in play order.
+    ``nets``: nets (each its only junction from its default approach) or
+    :func:`gcil.collect.sites` tuples (a junction of a city, an approach)."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
+    from sumo_bridge.localnet import play_net
     from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
-    from sumo_bridge.sim import Simulation
+    from sumo_bridge.sim import Simulation, sumo_quiet
 
     from .policy import LearnedPolicy
     policy = LearnedPolicy.from_checkpoint(checkpoint)
     cfg = TrialConfig()
     out = []
-    with Simulation(nets[0], cfg) as sim:
-        for net in nets:
-            j = Junction.from_net(net)
+    sites = [site if isinstance(site, tuple) else (site, None, None) for site in nets]
+    with Simulation(play_net(sites[0][0], sites[0][1]), cfg) as sim:
+        for net, jid, app in sites:
+            where = play_net(net, jid)  # a city junction plays on its neighbourhood
+            j = Junction.from_net(where, jid)
             for name in TEST_SCENES:
                 preset = get_scene(name)
-                if scene_fit(preset, j).reason:
+                if scene_fit(preset, j, app).reason:
                     continue
                 for t in range(trials):
-                    spec = make_trial(preset, j, seed + 10_000 + t, cfg)
-                    res = run_trial(sim, spec, policy, trial_cfg=cfg, record=False)
-                    out.append({"net": Path(net).name.removesuffix(".net.xml"), "scene": name,
-                                "density": preset.density, "outcome": res.outcome, "kind": res.collision_kind or ""})
+                    spec = make_trial(preset, j, seed + 10_000 + t, cfg, ego=app)
+                    with sumo_quiet():
+                        res = run_trial(sim, spec, policy, trial_cfg=cfg, record=False)
+                    out.append({"net": Path(net).name.removesuffix(".net.xml"), "junction": jid or "",
+                                "approach": app or "", "scene": name, "density": preset.density,
+                                "outcome": res.outcome, "kind": res.collision_kind or ""})
     return out
 
 
@@ -138,6 +146,10 @@ def _score_all(args) -> int:
     if not args.checkpoint or not args.val_net:
         raise ConfigError("give checkpoints and --val-net (or --summary CSV...)")
     check_held_out(args.val_net)
+    from .collect import sites
+    if args.sample is not None and args.sample < 1:
+        raise ConfigError("--sample must be at least 1")
+    where = sites(args.val_net, args.junction, args.ego_approach, args.sample, args.seed)
     from .checkpoint import read
     for c in args.checkpoint:
         read(c)  # every checkpoint readable before the first trial
@@ -152,7 +164,7 @@ def _score_all(args) -> int:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:
-            played = play(Path(c), args.val_net, args.trials, args.seed)
+            played = play(Path(c), where, args.trials, args.seed)
             row = {"checkpoint": c, **score(played)}
             if args.by_scene:
                 print(f"{c} per scene:\n" + by_scene(played), flush=True)
@@ -171,7 +183,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m gcil.validate", description=__doc__.splitlines()[0])
     ap.add_argument("checkpoint", nargs="*", help="checkpoints to score")
     ap.add_argument("--val-net", nargs="+", help="validation junctions (never the test junction or skew)")
-    ap.add_argument("--trials", type=int, default=10, help="seeds per scene and junction (default: 10)")
+    ap.add_argument("--junction", nargs="+", help="junction ids of each --val-net to play, or all (every candidate; "
+                    "a city's junctions play on their neighbourhoods); default: each net's only junction")
+    ap.add_argument("--sample", type=int, help="with --junction: N of them per net, by --seed")
+    ap.add_argument("--ego-approach", help="the ego's approach edge, or all (every approach of each junction); "
+                    "default: the arm nearest south")
+    ap.add_argument("--trials", type=int, default=10, help="seeds per scene and site (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
     ap.add_argument("--csv", help="write the rows here as they finish")
     ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "

@@ -294,6 +294,15 @@ unsignalled junctions, along the straight-on connection a passenger car may use)
 is at least this long (m), ending earlier at a signalled junction, a dead end, a node
 where the road does not go straight on, or the network's edge: enough for every scene's
 start range."""
+SHORT_ARM_M = 25.0
+"""An arm still shorter than this (m) where its road begins at a node it is fed from only
+by turns (the stem of a T, a street that starts at a crossing road) is followed on through
+that node along the right turn into it (the left turn where there is none): the one
+exception to going straight on, so that a street shorter than a car's start range can
+still be played; a signal, a dead end or a U-turn still ends it, and so does a road
+shorter than :data:`TURN_FEEDER_M` (no room for a car) or one that also leads into the
+junction by another arm (the two arms would share lanes)."""
+TURN_FEEDER_M = 10.0
 EXIT_CHAIN_M = 60.0
 """An exit is followed downstream the same way until it is at least this long (m): the
 goal (``TrialConfig.goal_past_junction_m`` past the junction) and the off-route rule
@@ -441,19 +450,30 @@ def _vias(net, conn) -> list:
     return out, to_lane
 
 
-def _pick(conns, lane_of, ref_index: int):
+def _pick(conns, lane_of, ref_index: int, turns: bool = False):
     """The connection a chain follows: straight on (``s``) if any, else the only road
-    there is; nearest ``ref_index`` in lane index, then by id (deterministic). None: the
-    road does not go on unambiguously."""
+    there is, else with ``turns`` the right turn (then the left turn); nearest ``ref_index``
+    in lane index, then by id (deterministic). None: the road does not go on unambiguously."""
     conns = [c for c in conns if c.getDirection() != "t" and lane_of(c).allows(VCLASS)]
     straight = [c for c in conns if c.getDirection() == "s"]
     if straight:
         conns = straight
     elif len({lane_of(c).getEdge().getID() for c in conns}) != 1:
-        return None
+        turn = next((t for d in ("r", "R", "l", "L") if (t := [c for c in conns if c.getDirection() == d])), None)
+        if not turns or turn is None or len({lane_of(c).getEdge().getID() for c in turn}) != 1:
+            return None
+        conns = turn
     if not conns:
         return None
     return min(conns, key=lambda c: (abs(lane_of(c).getIndex() - ref_index), lane_of(c).getID()))
+
+
+def _feeds_another_arm(conn, node, edge) -> bool:
+    """Whether the road ``conn`` comes from leaves junction ``node`` (one of its exits) or
+    also leads into it by another edge than ``edge`` (another arm): an arm turning in from
+    it would share that arm's or exit's lanes, or loop."""
+    feeder = conn.getFrom()
+    return feeder.getFromNode() is node or any(e is not edge and e.getToNode() is node for e in feeder.getOutgoing())
 
 
 def _upstream(net, node, lane) -> list:
@@ -484,6 +504,11 @@ def _chain(net, node, lane, upstream: bool) -> list:
                      if e.getFunction() != "internal" and e.getID() not in seen
                      for c in cs if c.getToLane().getID() == cur.getID()]
             c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
+            if c is None and total < SHORT_ARM_M:  # a short street fed by turns only: the right turn in
+                c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex(), turns=True)
+                if c is not None and (c.getFromLane().getLength() < TURN_FEEDER_M
+                                      or _feeds_another_arm(c, node, cur.getEdge())):
+                    c = None  # from a stub, or from a road that is itself another arm of the junction
         else:
             conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
             c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())

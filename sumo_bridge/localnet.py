@@ -66,7 +66,8 @@ def _play_net(path: str, junction_id: str | None, size: int, mtime_ns: int) -> s
         return path
     digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()[:16]
     name = re.sub(r"[^A-Za-z0-9_.-]", "_", j.junction_id)[:48]
-    tag = hashlib.sha256(j.junction_id.encode()).hexdigest()[:8]
+    # named by the edges kept too: a change of the arm rules never reuses a stale cut
+    tag = hashlib.sha256("\n".join([j.junction_id, *sorted(keep)]).encode()).hexdigest()[:12]
     out = _cache_dir() / f"{digest}-{_sumo_version()}" / f"{name}-{tag}.net.xml"
     if out.exists():
         return str(out)

@@ -484,7 +484,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
 
 def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[AgentPlan, ...]:
     """Push agents back along their lane until no two start closer than MIN_START_GAP_M;
-    an agent pushed past the start of its lane is left out of the trial.
+    an agent pushed past the start of its lane is left out of the trial, and so is one
+    that would start closer than that in front of the ego (the ego is never moved).
 
     Ranges of agents on one arm may overlap for long vehicles; moving the farther one
     back is deterministic, so the seed still fixes the trial.
@@ -500,17 +501,21 @@ def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[A
         if lane == ego_lane:
             occupants.append((ego_pos, EGO_TYPE[1], -1))
         occupants.sort(key=lambda o: -o[0])
-        limit = None
+        kept: list[tuple[float, float, int]] = []  # placed so far, nearest the junction first
         for pos, length, i in occupants:
+            limit = kept[-1][0] - kept[-1][1] - MIN_START_GAP_M if kept else None
             if limit is not None and pos > limit:
-                if i == -1:
-                    raise SceneError("an agent starts in front of the ego on its lane")
+                if i == -1:  # the ego does not move: agents starting too close in front of it are left out
+                    while kept and pos > kept[-1][0] - kept[-1][1] - MIN_START_GAP_M:
+                        out[kept.pop()[2]] = None
+                    kept.append((pos, length, i))
+                    continue
                 pos = agents[i].movement.depart_s(limit, -math.inf, agents[i].length_m)
                 if pos < length:
                     out[i] = None  # no room left on this lane
                     continue
                 out[i] = replace(agents[i], depart_pos_m=pos)
-            limit = pos - length - MIN_START_GAP_M
+            kept.append((pos, length, i))
     return tuple(a for a in out if a is not None)
 
 

@@ -11,6 +11,8 @@ import contextlib
 import io
 import itertools
 import os
+import sys
+from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
 
@@ -182,3 +184,26 @@ class Simulation:
             self.close()
         except Exception:
             pass
+
+
+@contextmanager
+def sumo_quiet():
+    """SUMO's own messages (written by its C++ code to the process's stderr) silenced for a
+    trial or an episode (the benchmark, the collector, validation): on city nets it reports every insertion it refuses ("will not be able to
+    depart"), which the trial handles (it retries, or the row says why), and hundreds of such
+    lines would bury the progress bar and the run's own messages. Python's ``sys.stderr``
+    (a policy's own prints) still goes to the terminal."""
+    sys.stderr.flush()
+    saved, py_stderr = os.dup(2), sys.stderr
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+        # Python's own stderr (a policy's prints, warnings) still reaches the terminal
+        sys.stderr = open(os.dup(saved), "w", buffering=1, closefd=True)
+        yield
+    finally:
+        if sys.stderr is not py_stderr:
+            sys.stderr.close()
+            sys.stderr = py_stderr
+        os.dup2(saved, 2)
+        os.close(saved)

@@ -195,3 +195,30 @@ def test_a_start_moved_off_a_node_ends_outside_every_node():
         for _ in range(5):
             front = m.depart_s(rng.uniform(0.0, entry), rng.choice([0.0, 4.5, -np.inf]), rng.choice([0.0, 4.5, 7.5]))
             assert not any(a - NODE_CLEARANCE_M < front < b for _, a, b, normal in spans if not normal)
+
+
+def test_an_agent_too_close_in_front_of_the_ego_is_left_out_not_the_scene(chained):
+    from sumo_bridge.scenes import MIN_START_GAP_M, AgentPlan, _separate
+    m = Junction.from_net(chained).ego_approach("s1").movements["forward"]
+    ego = m.entry_s_m - 25.0
+    close = AgentPlan("agent0", "car", m, ego + 2.0, None, False)  # overlaps the ego
+    far = AgentPlan("agent1", "car", m, ego + 4.5 + MIN_START_GAP_M + 5.0, None, False)
+    behind = AgentPlan("agent2", "car", m, ego - 1.0, None, False)  # pushed back behind the ego
+    kept = {a.vehicle_id: a for a in _separate([close, far, behind], m.approach_lane, ego)}
+    assert set(kept) == {"agent1", "agent2"}
+    assert kept["agent1"].depart_pos_m == far.depart_pos_m
+    assert 4.5 <= kept["agent2"].depart_pos_m <= ego - 4.5 - MIN_START_GAP_M + 1e-9
+
+
+def test_validate_plays_every_approach_of_a_city_junction_that_check_says_fits(city, tmp_path):
+    from gcil.shipped import shipped_checkpoint
+    from sumo_bridge.scenes import coverage
+    jid = junction_ids(city)[0]
+    playable = [r for r in coverage(city, [jid], "all") if r["status"] in ("fits", "scaled")]
+    out = tmp_path / "val.csv"
+    res = subprocess.run([sys.executable, "-m", "gcil.validate", str(shipped_checkpoint("gcil")), "--val-net", str(city),
+                          "--junction", jid, "--ego-approach", "all", "--trials", "1", "--csv", str(out)],
+                         capture_output=True, text=True, timeout=300, cwd=REPO)
+    assert res.returncode == 0, res.stderr[-400:]
+    row = next(csv.DictReader(out.open()))
+    assert playable and int(row["val_trials"]) == len(playable)

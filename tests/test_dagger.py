@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gcil import dataset as D
-from gcil.dagger import concat
+from gcil.dataset import concat
 
 REPO = Path(__file__).resolve().parent.parent
 TRAIN = str(REPO / "networks" / "train" / "train.net.xml")

@@ -184,3 +184,22 @@ def test_brake_weight_weighs_the_throttle_error_where_the_learner_goes_more():
     torch.testing.assert_close(l1, torch.tensor([0.1 + 1.5, 0.2 + 0.5, 0.3 + 1.2]))
     _, plain = _loss(model, data, idx, "mse", 1.0)
     torch.testing.assert_close(plain, torch.tensor([0.26, 0.29, 0.25]))
+
+
+def test_several_datasets_train_as_one_with_each_recorded(small_data, tmp_path):
+    import shutil
+    other = tmp_path / "other.npz"
+    shutil.copy(small_data, other)
+    ds = D.load_many([small_data, other])
+    one = D.load(small_data)
+    assert ds.num_steps == 2 * one.num_steps and ds.num_episodes == 2 * one.num_episodes
+    assert set(ds["episode"][one.num_steps:]) == {e + one.num_episodes for e in set(one["episode"])}
+    o = ds["agent_offsets"]
+    assert len(o) == ds.num_steps + 1 and o[-1] == len(ds["agent_features"]) == 2 * len(one["agent_features"])
+    np.testing.assert_array_equal(ds.agents_at(one.num_steps + 5)[0], one.agents_at(5)[0])
+    out = tmp_path / "two.pt"
+    assert main(["--data", str(small_data), str(other), "--model", "set-cil", "--out", str(out),
+                 "--iterations", "20", "--eval-every", "10", "--batch-size", "48", "--quiet"]) == 0
+    meta = C.load(out)[1]["meta"]["dataset"]
+    assert meta["path"] == [str(small_data), str(other)] and meta["sha256"] == [D.file_hash(small_data)] * 2
+    assert meta["steps"] == ds.num_steps and meta["episodes"] == ds.num_episodes
