@@ -222,3 +222,26 @@ def test_validate_plays_every_approach_of_a_city_junction_that_check_says_fits(c
     assert res.returncode == 0, res.stderr[-400:]
     row = next(csv.DictReader(out.open()))
     assert playable and int(row["val_trials"]) == len(playable)
+
+
+@pytest.mark.parametrize("east_m", [100, 6])
+def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path, east_m):
+    """C's south arm is a 15 m street from X, where a through road (W-X-E) crosses: no
+    straight-on road leads into it, so it continues through the right turn in (from E),
+    unless that road is a stub shorter than TURN_FEEDER_M."""
+    from sumo_bridge.junction import SHORT_ARM_M, TURN_FEEDER_M
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>', '<node id="X" x="0" y="-15" type="priority"/>',
+             '<node id="W" x="-100" y="-15"/>', f'<node id="E" x="{east_m}" y="-15"/>', '<node id="N" x="0" y="100"/>',
+             '<node id="CE" x="100" y="0"/>', '<node id="CW" x="-100" y="0"/>']
+    edges = [_edge("we", "W", "X"), _edge("ew", "E", "X"), _edge("xw", "X", "W"), _edge("xe", "X", "E"),
+             _edge("xc", "X", "C"), _edge("cx", "C", "X"), _edge("nin", "N", "C"), _edge("nout", "C", "N"),
+             _edge("ein", "CE", "C"), _edge("eout", "C", "CE"), _edge("win", "CW", "C"), _edge("wout", "C", "CW")]
+    net = netconvert(tmp_path, "<nodes>" + "".join(nodes) + "</nodes>", "<edges>" + "".join(edges) + "</edges>")
+    j = Junction.from_net(net, "C")
+    south = j.ego_approach("xc").movements["forward"]
+    assert SHORT_ARM_M > 15.0 and 6 < TURN_FEEDER_M < 100
+    if east_m == 100:
+        assert south.edges[:2] == ("ew", "xc") and south.entry_s_m > 100.0  # through the right turn from E
+        assert south.route_from("ew")[:2] == ("ew", "xc")
+    else:
+        assert south.edges[0] == "xc" and south.entry_s_m < 16.0  # E is a stub: the arm ends at X
