@@ -9,14 +9,16 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
 - ``paper``: ``python -m gcil.collect`` on the training junction's three scenes (skipped
   when ``--data`` exists), then one ``python -m gcil.train`` per checkpoint of
   :data:`gcil.shipped.SHIPPED`, the paper's features, all with seed 0.
-- ``family``: ``networks/family.py`` (training and validation members, seed 0), one
-  ``python -m gcil.collect`` over the training members (their three training scenes and
-  sampled traffic, a fifth of it behind a slower leader, labelled by the intent-blind
-  expert), then per checkpoint
-  ``python -m gcil.train`` with the conflict features (route features, and each agent's
-  conflict features) for each of :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the
-  validation members (never the test junction or ``networks/skew``) and the best one is
-  shipped. All candidates, their scores and the wall time of every stage are recorded.
+- ``family``: ``networks/family.py`` (training and validation members, seed 0) and
+  ``networks/author.py city`` (:data:`FAMILY_CITIES` to train on, :data:`FAMILY_VAL_CITIES`
+  to choose with), one ``python -m gcil.collect`` over the training members (their three
+  training scenes and sampled traffic, a fifth of it behind a slower leader, labelled by
+  the intent-blind expert) and one over every junction and approach of the training
+  cities, then per checkpoint ``python -m gcil.train`` on both datasets with the conflict
+  features (route features, and each agent's conflict features) for each of
+  :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the validation members
+  and sampled junctions of the validation cities (never the test junction,
+  ``networks/skew`` or a city to be measured) and the best one is shipped. All candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
   stopped; ``--jobs`` trainings run at a time (each on one torch thread).
 
@@ -80,6 +82,24 @@ G-CIL: a per-node encoder, sum aggregation, a 25 m graph scale. NN-CIL: six slot
 through a shared per-slot encoder (the recipe figures: results/README.md)."""
 FAMILY_SEEDS = (0, 1, 2)
 VAL_TRIALS = 8
+FAMILY_CITIES: tuple[tuple[str, int, int, str], ...] = (
+    ("rand", 30, 11, "priority"), ("rand", 30, 12, "priority"), ("rand", 30, 13, "priority"),
+    ("rand", 30, 14, "right_before_left"), ("spider", 3, 15, "priority"))
+"""Generated city networks (``networks/author.py city --kind --size --seed --type``) whose
+every unsignalled junction, from every approach, adds demonstrations beside the members':
+arms of several short edges, skewed and five-arm junctions, streets of uneven speeds and
+lane counts, as real cities have. On two validation cities G-CIL trained with them rose
+from 95.2 / 94.9 / 90.6 % (easy / middle / hard, shipped before) to 98-99 / 98 / 96-97 %
+(two seeds; results/README.md)."""
+FAMILY_VAL_CITIES: tuple[tuple[str, int, int, str], ...] = (("rand", 30, 21, "priority"),
+                                                             ("rand", 30, 22, "right_before_left"))
+"""Generated cities that help choose the seed (never trained on): :data:`CITY_VAL_SAMPLE`
+junctions of each, every approach, :data:`CITY_VAL_TRIALS` seeds per scene."""
+CITY_VAL_SAMPLE = 6
+CITY_VAL_TRIALS = 2
+FAMILY_CITY_COLLECT = ["--junction", "all", "--ego-approach", "all", "--episodes", "3", "--random-scenes", "6",
+                       "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "0", "--expert-intent", FAMILY_INTENT,
+                       "--leader-prob", str(FAMILY_LEADER_PROB)]
 
 
 def _relative(path: Path) -> str:
@@ -90,11 +110,12 @@ def _relative(path: Path) -> str:
         return str(path)
 
 
-def train_args(name: str, data: Path, out: Path, iterations: int | None, seed: int | None = None) -> list[str]:
+def train_args(name: str, data, out: Path, iterations: int | None, seed: int | None = None) -> list[str]:
     """The ``gcil.train`` command of checkpoint ``name``: the paper recipe when ``seed`` is
-    None, else the family recipe with that seed."""
+    None, else the family recipe with that seed; ``data``: a dataset or several."""
     kind, graph = SHIPPED[name]
-    args = ["--data", str(data), "--model", kind] + (["--graph", graph] if graph else [])
+    data = [data] if isinstance(data, (str, Path)) else list(data)
+    args = ["--data", *map(str, data), "--model", kind] + (["--graph", graph] if graph else [])
     if seed is None:
         args += ["--out", str(out / f"{name}.pt")] + PAPER_TRAIN
     else:
@@ -114,6 +135,30 @@ def default_data_name() -> str:
     demonstrations (nor a dataset collected before its features were recorded)."""
     lead = f"-lead{round(100 * FAMILY_LEADER_PROB)}" if FAMILY_LEADER_PROB else ""
     return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{FAMILY_FEATURES}{lead}.npz"
+
+
+def city_data_name() -> str:
+    """The city dataset's file name in ``--work``: named by the cities and their collection
+    options, so a changed recipe never reuses another's demonstrations."""
+    import hashlib
+    key = json.dumps([FAMILY_CITIES, FAMILY_CITY_COLLECT, FAMILY_FEATURES])
+    return f"cities{len(FAMILY_CITIES)}-{hashlib.sha256(key.encode()).hexdigest()[:8]}.npz"
+
+
+def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:
+    """The generated city nets of ``cities`` in ``work/cities/folder`` (built by
+    ``networks/author.py city`` when missing) and the commands that build them."""
+    script, nets, cmds = REPO / "networks" / "author.py", [], []
+    for kind, size, seed, jtype in cities:
+        out = work / "cities" / folder
+        cmd = ["city", "--kind", kind, "--size", str(size), "--seed", str(seed), "--type", jtype, "--out", _relative(out)]
+        net = out / f"city-{kind}-s{seed}.net.xml"
+        if not net.exists():
+            print("junctions: python networks/author.py " + " ".join(cmd), flush=True)
+            _run([str(script), *cmd], "networks/author.py " + " ".join(cmd))
+        nets.append(_relative(net))
+        cmds.append("python networks/author.py " + " ".join(cmd))
+    return nets, cmds
 
 
 def _member_nets(work: Path, members) -> list[str]:
@@ -185,22 +230,28 @@ def _made_by(ckpt: Path) -> str:
 def _candidate(job: tuple) -> dict:
     """Train and score one (checkpoint, seed) of the family set, reusing a finished training
     or score of the same command; runs in a worker process (its own SUMO)."""
-    cmd, val_nets, val_trials = job
-    from .validate import validate
+    cmd, val_nets, val_trials, val_sites, city_trials = job
+    from .validate import play, score
     ckpt = Path(cmd[cmd.index("--out") + 1])
     command = "python -m gcil.train " + " ".join(cmd)
     done = ckpt.with_name(ckpt.name + ".val.json")
     trained = _made_by(ckpt) == command
+    sites_key = [list(x) for x in val_sites]
     if trained and done.exists():
         row = json.loads(done.read_text())
-        if row.get("command") == command and row.get("val_trials") == val_trials:
+        if row.get("command") == command and row.get("val_trials") == val_trials and \
+                row.get("val_sites", []) == sites_key and row.get("city_trials", city_trials) == city_trials:
             return row
     if not trained and train.main(cmd) != 0:
         raise GcilError(f"training {ckpt} failed")
     t0 = time.perf_counter()
-    val = validate(ckpt, val_nets, val_trials, 0)
+    played = play(ckpt, val_nets, val_trials, 0)
+    city = play(ckpt, val_sites, city_trials, 0) if val_sites else []
+    val = score(played + city)
+    if city:
+        val["members"], val["cities"] = score(played), score(city)
     row = {**_record(ckpt, cmd), "validation": val, "val_wall_s": round(time.perf_counter() - t0, 1),
-           "val_trials": val_trials, "file": _relative(ckpt)}
+           "val_trials": val_trials, "val_sites": sites_key, "city_trials": city_trials, "file": _relative(ckpt)}
     done.write_text(json.dumps(row, indent=2, sort_keys=True) + "\n")
     return row
 
@@ -232,18 +283,39 @@ def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
 
 
 def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
+    from .collect import sites
     work = Path(args.work)
     train_nets, val_nets, fam_cmd = _family_nets(work)
+    city_nets, city_cmds = _cities(work, FAMILY_CITIES, "train")
+    val_city_nets, val_city_cmds = _cities(work, FAMILY_VAL_CITIES, "val")
     data = Path(args.data) if args.data else work / default_data_name()
+    city_data = work / city_data_name()
     train_nets += [_relative(REPO / n) for n in FAMILY_EXTRA_NETS]
     prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL),
-                         "extra_train_nets": list(FAMILY_EXTRA_NETS)}
-    prov["dataset"] = _dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT
-                               + ["--workers", str(args.jobs), "--quiet"])
+                         "extra_train_nets": list(FAMILY_EXTRA_NETS), "train_cities": city_cmds,
+                         "validation_cities": val_city_cmds}
+    parts = [_dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT
+                      + ["--workers", str(args.jobs), "--quiet"])]
+    if city_nets:
+        parts.append(_dataset(city_data, ["--out", str(city_data), "--net", *city_nets] + FAMILY_CITY_COLLECT
+                              + ["--workers", str(args.jobs), "--quiet"]))
+    prov["dataset"] = parts[0] if len(parts) == 1 else {
+        "command": "; ".join(p["command"] for p in parts), "sha256": [p["sha256"] for p in parts],
+        "steps": sum(p["steps"] for p in parts), "collect_wall_s": round(sum(p["collect_wall_s"] or 0.0 for p in parts), 1),
+        "parts": parts}
+    datas = [data, city_data] if city_nets else [data]
+    val_sites = sites(val_city_nets, ["all"], "all", CITY_VAL_SAMPLE, 0) if val_city_nets else []
     prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
                           + f" --trials {args.val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
+    if val_sites:
+        prov["validation"]["cities"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_city_nets)
+                                        + f" --junction all --sample {CITY_VAL_SAMPLE} --ego-approach all "
+                                        f"--trials {CITY_VAL_TRIALS} --seed 0")
+        prov["validation"]["choice"] = ("highest val_success over the members' and the cities' trials together; "
+                                        "ties: lower seed")
     keys = [(n, s) for n in names for s in FAMILY_SEEDS]
-    jobs = [(train_args(n, data, work, args.iterations, s), val_nets, args.val_trials) for n, s in keys]
+    jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS)
+            for n, s in keys]
     print(f"training and scoring {len(jobs)} candidates ({args.jobs} at a time)", flush=True)
     with ProcessPoolExecutor(args.jobs, mp_context=get_context("spawn")) as pool:
         rows = list(pool.map(_candidate, jobs))

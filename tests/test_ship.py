@@ -48,6 +48,12 @@ def tiny_ship(tmp_path_factory):
     patch.setattr(ship, "FAMILY_TRAIN", (0,))
     patch.setattr(ship, "FAMILY_VAL", (1,))
     patch.setattr(ship, "FAMILY_COLLECT", ["--episodes", "2", "--random-scenes", "1", "--seed", "0"])
+    patch.setattr(ship, "FAMILY_CITIES", (("rand", 8, 3, "priority"),))
+    patch.setattr(ship, "FAMILY_VAL_CITIES", (("rand", 8, 4, "priority"),))
+    patch.setattr(ship, "FAMILY_CITY_COLLECT", ["--junction", "all", "--sample", "1", "--ego-approach", "all",
+                                                "--episodes", "1", "--seed", "0"])
+    patch.setattr(ship, "CITY_VAL_SAMPLE", 1)
+    patch.setattr(ship, "CITY_VAL_TRIALS", 1)
     args = ["--set", "family", "--work", str(root / "work"), "--out", str(root / "out"), "--only", "nn-cil",
             "--iterations", "20", "--val-trials", "1", "--jobs", "2"]
     assert ship.main(args) == 0
@@ -68,6 +74,15 @@ def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_sh
     assert {c["validation"]["val_trials"] for c in p["candidates"]} == {p["validation"]["val_trials"]} and scores
     assert "family-0-001" in prov["validation"]["command"] and prov["junctions"]["validation_members"] == [1]
     assert "family-0-000" in prov["dataset"]["command"] and "family-0-001" not in prov["dataset"]["command"]
+    # the city demonstrations beside the members', recorded part by part; a validation city chooses too
+    assert [Path(x["command"].split("--out ")[1].split()[0]).name for x in prov["dataset"]["parts"]] == \
+        [ship.default_data_name(), ship.city_data_name()]
+    assert "city-rand-s3" in prov["dataset"]["command"] and prov["dataset"]["sha256"] == \
+        [x["sha256"] for x in prov["dataset"]["parts"]] == p["dataset_sha256"]
+    assert "city-rand-s4" in prov["validation"]["cities"]
+    for c in p["candidates"]:
+        v = c["validation"]
+        assert v["val_trials"] == v["members"]["val_trials"] + v["cities"]["val_trials"] and v["cities"]["val_trials"]
     assert prov["dataset"]["collect_wall_s"] > 0 and p["cost_s"] >= sum(c["train_wall_s"] for c in p["candidates"])
     assert "--features conflict" in p["command"] and p["torch_threads"] == 1
 
