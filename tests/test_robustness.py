@@ -17,6 +17,8 @@ from helpers import REPO, bench, one_line_exit_2
 
 POLICIES = textwrap.dedent("""
     import math
+    import threading
+    import time
 
     import numpy as np
     import torch
@@ -61,6 +63,29 @@ POLICIES = textwrap.dedent("""
         def leave(a):
             raise SystemExit(0)
         return Wrapped(leave)
+
+
+    class Stuck:
+        def __init__(self, how):
+            self.inner, self.how = BlindPolicy(), how
+
+        def act(self, obs, command):
+            if obs.step == 3:
+                if self.how == "sleep":
+                    time.sleep(3600)  # inside one call: the check between steps never comes
+                while True:  # pure Python
+                    pass
+            return self.inner.act(obs, command)
+
+    def sleeps():
+        return Stuck("sleep")
+
+    def spins():
+        return Stuck("spin")
+
+    def threaded():
+        threading.Thread(target=time.sleep, args=(3600,), name="policy-helper").start()  # not a daemon
+        return BlindPolicy()
 """)
 ONE = ["--density", "easy", "--command", "left", "--trials", "2", "--workers", "1", "--quiet"]
 
@@ -432,47 +457,10 @@ def test_a_trial_past_its_wall_clock_limit_is_an_error_row(tmp_path):
     assert json.loads((out / "run.json").read_text())["config"]["trial_wall_s"] == 1.0
 
 
-HANGS = textwrap.dedent("""
-    import threading
-    import time
-
-    from sumo_bridge.policies import BlindPolicy
-
-    class Stuck:
-        def __init__(self, how):
-            self.inner, self.how = BlindPolicy(), how
-
-        def act(self, obs, command):
-            if obs.step == 3:
-                if self.how == "sleep":
-                    time.sleep(3600)  # inside one call: the check between steps never comes
-                while True:  # pure Python
-                    pass
-            return self.inner.act(obs, command)
-
-    def sleeps():
-        return Stuck("sleep")
-
-    def spins():
-        return Stuck("spin")
-
-    def threaded():
-        threading.Thread(target=time.sleep, args=(3600,), name="policy-helper").start()  # not a daemon
-        return BlindPolicy()
-""")
-
-
-@pytest.fixture(scope="module")
-def hangs(tmp_path_factory):
-    path = tmp_path_factory.mktemp("hang") / "hangs.py"
-    path.write_text(HANGS)
-    return path
-
-
-def test_a_worker_stuck_inside_one_call_is_ended_and_its_trial_an_error_row(hangs, tmp_path):
+def test_a_worker_stuck_inside_one_call_is_ended_and_its_trial_an_error_row(policies, tmp_path):
     out = tmp_path / "run"
     res = bench("--density", "easy", "--command", "left", "--trials", "2", "--workers", "2", "--quiet",
-                "--method", f"{hangs}:sleeps", "blind", "--trial-wall-s", "1", "--out", str(out), timeout=240)
+                "--method", f"{policies}:sleeps", "blind", "--trial-wall-s", "1", "--out", str(out), timeout=240)
     assert res.returncode == 3, res.stderr
     t = pd.read_csv(out / "trials.csv", keep_default_na=False)
     stuck = t[t["method"].str.endswith(":sleeps")]
@@ -481,12 +469,12 @@ def test_a_worker_stuck_inside_one_call_is_ended_and_its_trial_an_error_row(hang
     assert (t.loc[t["method"] == "blind", "outcome"] != "error").all() and len(t) == 4
 
 
-def test_sigterm_ends_workers_stuck_in_pure_python(hangs, tmp_path):
+def test_sigterm_ends_workers_stuck_in_pure_python(policies, tmp_path):
     import signal
     import time
     from helpers import children, left_behind
     proc = subprocess.Popen(BENCH_CMD + ["--density", "easy", "--command", "left", "--trials", "4", "--workers", "2",
-                                         "--quiet", "--method", f"{hangs}:spins", "--out", str(tmp_path / "run")],
+                                         "--quiet", "--method", f"{policies}:spins", "--out", str(tmp_path / "run")],
                             cwd=REPO, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
     deadline, inflight = time.time() + 60, tmp_path / "run" / ".inflight"
     while time.time() < deadline and len(list(inflight.glob("*"))) < 2:
@@ -500,9 +488,9 @@ def test_sigterm_ends_workers_stuck_in_pure_python(hangs, tmp_path):
 
 
 @pytest.mark.parametrize("workers", ["1", "2"])
-def test_a_policy_thread_does_not_keep_the_run_alive(hangs, tmp_path, workers):
+def test_a_policy_thread_does_not_keep_the_run_alive(policies, tmp_path, workers):
     out = tmp_path / "run"
-    res = bench(*ONE[:-3], "--workers", workers, "--quiet", "--method", f"{hangs}:threaded", "--out", str(out),
+    res = bench(*ONE[:-3], "--workers", workers, "--quiet", "--method", f"{policies}:threaded", "--out", str(out),
                 timeout=120)
     assert res.returncode == 0, res.stderr
     assert len(pd.read_csv(out / "trials.csv")) == 2
