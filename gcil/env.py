@@ -60,7 +60,8 @@ written against the benchmark's ``act(observation, command)`` interface.
 
 Rendering: ``render_mode="rgb_array"`` draws a top-down frame (lanes, path, goal, the
 ego red, agents by vehicle class); ``"human"`` runs the simulation in sumo-gui (TraCI),
-which needs a display and the sumo-gui binary; without either it fails in one line.
+which needs a display and the sumo-gui binary; without either the first ``reset()`` fails
+in one line (building the env does not, so Gymnasium's checker runs headless).
 """
 from __future__ import annotations
 
@@ -75,7 +76,7 @@ from sumo_bridge.config import EgoConfig, TrialConfig, check_agent_mode
 from sumo_bridge.episode import as_action
 from sumo_bridge.errors import ConfigError, SceneError
 from sumo_bridge.features import check_feature_set, feature_set
-from sumo_bridge.sim import check_gui
+from sumo_bridge.sim import check_gui, has_display
 from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 
 from ._fast import STRATEGY_CODES, observe, pack_observation
@@ -151,7 +152,9 @@ class DictPolicy:
 class JunctionEnv(gym.Env):
     """One unsignalled junction, one ego, the benchmark's traffic (see the module doc)."""
 
-    metadata = {"render_modes": ["rgb_array", "human"], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"] + (["human"] if has_display() else []), "render_fps": 10}
+    """``human`` (sumo-gui) is declared only where there is a display: Gymnasium's checker
+    plays every declared mode, and headless it cannot be played."""
 
     def __init__(self, net: str | Path = DEFAULT_NET, junction: str | None = None, scene: str | None = None,
                  density: str | None = None, command: str | None = None, features: str = "paper",
@@ -177,8 +180,6 @@ class JunctionEnv(gym.Env):
             raise ConfigError(f"max_agents must be an integer from 1 to {MAX_AGENTS}, got {max_agents!r}")
         if not isinstance(reward, RewardConfig):
             raise ConfigError(f"reward must be a gcil.env.RewardConfig, got {type(reward).__name__}")
-        if render_mode == "human":
-            check_gui()
         if render_mode not in (None, "rgb_array", "human"):
             raise ConfigError(f"unknown render_mode {render_mode!r}; known: rgb_array, human")
         if backend not in ("libsumo", "traci"):
@@ -308,6 +309,8 @@ class JunctionEnv(gym.Env):
         from sumo_bridge.sim import Simulation, running_libsumo
         if self.backend == "traci" or self.render_mode == "human":
             if self._sim is None:
+                if self.render_mode == "human":
+                    check_gui()  # at the first reset, not in the constructor: a headless checker may build it
                 self._sim = Simulation(self.net, self.trial_cfg, backend="traci", gui=self.render_mode == "human")
                 self._private = True
             return self._sim

@@ -215,11 +215,28 @@ def test_bad_reset_options_fail_in_one_line(env, options, message):
         env.reset(options=options)
 
 
-def test_human_mode_without_a_display_is_one_line(monkeypatch):
+def test_human_mode_without_a_display_is_one_line_at_the_first_reset(monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-    with pytest.raises(ConfigError, match="needs a display"):
-        E.JunctionEnv(render_mode="human")
+    env = E.JunctionEnv(render_mode="human")  # building it never needs the display
+    try:
+        with pytest.raises(ConfigError, match="needs a display"):
+            env.reset(seed=1)
+    finally:
+        env.close()
+
+
+def test_gymnasiums_own_checker_passes_headless_on_the_registered_id():
+    import os
+    import subprocess
+    import sys
+    code = ("import gymnasium as gym, gcil.env; from gymnasium.utils.env_checker import check_env; "
+            "env = gym.make('gcil-sumo/Junction-v0'); check_env(env.unwrapped); "
+            "print(env.unwrapped.metadata['render_modes'])")
+    environ = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=environ)
+    assert res.returncode == 0, res.stderr[-600:]
+    assert res.stdout.strip() == "['rgb_array']"  # human (sumo-gui) is declared only where it can be played
 
 
 def test_bad_actions_are_refused(env):
