@@ -520,7 +520,7 @@ def _pool_once(pending, record, workers: int, inflight: Path) -> str:
     ex = ProcessPoolExecutor(max_workers=min(workers, len(pending)),
                              mp_context=mp.get_context("spawn"), initializer=_init_worker)
     by_key = {j.key: j for j in pending}
-    state, clean = "ok", False
+    state = "ok"
     try:
         waiting = {ex.submit(run_tracked, j, str(inflight)) for j in pending}
         while waiting:
@@ -533,11 +533,14 @@ def _pool_once(pending, record, workers: int, inflight: Path) -> str:
                     raise BrokenProcessPool("the watchdog ended a worker")
                 if _a_worker_died(ex):
                     raise BrokenProcessPool("a worker process died")
-        clean = True
     except BrokenProcessPool:
-        state = "stalled" if state == "stalled" else "died"
+        if state != "stalled":
+            state = "died"
+    except BaseException:  # interrupted: workers are ended at once, whatever they are doing
+        state = "interrupted"
+        raise
     finally:  # the pool's queues may be left locked by a dead worker, a policy may hang: end every worker
-        _end_workers(ex, grace_s=10.0 if clean else 0.0)
+        _end_workers(ex, grace_s=10.0 if state == "ok" else 0.0)
     return state
 
 

@@ -18,7 +18,8 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   features (route features, and each agent's conflict features) for each of
   :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the validation members
   and sampled junctions of the validation cities (never the test junction,
-  ``networks/skew`` or a city to be measured) and the best one is shipped. All candidates, their scores and the wall time of every stage are recorded.
+  ``networks/skew`` or a city to be measured) and the best one is shipped. All
+  candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
   stopped; ``--jobs`` trainings run at a time (each on one torch thread).
 
@@ -88,9 +89,9 @@ FAMILY_CITIES: tuple[tuple[str, int, int, str], ...] = (
 """Generated city networks (``networks/author.py city --kind --size --seed --type``) whose
 every unsignalled junction, from every approach, adds demonstrations beside the members':
 arms of several short edges, skewed and five-arm junctions, streets of uneven speeds and
-lane counts, as real cities have. On two validation cities G-CIL trained with them rose
-from 95.2 / 94.9 / 90.6 % (easy / middle / hard, shipped before) to 98-99 / 98 / 96-97 %
-(two seeds; results/README.md)."""
+lane counts, as real cities have. On a validation city (rand seed 21) G-CIL trained with
+them rose from 95.2 / 94.9 / 90.6 % (easy / middle / hard, the set shipped before) to
+98.4-99.1 / 97.9-98.5 / 95.6-97.5 % (three seeds; results/README.md)."""
 FAMILY_VAL_CITIES: tuple[tuple[str, int, int, str], ...] = (("rand", 30, 21, "priority"),
                                                              ("rand", 30, 22, "right_before_left"))
 """Generated cities that help choose the seed (never trained on): :data:`CITY_VAL_SAMPLE`
