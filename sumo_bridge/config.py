@@ -9,8 +9,10 @@ from dataclasses import asdict, dataclass, fields
 
 from .errors import ConfigError
 
-AGENT_MODES = ("follow", "paper")
-"""``follow``: agents ignore the ego at the junction only; ``paper``: everywhere."""
+AGENT_MODES = ("follow", "paper", "right-of-way")
+"""``follow``: agents ignore the ego at the junction only; ``paper``: everywhere;
+``right-of-way``: agents treat the ego as any vehicle (they yield to it where it has
+priority), except the share ``TrialConfig.violators`` who ignore it at the junction."""
 
 
 def check_agent_mode(mode: str) -> str:
@@ -89,10 +91,25 @@ class TrialConfig:
     agent ignores the ego at the junction (it never yields to it), but an agent that
     comes up behind the ego on a lane follows it as SUMO's car-following model follows
     any leader. ``paper``: agents ignore the ego everywhere, as in the paper, so a
-    follower drives into an ego that waits in its way."""
+    follower drives into an ego that waits in its way. ``right-of-way``: agents treat the
+    ego as SUMO's junction model treats any vehicle: they yield to it where it has the
+    right of way (it comes from the major road, or from the right at a right_before_left
+    junction) and it yields to them where they have it; each agent is a violator with
+    probability :attr:`violators`."""
+    violators: float = 0.0
+    """``right-of-way`` only: the probability (per agent, drawn from the trial seed) that an
+    agent ignores the ego at the junction, as in ``follow``: it drives on where it should
+    yield to the ego. It still yields to the other agents (SUMO's ``jmIgnoreFoeProb`` would
+    make it ignore every foe, agents crashing into each other, not the ego's problem)."""
 
     def __post_init__(self) -> None:
-        _check_positive(self, *(f.name for f in fields(self) if f.name not in ("lateral_resolution_m", "agent_mode")))
+        _check_positive(self, *(f.name for f in fields(self)
+                                if f.name not in ("lateral_resolution_m", "agent_mode", "violators")))
+        if isinstance(self.violators, bool) or not isinstance(self.violators, (int, float)) or not 0.0 <= self.violators <= 1.0:
+            raise ConfigError(f"TrialConfig.violators must be a probability in [0, 1], got {self.violators!r}")
+        if self.violators and self.agent_mode != "right-of-way":
+            raise ConfigError("TrialConfig.violators needs agent_mode 'right-of-way' (in the other modes every "
+                              "agent ignores the ego at the junction)")
         if self.agent_mode not in AGENT_MODES:
             raise ConfigError(f"TrialConfig.agent_mode must be one of {', '.join(AGENT_MODES)}, got {self.agent_mode!r}")
         if self.lateral_resolution_m is not None:

@@ -37,7 +37,9 @@ EGO_ID = "ego"
 
 
 class AgentState(NamedTuple):
-    """An agent at one step: centre (m), yaw (rad, CCW from east), speed (m/s), footprint."""
+    """An agent at one step: centre (m), yaw (rad, CCW from east), speed (m/s), footprint,
+    class and acceleration (m/s^2, negative when braking: what a driver sees of another
+    slowing down)."""
 
     id: str
     x: float
@@ -47,6 +49,7 @@ class AgentState(NamedTuple):
     length: float
     width: float
     vclass: str
+    accel: float = 0.0
 
 
 _XY_YAW_SPEED = attrgetter("x", "y", "yaw", "speed")
@@ -208,14 +211,17 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     for vid in missing:
         if vid in api.simulation.getPendingVehicles():
             api.vehicle.remove(vid)
-    paper = (cfg or sim.cfg).agent_mode == "paper"
+    mode = (cfg or sim.cfg).agent_mode
+    paper = mode == "paper"
     for a in spec.agents:
         if a.vehicle_id in missing:
             continue
-        # agents never yield to the ego at the junction; in the paper's mode they do not
-        # follow it either (docs/method.md, section 8). Set before the ego exists, so not
-        # even their insertion sees it
-        api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
+        # agents never yield to the ego at the junction (but in right-of-way mode, where
+        # only violators do not); in the paper's mode they do not follow it either
+        # (docs/method.md, section 8). Set before the ego exists, so not even their
+        # insertion sees it
+        if mode != "right-of-way" or a.violator:
+            api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
         if paper:
             api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
     if not with_ego:
@@ -289,14 +295,15 @@ MOVE_MATCH_THRESHOLD_M = 5.0
 
 
 def vehicle_getters(api) -> tuple:
-    """(getIDList, getPosition, getAngle, getSpeed) of the backend's vehicle domain: with
-    libsumo its C functions themselves, skipping the Python wrappers (about 0.3 us per call,
-    three calls per agent and step); with TraCI the domain's methods."""
+    """(getIDList, getPosition, getAngle, getSpeed, getAcceleration) of the backend's vehicle
+    domain: with libsumo its C functions themselves, skipping the Python wrappers (about
+    0.3 us per call, four calls per agent and step); with TraCI the domain's methods."""
     raw = getattr(api, "_libsumo", None)
     if raw is not None and hasattr(raw, "vehicle_getPosition"):
-        return raw.vehicle_getIDList, raw.vehicle_getPosition, raw.vehicle_getAngle, raw.vehicle_getSpeed
+        return (raw.vehicle_getIDList, raw.vehicle_getPosition, raw.vehicle_getAngle, raw.vehicle_getSpeed,
+                raw.vehicle_getAcceleration)
     v = api.vehicle
-    return v.getIDList, v.getPosition, v.getAngle, v.getSpeed
+    return v.getIDList, v.getPosition, v.getAngle, v.getSpeed, v.getAcceleration
 
 
 def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentState, ...]:
@@ -306,7 +313,7 @@ def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentSt
     into every simulation step (libsumo getters are below 1 us each); variable
     subscriptions read no faster for a junction's few agents and make the step slower.
     """
-    get_ids, get_pos, get_angle, get_speed = getters or vehicle_getters(api)
+    get_ids, get_pos, get_angle, get_speed, get_accel = getters or vehicle_getters(api)
     new, rad = tuple.__new__, _DEG
     out = []
     append = out.append
@@ -323,7 +330,7 @@ def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentSt
         yaw = (deg + 360.0 if deg <= -180.0 else deg) * rad  # in (-pi, pi]; = math.radians
         half = size[3]
         append(new(AgentState, (vid, fx - half * cos(yaw), fy - half * sin(yaw), yaw,
-                                get_speed(vid), size[0], size[1], size[2])))
+                                get_speed(vid), size[0], size[1], size[2], get_accel(vid))))
     return tuple(out)
 
 
@@ -494,7 +501,7 @@ class TrialLoop:
         self.res = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
         self.min_goal = math.hypot(spec.goal_xy[0] - self.ego.x, spec.goal_xy[1] - self.ego.y)
         self.contact = _Contact(ego_cfg, self.sizes)
-        self.blind = None if cfg.agent_mode == "paper" else _JunctionBlindness(api, spec, self.half_len)
+        self.blind = _JunctionBlindness(api, spec, self.half_len) if cfg.agent_mode == "follow" else None
         self._move, self._set_speed = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed
         self._vstep, self._collisions = api.simulationStep, api.simulation.getCollisions
         self.last = self._observe()

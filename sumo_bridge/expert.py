@@ -41,6 +41,10 @@ from .geometry import _point_xy, _scan
 from .pursuit import PursuitConfig, pursuit_steer
 
 _VCLASS_TOP_SPEED = {"bicycle": 6.0, "pedestrian": 2.0}
+_VCLASS_DECEL = {"passenger": 4.5, "delivery": 4.0, "truck": 4.0, "motorcycle": 6.0, "bicycle": 3.0}
+"""How hard an agent of a class brakes (m/s^2; the scenes' vehicle types): whether one that
+must give way to the ego can still stop for it (agent mode ``right-of-way``). Other
+classes: SUMO's default 4.5."""
 _VCLASS_ACCEL = {"motorcycle": 3.5}
 """Acceleration assumed for a stopped agent's earliest arrival where its class pulls away
 much harder than ``ExpertConfig.agent_accel_mps2`` (m/s^2; the motorcycle's own maximum).
@@ -55,6 +59,11 @@ hard-forward in the paper's agent mode fell from 100 to 47 % on the test junctio
 def agent_accel(vclass: str, cfg: "ExpertConfig") -> float:
     """The acceleration the expert assumes for an agent of ``vclass`` (m/s^2)."""
     return _VCLASS_ACCEL.get(vclass, cfg.agent_accel_mps2)
+
+
+def agent_decel(vclass: str) -> float:
+    """The deceleration the expert assumes an agent of ``vclass`` can brake at (m/s^2)."""
+    return _VCLASS_DECEL.get(vclass, 4.5)
 
 
 @dataclass(frozen=True)
@@ -104,6 +113,30 @@ class ExpertConfig:
     until its position tells them apart (inside the junction, as for lane changes: the
     nearest path and any within ``lane_match_m``) - what a driver who cannot read
     intentions, such as a learned policy, must allow for; a labeller it can imitate."""
+
+    yield_trust_frac: float = 0.5
+    """Agent mode ``right-of-way``: an agent that must give way to the ego is taken to do so
+    (its conflict zones do not stop the ego) while it could still stop before the zone at
+    this fraction of its class's deceleration without accelerating harder than
+    ``yield_go_mps2``, or while it brakes (next field) and can still stop at its full
+    deceleration. Otherwise, a violator or one pulling out, it is timed like any agent.
+    SUMO's yielding drivers brake late, at 3.5-4.5 m/s^2 (measured), so the trust rests on
+    seeing them slow down; a violator that keeps its speed loses it about 2 s out."""
+    yield_braking_mps2: float = 1.5
+    """An agent braking at least this hard (m/s^2) is slowing down for the ego (see
+    ``yield_trust_frac``); above Krauss's dawdling, which slows a car by up to 1.3."""
+    priority_margin_s: float = 2.5
+    """Agent mode ``right-of-way``: the time gap kept to an agent that has the right of way
+    over the ego (instead of ``margin_s``): SUMO's drivers brake hard for a vehicle in
+    their way on the junction, so a gap that is only just enough stops them inside it (s)."""
+    stop_line_gap_m: float = 0.5
+    """Agent mode ``right-of-way``: yielding to an agent that has the right of way, the ego
+    stops with its front this far before the stop line, not inside the junction in front of
+    the conflict zone (there it would block the agent, which sees it); where it cannot stop
+    there any more, before the zone as in the other modes (m)."""
+    yield_go_mps2: float = 0.5
+    """An agent accelerating harder than this (m/s^2) is taken to go: trusted to yield only if
+    it could stop at ``yield_trust_frac`` of its deceleration a second from now."""
 
     def __post_init__(self) -> None:
         if self.intent not in INTENTS:
@@ -163,13 +196,45 @@ PARAMS = (("expert", "margin_s"), ("expert", "pressed_margin_s"), ("expert", "zo
           ("expert", "stop_buffer_m"), ("expert", "merge_clear_m"), ("expert", "startup_delay_s"),
           ("expert", "stopped_mps"), ("expert", "committed_mps"), ("expert", "min_gap_m"), ("ego", "max_accel_mps2"),
           ("ego", "length_m"), ("expert", "comfort_brake_mps2"), ("ego", "width_m"), ("expert", "headway_s"),
-          ("expert", "follower_horizon_s"), ("expert", "lane_match_m"), ("expert", "agent_accel_mps2"))
+          ("expert", "follower_horizon_s"), ("expert", "lane_match_m"), ("expert", "agent_accel_mps2"),
+          ("expert", "yield_trust_frac"), ("expert", "yield_braking_mps2"), ("expert", "yield_go_mps2"),
+          ("expert", "stop_line_gap_m"), ("ego", "max_brake_mps2"), ("expert", "priority_margin_s"))
 """The parameter record the compiled decision reads (``p``): (config, field) of
 :class:`ExpertConfig` (``expert``) and :class:`~sumo_bridge.config.EgoConfig` (``ego``), in
 order; the kernels index it by the names below (compile-time constants), never by a
 bare position. A flat float array rather than a named tuple: numba unboxes an array
 argument in one step, a tuple field by field, and the decision runs every step."""
-(MARGIN_S, PRESSED_MARGIN_S, ZONE_MARGIN_M, STOP_BUFFER_M, MERGE_CLEAR_M, STARTUP_DELAY_S, STOPPED_MPS, COMMITTED_MPS, MIN_GAP_M, EGO_ACCEL_MPS2, EGO_LENGTH_M, COMFORT_BRAKE_MPS2, EGO_WIDTH_M, HEADWAY_S, FOLLOWER_HORIZON_S, LANE_MATCH_M, AGENT_ACCEL_MPS2) = range(len(PARAMS))
+(MARGIN_S, PRESSED_MARGIN_S, ZONE_MARGIN_M, STOP_BUFFER_M, MERGE_CLEAR_M, STARTUP_DELAY_S, STOPPED_MPS, COMMITTED_MPS, MIN_GAP_M, EGO_ACCEL_MPS2, EGO_LENGTH_M, COMFORT_BRAKE_MPS2, EGO_WIDTH_M, HEADWAY_S, FOLLOWER_HORIZON_S, LANE_MATCH_M, AGENT_ACCEL_MPS2, YIELD_TRUST_FRAC, YIELD_BRAKING_MPS2, YIELD_GO_MPS2, STOP_LINE_GAP_M, EGO_BRAKE_MPS2, PRIORITY_MARGIN_S) = range(len(PARAMS))
+
+
+@njit(cache=True)
+def _line_stop(d_zone: float, to_line: float, ego_speed: float, p) -> float:
+    """Where a yielding ego stops (distance of its centre) when the agent has the right of
+    way: ``ExpertConfig.stop_line_gap_m`` before the line (its front ``to_line`` m from it)
+    if it can still brake for that at its full deceleration, else before the zone."""
+    if to_line < 0.0:
+        return d_zone  # its front is past the line
+    d_line = to_line - p[STOP_LINE_GAP_M]
+    d_line = d_line if d_line > 0.0 else 0.0
+    if ego_speed * ego_speed > 2.0 * p[EGO_BRAKE_MPS2] * d_line or d_line >= d_zone:
+        return d_zone
+    return d_line
+
+
+@njit(cache=True)
+def _gives_way_now(a_in: float, v: float, acc: float, decel: float, p) -> bool:
+    """Whether an agent that must give way to the ego (front ``a_in`` m before the zone, at
+    ``v`` m/s, accelerating at ``acc``) is taken to yield (``ExpertConfig.yield_trust_frac``)."""
+    if a_in <= 0.0:
+        return False  # its front has reached the zone
+    frac = p[YIELD_TRUST_FRAC]
+    if acc > p[YIELD_GO_MPS2]:  # pulling out or speeding up: where it would be a second from now
+        v1 = v + acc
+        d1 = a_in - 0.5 * (v + v1)
+        return d1 > 0.0 and v1 * v1 <= 2.0 * frac * decel * d1
+    if v * v <= 2.0 * frac * decel * a_in:
+        return True
+    return acc <= -p[YIELD_BRAKING_MPS2] and v * v <= 2.0 * decel * a_in
 
 
 @njit(cache=True)
@@ -187,6 +252,7 @@ def _time_to_cover(d: float, v0: float, accel: float, vmax: float) -> float:
 
 
 _AGENT_ID = attrgetter("id")
+_ACCEL = attrgetter("accel")
 
 
 class _TrialTable:
@@ -209,10 +275,11 @@ class _TrialTable:
         cands = self.expert._candidates(plan)
         self._cand_of.append((len(self._cinfo), len(cands)))
         self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
-                            agent_accel(a.vclass, cfg)))
+                            agent_accel(a.vclass, cfg), agent_decel(a.vclass), float(plan.right_of_way)))
         for m in cands:
             z = self.expert._zones_of(self.movement, m, a.width, packed=True)
-            self._cinfo.append((self._n_pts, len(m.path._s), m.entry_s_m, self._n_zones, len(z)))
+            self._cinfo.append((self._n_pts, len(m.path._s), m.entry_s_m, self._n_zones, len(z),
+                                float(m.lanes in plan.gives_way)))
             self._pts.append(m.path._pts)
             self._sl.append(m.path._s)
             self._zones.append(z)
@@ -237,11 +304,11 @@ class _TrialTable:
     def arrays(self) -> tuple:
         if self._arrays is None:
             c = np.ascontiguousarray
-            self._arrays = (np.array(self._sizes, dtype=float).reshape(-1, 4),
+            self._arrays = (np.array(self._sizes, dtype=float).reshape(-1, 6),
                             np.array(self._cand_of, dtype=np.int64).reshape(-1, 2),
                             c(np.concatenate(self._pts)) if self._pts else np.zeros((0, 2)),
                             c(np.concatenate(self._sl)) if self._sl else np.zeros(0),
-                            np.array(self._cinfo, dtype=float).reshape(-1, 5),
+                            np.array(self._cinfo, dtype=float).reshape(-1, 6),
                             c(np.concatenate(self._zones)) if self._zones else np.zeros((0, 4)))
         return self._arrays
 
@@ -294,9 +361,10 @@ class ExpertPolicy:
             table = self._table = _TrialTable(self, obs.plans, obs.movement)
         idx = table.indices(obs.agents)
         path = obs.path
+        acc = np.fromiter(map(_ACCEL, obs.agents), float, len(obs.agents))
         target, must_stop_at, close = _decide_all(
-            obs.agent_array(), idx, path._pts, path._s, path._hda, *table.arrays(), obs.path_s_m, obs.goal_s_m,
-            obs.ego.speed, obs.preferred_speed_mps, self._params())
+            obs.agent_array(), acc, idx, path._pts, path._s, path._hda, *table.arrays(), obs.path_s_m, obs.goal_s_m,
+            obs.ego.speed, obs.preferred_speed_mps, obs.movement.entry_s_m, self._params())
         return target, must_stop_at, close
 
     def _candidates(self, plan) -> tuple:
@@ -372,9 +440,12 @@ def _leaders(s, lat, head, agents, dims, s_e, half_e, ego_w, ego_speed, v_pref, 
 
 
 @njit(cache=True)
-def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, ego_speed, v_go, margin, p):
+def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, ego_speed, v_go, margin, p,
+                  gives_way=0.0, a_acc=0.0, a_decel=4.5):
     """The oracle's ``_must_yield`` (tests/oracles.py) for one zone ``e0, e1, a0, a1`` and one agent
-    (``p``: the record :data:`PARAMS`); the oracle's arithmetic in the same order."""
+    (``p``: the record :data:`PARAMS`; ``gives_way`` 1.0 where the agent must yield to the
+    ego, ``a_acc`` its acceleration, ``a_decel`` its class's braking); the oracle's
+    arithmetic in the same order."""
     zone_margin, merge_clear, startup = p[ZONE_MARGIN_M], p[MERGE_CLEAR_M], p[STARTUP_DELAY_S]
     stopped_mps, committed = p[STOPPED_MPS], p[COMMITTED_MPS]
     ego_accel, half_e = p[EGO_ACCEL_MPS2], 0.5 * p[EGO_LENGTH_M]
@@ -388,6 +459,8 @@ def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, 
     if d_out <= 0.0:
         return False  # the ego is past this zone
     a_in = a0 - half_a - s_a
+    if gives_way > 0.0 and _gives_way_now(a_in, a_speed, a_acc, a_decel, p):
+        return False  # it must yield to the ego and is seen to
     a_clear = a0 + merge_clear
     a_out = (a_clear if a_clear < a1 else a1) + half_a - s_a
     if a_out <= 0.0:
@@ -415,12 +488,13 @@ def _must_yield_z(e0, e1, a0, a1, s_a, a_speed, a_len, top, accel, s_e, goal_s, 
 
 
 @njit(cache=True)
-def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close, p):
+def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close, p, line=-1.0):
     """:meth:`ExpertPolicy._go_speed`, :meth:`~ExpertPolicy._stop_distance`,
     :meth:`~ExpertPolicy._back_off` and the stop's speed cap over packed arrays: ``zones``
     (M, 4) ``e0, e1, a0, a1`` of every crossing movement in turn, ``rows`` one per such
-    movement ``s_a, speed, length, top, accel, its zone count``. Returns (target speed,
-    stop distance or inf)."""
+    movement ``s_a, speed, length, top, accel, its zone count, gives way, observed
+    acceleration, deceleration, right of way played``; ``line`` the ego path's arc length
+    at the stop line. Returns (target speed, stop distance or inf)."""
     margin_s, pressed, stop_buffer = p[MARGIN_S], p[PRESSED_MARGIN_S], p[STOP_BUFFER_M]
     merge_clear, startup, stopped_mps = p[MERGE_CLEAR_M], p[STARTUP_DELAY_S], p[STOPPED_MPS]
     min_gap, ego_accel, ego_len, brake = p[MIN_GAP_M], p[EGO_ACCEL_MPS2], p[EGO_LENGTH_M], p[COMFORT_BRAKE_MPS2]
@@ -446,11 +520,22 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
     # gap acceptance over every zone ahead
     must = math.inf
     margin = pressed if followers_close else margin_s
+    to_line = line - s_e - half_e
     for r in range(m):
         c = owner[r]
+        m_r = margin
+        if rows[c, 9] > 0.0:  # the right of way is played
+            if to_line < 0.0 and rows[c, 1] < stopped_mps and rows[c, 7] <= p[YIELD_GO_MPS2] \
+                    and zones[r, 2] - 0.5 * rows[c, 2] - rows[c, 0] > 0.0:
+                continue  # the ego is on the junction: a stopped agent before the zone waits for it
+            if rows[c, 6] == 0.0:
+                m_r = margin if margin > p[PRIORITY_MARGIN_S] else p[PRIORITY_MARGIN_S]
         if _must_yield_z(zones[r, 0], zones[r, 1], zones[r, 2], zones[r, 3], rows[c, 0], rows[c, 1], rows[c, 2],
-                         rows[c, 3], rows[c, 4], s_e, goal_s, ego_speed, v_go, margin, p):
+                         rows[c, 3], rows[c, 4], s_e, goal_s, ego_speed, v_go, m_r, p,
+                         rows[c, 6], rows[c, 7], rows[c, 8]):
             d = zones[r, 0] - half_e - s_e - stop_buffer
+            if rows[c, 9] > 0.0 and rows[c, 6] == 0.0:  # the agent has the way: wait at the line
+                d = _line_stop(d, to_line, ego_speed, p)
             must = d if d < must else must
     if must == math.inf:
         return target, must
@@ -498,7 +583,7 @@ def _moves_on(x, y, c0, nc, cpts, csl, cinfo, lane_match, s_c, lat_c, keep):
 
 
 @njit(cache=True)
-def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, pressed=False):
+def _agent_rows(agents, acc, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, pressed=False):
     """The crossing agents' movements as :func:`_decide` takes them (``zones``, ``rows``):
     the oracle's ``_agent_moves`` over the trial table. An agent with several
     candidate movements is on the nearest (the first of equals) and, once past its
@@ -511,7 +596,7 @@ def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, p
             for c in range(c0, c0 + nc):
                 n_rows += 1
                 n_zones += int(cinfo[c, 4])
-    rows, zones = np.empty((n_rows, 6)), np.empty((n_zones, 4))
+    rows, zones = np.empty((n_rows, 10)), np.empty((n_zones, 4))
     r, zr = 0, 0
     s_c, lat_c, keep = np.empty(32), np.empty(32), np.empty(32, np.bool_)
     for i in range(agents.shape[0]):
@@ -531,6 +616,7 @@ def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, p
             # when the way clears; moving agents are assumed at agent_accel_mps2
             rows[r, 3], rows[r, 5] = sizes[k, 2], nz
             rows[r, 4] = sizes[k, 3] if agents[i, 3] < p[STOPPED_MPS] and not pressed else p[AGENT_ACCEL_MPS2]
+            rows[r, 6], rows[r, 7], rows[r, 8], rows[r, 9] = cinfo[c0 + j, 5], acc[i], sizes[k, 4], sizes[k, 5]
             z0 = int(cinfo[c0 + j, 3])
             zones[zr:zr + nz] = zall[z0:z0 + nz]
             r += 1
@@ -539,7 +625,8 @@ def _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, p
 
 
 @njit(cache=True)
-def _decide_all(agents, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall, s_e, goal_s, ego_speed, v_pref, p):
+def _decide_all(agents, acc, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall, s_e, goal_s, ego_speed, v_pref,
+                line, p):
     """:meth:`ExpertPolicy.target_speed` in one call: every agent projected onto the ego
     path (``ep``, ``es``, headings ``eh``), :func:`_leaders`, the crossing agents'
     movements (:func:`_agent_rows`) and :func:`_decide`. ``idx``: each agent's row in the
@@ -554,6 +641,6 @@ def _decide_all(agents, idx, ep, es, eh, sizes, cand_of, cpts, csl, cinfo, zall,
             dims[i, 0], dims[i, 1], dims[i, 2] = sizes[idx[i], 0], sizes[idx[i], 1], 1.0
     target, close, cross = _leaders(s, lat, head, agents, dims, s_e, 0.5 * p[EGO_LENGTH_M], p[EGO_WIDTH_M], ego_speed,
                                     v_pref, p[MIN_GAP_M], p[HEADWAY_S], p[COMFORT_BRAKE_MPS2], p[FOLLOWER_HORIZON_S])
-    zones, rows = _agent_rows(agents, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, close)
-    target, must = _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, close, p)
+    zones, rows = _agent_rows(agents, acc, idx, cross, sizes, cand_of, cpts, csl, cinfo, zall, p, close)
+    target, must = _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, close, p, line)
     return target, must, close

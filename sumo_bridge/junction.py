@@ -80,6 +80,12 @@ class Movement:
         return self.lanes[self.entry_index]
 
     @property
+    def link_key(self) -> tuple[str, str]:
+        """(approach lane, exit lane): the connection through the junction this movement takes."""
+        exit_lane = next((ln for ln, _, _, normal in self.spans[self.entry_index + 1:] if normal), self.lanes[-1])
+        return self.approach_lane, exit_lane
+
+    @property
     def first_lane(self) -> str:
         """The lane the chain starts on (the approach lane where the arm is one edge)."""
         return self.lanes[0]
@@ -183,6 +189,26 @@ class Junction:
     """lane id -> the vehicle classes that may use it (SUMO's ``allow`` / ``disallow``)."""
     lane_speeds: dict = field(default_factory=dict, repr=False)
     """lane id -> its speed limit (m/s)."""
+    link_response: dict = field(default_factory=dict, repr=False)
+    """(approach lane, exit lane) of each connection through the junction -> (its link
+    index, SUMO's ``response`` bits: the links it must yield to; the net's ``<request>``)."""
+
+    def gives_way(self, movement: Movement, other: Movement) -> bool:
+        """Whether ``movement`` must yield to ``other`` here by the junction's right of way
+        (SUMO's junction logic: the major road over the minor, the right over the left at a
+        right_before_left junction, straight-on over an opposite left turn). False at an
+        all-way stop, where whoever stopped first goes, and where the net holds no logic."""
+        if self.junction_type == "allway_stop":
+            return False
+        mine, theirs = self.link_response.get(movement.link_key), self.link_response.get(other.link_key)
+        if mine is None or theirs is None:
+            return False
+        response, index = mine[1], theirs[0]
+        return 0 <= index < len(response) and response[-(index + 1)] == "1"
+
+    def has_priority(self, movement: Movement, other: Movement) -> bool:
+        """``other`` must yield to ``movement`` and not the other way round."""
+        return self.gives_way(other, movement) and not self.gives_way(movement, other)
 
     def allows(self, movement: Movement, vclass: str) -> bool:
         """Whether a vehicle of ``vclass`` may use every lane of ``movement``."""
@@ -407,7 +433,23 @@ def _load(path: str, junction_id: str | None) -> Junction:
     shape = [tuple(p[:2]) for p in node.getShape()]
     return Junction(Path(path), node.getID(), node.getType(), (cx, cy), shape, approaches,
                     lanes.shapes, lanes.widths, {k: tuple(v) for k, v in lane_movements.items()},
-                    lanes.allowed, lanes.speeds)
+                    lanes.allowed, lanes.speeds, _link_response(node))
+
+
+def _link_response(node) -> dict:
+    """(approach lane, exit lane) -> (link index, response bits) of every connection
+    through ``node`` (see :attr:`Junction.link_response`)."""
+    out = {}
+    responses = getattr(node, "_prohibits", {})  # sumolib keeps the <request> rows here
+    for edge in node.getIncoming():
+        for lane in edge.getLanes():
+            for conn in lane.getOutgoing():
+                if conn.getTo().getFromNode() is not node:
+                    continue
+                index = node.getLinkIndex(conn)
+                if index >= 0 and index in responses:
+                    out[(lane.getID(), conn.getToLane().getID())] = (index, responses[index])
+    return out
 
 
 def _few(ids: str, most: int = 12) -> str:

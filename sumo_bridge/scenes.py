@@ -229,6 +229,18 @@ class AgentPlan:
     """The movements to the agent's other exits from its approach (each with its lane-level
     alternatives): what an expert that does not know intentions allows for
     (``ExpertConfig.intent="any"``)."""
+    violator: bool = False
+    """In agent mode ``right-of-way``: this agent ignores the ego at the junction (it does
+    not yield to it where it should; ``TrialConfig.violators``)."""
+    gives_way: frozenset = frozenset()
+    """In agent mode ``right-of-way``: the ``lanes`` of those of its candidate movements
+    (its own, ``alternatives``, ``possible``) on which it must yield to the ego by the
+    junction's right of way (:meth:`~sumo_bridge.junction.Junction.has_priority`); empty in
+    the other modes, where no agent yields to the ego. What the expert may know (the
+    rules of the road); who is a violator it may not."""
+    right_of_way: bool = False
+    """The trial plays the junction's right of way between this agent and the ego (agent
+    mode ``right-of-way``): where the agent has it, the expert waits at the stop line."""
 
     @property
     def length_m(self) -> float:
@@ -419,6 +431,8 @@ def scene_fit(preset: ScenePreset, junction: Junction, ego: str | float | None =
 
 
 _FITS: dict[tuple, SceneFit] = {}
+VIOLATOR_STREAM = 1
+"""Second word of the seed sequence that draws which agents are violators."""
 
 
 def make_trial(preset: ScenePreset, junction: Junction, seed: int,
@@ -451,6 +465,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
 
     roles = junction.roles(ego_app)
     agents = []
+    # violators from a stream of their own: the same positions with any share of them
+    violators = np.random.default_rng([int(seed), VIOLATOR_STREAM]).random(len(preset.agents)) < trial_cfg.violators
     for k, spec in enumerate(preset.agents):
         draw = float(rng.uniform(*spec.start_m))  # drawn even when skipped: seeds stay aligned
         if not fit.placed[k]:
@@ -475,11 +491,21 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
         others = [m for c, m in app.movements.items() if c != spec.command]
         possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
+        alternatives = junction.alternatives(am)
         agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
-                                junction.alternatives(am), possible))
+                                alternatives, possible, bool(violators[k]),
+                                _gives_way(junction, move, (am,) + alternatives + possible, trial_cfg),
+                                trial_cfg.agent_mode == "right-of-way"))
     agents = _separate(agents, move.approach_lane, ego_pos)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
+
+
+def _gives_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:
+    """:attr:`AgentPlan.gives_way` of an agent whose candidate movements are ``moves``."""
+    if trial_cfg.agent_mode != "right-of-way":
+        return frozenset()
+    return frozenset(m.lanes for m in moves if junction.has_priority(ego_move, m))
 
 
 def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[AgentPlan, ...]:

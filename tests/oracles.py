@@ -20,7 +20,7 @@ from typing import NamedTuple
 import numpy as np
 
 from sumo_bridge.conflict import CLIP_M, LAT_CLIP_M, MIN_SPEED_MPS, T_CLIP_S, _MAP, _clip
-from sumo_bridge.expert import _VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover, agent_accel
+from sumo_bridge.expert import _VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover, agent_accel, agent_decel
 from sumo_bridge.features import CONFLICT_FEATURES, LOOKAHEAD_M, ROUTE_CLIP_M, ROUTE_FEATURES
 from sumo_bridge.geometry import Projection
 
@@ -110,6 +110,11 @@ class Crossing(NamedTuple):
     top_mps: float
     accel_mps2: float
     zones: tuple
+    gives_way: bool = False
+    """It must yield to the ego on this movement (agent mode ``right-of-way``)."""
+    decel_mps2: float = 4.5
+    right_of_way: bool = False
+    """The trial plays the right of way between it and the ego."""
 
 
 def target_speed_reference(expert, obs) -> tuple[float, float, bool]:
@@ -191,7 +196,8 @@ def _crossing_zones(expert, obs, crossing, followers_close: bool = False) -> lis
         top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
         accel = agent_accel(a.vclass, cfg) if a.speed < cfg.stopped_mps and not followers_close \
             else cfg.agent_accel_mps2
-        out += [Crossing(a, p.s_m, top, accel, expert._zones_of(ego_move, m, a.width))
+        out += [Crossing(a, p.s_m, top, accel, expert._zones_of(ego_move, m, a.width), m.lanes in plan.gives_way,
+                         agent_decel(a.vclass), plan.right_of_way)
                 for m, p in _agent_moves(expert, a, plan)]
     return out
 
@@ -202,7 +208,7 @@ def _go_speed(expert, obs, target: float, crossing) -> float:
     cfg, e = expert.cfg, obs.ego
     s_e, half_e, goal_s = obs.path_s_m, 0.5 * expert.ego_cfg.length_m, obs.goal_s_m
     v_go = max(min(obs.preferred_speed_mps, target), 1.0)
-    for a, s_a, top, accel, zones in crossing:
+    for a, s_a, top, accel, zones, *_ in crossing:
         for z in zones:
             if _is_merge(expert, z) and z.e0 < goal_s \
                     and z.a0 + 0.5 * a.length >= s_a and z.e0 + half_e > s_e:
@@ -218,11 +224,26 @@ def _stop_distance(expert, obs, crossing, v_go: float, followers_close: bool) ->
     ego must stop to yield, or inf when it can go."""
     must_stop_at = math.inf
     margin = expert.cfg.pressed_margin_s if followers_close else expert.cfg.margin_s
+    to_line = obs.movement.entry_s_m - obs.path_s_m - 0.5 * expert.ego_cfg.length_m
+    cfg = expert.cfg
     for c in crossing:
         for z in c.zones:
-            if _must_yield(expert, obs, c, z, v_go, margin):
+            m_c = margin
+            if c.right_of_way:
+                if to_line < 0.0 and c.agent.speed < cfg.stopped_mps and c.agent.accel <= cfg.yield_go_mps2 \
+                        and z.a0 - 0.5 * c.agent.length - c.s_m > 0.0:
+                    continue  # the ego is on the junction: a stopped agent before the zone waits for it
+                if not c.gives_way:
+                    m_c = max(margin, cfg.priority_margin_s)
+            if _must_yield(expert, obs, c, z, v_go, m_c):
                 d_in = z.e0 - 0.5 * expert.ego_cfg.length_m - obs.path_s_m
-                must_stop_at = min(must_stop_at, d_in - expert.cfg.stop_buffer_m)
+                d = d_in - expert.cfg.stop_buffer_m
+                if c.right_of_way and not c.gives_way:  # the agent has the way: wait at the stop line
+                    d_line = max(to_line - expert.cfg.stop_line_gap_m, 0.0)
+                    if to_line >= 0.0 and obs.ego.speed ** 2 <= 2.0 * expert.ego_cfg.max_brake_mps2 * d_line \
+                            and d_line < d:
+                        d = d_line
+                must_stop_at = min(must_stop_at, d)
     return must_stop_at
 
 
@@ -242,6 +263,8 @@ def _must_yield(expert, obs, c: Crossing, z: Zone, v_go: float, margin: float) -
     if d_out <= 0.0:
         return False  # the ego is past this zone
     a_in = z.a0 - half_a - s_a
+    if c.gives_way and _seen_to_yield(cfg, a_in, a.speed, a.accel, c.decel_mps2):
+        return False  # it must yield to the ego and is seen to
     # the agent has cleared a zone once its rear is past it, or, where the
     # paths merge into one lane, past the merge point (then it leads the ego)
     a_clear = z.a0 + cfg.merge_clear_m
@@ -271,6 +294,19 @@ def _must_yield(expert, obs, c: Crossing, z: Zone, v_go: float, margin: float) -
     if t_go_in >= t_a_out + margin:
         return False  # arrives after the agent has left
     return True
+
+
+def _seen_to_yield(cfg, a_in: float, v: float, acc: float, decel: float) -> bool:
+    """Whether an agent that must give way to the ego is taken to (``ExpertConfig.yield_trust_frac``)."""
+    if a_in <= 0.0:
+        return False
+    if acc > cfg.yield_go_mps2:
+        v1 = v + acc
+        d1 = a_in - 0.5 * (v + v1)
+        return d1 > 0.0 and v1 * v1 <= 2.0 * cfg.yield_trust_frac * decel * d1
+    if v * v <= 2.0 * cfg.yield_trust_frac * decel * a_in:
+        return True
+    return acc <= -cfg.yield_braking_mps2 and v * v <= 2.0 * decel * a_in
 
 
 def _back_off(expert, obs, crossing, must_stop_at: float) -> float:
