@@ -105,8 +105,19 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")
     ap.add_argument("--ablation", action="store_true",
                     help="graph ablation: hard / forward, 35 trials, G-CIL with each of the four strategies")
-    ap.add_argument("--agent-mode", default="follow", help="how agents treat the ego: follow (default; they "
-                    "ignore it at the junction but follow it on a lane) or paper (they ignore it everywhere)")
+    ap.add_argument("--tier", default="paper",
+                    help="traffic tier: paper (default: the paper's scenes, agents ignore the ego at the junction) "
+                         "or reactive (the junction's right of way played with the ego, violators, flows on every "
+                         "arm); the three options below replace a tier's values")
+    ap.add_argument("--agent-mode", default=None, help="how agents treat the ego: follow (the paper tier's; they "
+                    "ignore it at the junction but follow it on a lane), paper (they ignore it everywhere) or "
+                    "right-of-way (they treat it as any vehicle; the reactive tier's)")
+    ap.add_argument("--violators", type=float, default=None,
+                    help="with --agent-mode right-of-way: the probability that an agent ignores the ego's right of "
+                         "way (per agent, drawn from the trial seed)")
+    ap.add_argument("--flow", type=float, default=None,
+                    help="vehicles per hour arriving on every arm through each trial (every density; the "
+                         "reactive tier: 150 / 300 / 450 for easy / middle / hard)")
     ap.add_argument("--no-traces", action="store_true",
                     help="write no traces.csv.gz (tables only; plots.py needs the traces)")
     ap.add_argument("--trial-wall-s", type=float, default=DEFAULT_TRIAL_WALL_S,
@@ -154,6 +165,11 @@ class RunPlan:
     ablation: bool
     agent_mode: str = "follow"
     """How agents treat the ego (:data:`sumo_bridge.config.AGENT_MODES`)."""
+    tier: str = "paper"
+    """The traffic tier (:data:`sumo_bridge.config.TIERS`) the traffic options started from."""
+    violators: float = 0.0
+    flows: tuple = ()
+    """((density, vehicles per hour and arm), ...) of the densities with a flow."""
     traces: bool = True
     """Record traces (every Left trial and trial 0 of each cell) into traces.csv.gz."""
     executor: str = "process"
@@ -179,8 +195,9 @@ class RunPlan:
 
     @property
     def trial_config(self):
+        """The trial configuration without flows (they differ per density: ``flows``)."""
         from sumo_bridge.config import TrialConfig
-        return TrialConfig(agent_mode=self.agent_mode)
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators)
 
 
 def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, ...] | None]:
@@ -263,11 +280,10 @@ def _workers(args) -> int:
 def plan(args) -> RunPlan:
     """Validate the options into a run plan (raises GcilError on bad input)."""
     from sumo_bridge import TEST_NET, TRAIN_NET
-    from sumo_bridge.config import check_agent_mode
     from sumo_bridge.junction import Junction
 
-    check_agent_mode(args.agent_mode)
     densities, commands, names, trials, graphs = _scenes_of(args)
+    tier, agent_mode, violators, flows = _traffic(args, densities)
     if not 1 <= trials <= MAX_TRIALS:
         raise ConfigError(f"--trials must be 1-{MAX_TRIALS} per scene (for more, run several benchmarks with "
                           "other --seed values)")
@@ -295,9 +311,29 @@ def plan(args) -> RunPlan:
     if not 0 < args.trial_wall_s <= 86400:
         raise ConfigError(f"--trial-wall-s must be 0-86400 seconds, got {args.trial_wall_s}")
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
-                   sites[0].junction, out, bool(args.ablation), args.agent_mode, not args.no_traces,
+                   sites[0].junction, out, bool(args.ablation), agent_mode, tier, violators, flows, not args.no_traces,
                    args.executor, args.address, float(args.trial_wall_s), tuple(sites),
                    tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
+
+
+def _traffic(args, densities: list[str]) -> tuple[str, str, float, tuple]:
+    """(tier, agent mode, violators, flows per density) from ``--tier`` and the options
+    that replace its values; bad values are one line."""
+    from sumo_bridge.config import MAX_FLOW_VPH, TrialConfig, check_agent_mode, check_tier
+    tier = check_tier(args.tier)
+    mode = check_agent_mode(args.agent_mode) if args.agent_mode is not None else tier.agent_mode
+    violators = tier.violators if args.violators is None and mode == tier.agent_mode else (args.violators or 0.0)
+    if args.violators is not None and not 0.0 <= args.violators <= 1.0:
+        raise ConfigError(f"--violators must be a probability in [0, 1], got {args.violators:g}")
+    if violators and mode != "right-of-way":
+        raise ConfigError(f"--violators needs --agent-mode right-of-way (with {mode} every agent ignores the ego "
+                          "at the junction)")
+    if args.flow is not None and not 0.0 <= args.flow <= MAX_FLOW_VPH:
+        raise ConfigError(f"--flow must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, got {args.flow:g}")
+    flows = tuple((d, float(args.flow) if args.flow is not None else tier.flow_for(d)) for d in densities)
+    flows = tuple((d, v) for d, v in flows if v > 0.0)
+    TrialConfig(agent_mode=mode, violators=violators)  # anything else it refuses: one line
+    return tier.name, mode, float(violators), flows
 
 
 def _cut_nets(net: Path, sites) -> None:
@@ -366,7 +402,7 @@ def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, site.junction,
                 traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s,
-                approach=site.approach)
+                approach=site.approach, violators=p.violators, flow_vph=dict(p.flows).get(d, 0.0))
             for spec in p.specs for site in p.sites for d, c in site.cells for i in range(p.trials)]
 
 
@@ -381,7 +417,8 @@ def run_config(p: RunPlan) -> dict:
                   if s.checkpoint else ""} for s in p.specs]
     return {"densities": p.densities, "commands": p.commands, "methods": spec_json,
             "trials_per_scene": p.trials, "seed": p.seed, "net": p.net_label,
-            "junction": p.junction, "ablation": p.ablation, "agent_mode": p.agent_mode, "traces": p.traces,
+            "junction": p.junction, "ablation": p.ablation, "agent_mode": p.agent_mode, "tier": p.tier,
+            "violators": p.violators, "flow_vph": dict(p.flows), "traces": p.traces,
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
             "ego_config": asdict(EgoConfig()), "trial_config": asdict(p.trial_config),
@@ -396,7 +433,16 @@ def _with_defaults(config: dict) -> dict:
     """A recorded configuration with the keys later versions added, at the value the run
     used then (folders written before ``--trial-wall-s`` existed had no limit: the default
     is what resuming them now applies, so they compare equal)."""
-    return {"trial_wall_s": DEFAULT_TRIAL_WALL_S, **config}  # sites etc. are recorded only by runs that have them
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.expert import ExpertConfig
+    out = {"trial_wall_s": DEFAULT_TRIAL_WALL_S, "tier": "paper", "violators": 0.0, "flow_vph": {},
+           **config}  # sites etc. are recorded only by runs that have them
+    # fields added to the trial and expert configurations since: at their defaults, which
+    # change nothing in the modes those runs could play
+    for key, now in (("trial_config", asdict(TrialConfig())), ("expert_config", asdict(ExpertConfig()))):
+        if isinstance(out.get(key), dict):
+            out[key] = {**{k: v for k, v in now.items() if k not in out[key]}, **out[key]}
+    return out
 
 
 def _previous_run(run_path: Path) -> dict:

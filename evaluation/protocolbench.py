@@ -49,14 +49,15 @@ def _bare(folders: list[Path], workers: int) -> dict:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
-    from evaluation.runner import _init_worker, net_path
+    from evaluation.runner import _init_worker, net_path, trial_config_of
     from evaluation.report import open_run
     jobs = []
     for d in folders:
         run = open_run(d)
         config = run.config
         net = net_path(config["net"])
-        jobs += [(net, config["junction"], config["agent_mode"], r["scene"], int(r["seed"]), int(r["steps"]))
+        jobs += [(net, config["junction"], trial_config_of(config, r["density"]), r["scene"], int(r["seed"]),
+                  int(r["steps"]))
                  for r in run.trials if r["outcome"] != "error"]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_worker) as ex:

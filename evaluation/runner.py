@@ -38,6 +38,15 @@ class Job:
     """Wall-clock seconds the trial may take (None: no limit)."""
     approach: str | None = None
     """The ego's approach edge (None: the arm nearest south)."""
+    violators: float = 0.0
+    """``TrialConfig.violators`` (agent mode ``right-of-way``)."""
+    flow_vph: float = 0.0
+    """``TrialConfig.flow_vph``: vehicles per hour arriving on every arm during the trial."""
+
+    @property
+    def trial_config(self):
+        from sumo_bridge.config import TrialConfig
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_vph)
 
     @property
     def key(self) -> tuple:
@@ -97,16 +106,25 @@ def net_path(recorded: str) -> str:
     return recorded if Path(recorded).is_absolute() else str(REPO / recorded)
 
 
-def benchmark_trial(net: str, junction_id: str | None, agent_mode: str, scene: str, seed: int,
+def trial_config_of(config: dict, density: str):
+    """The TrialConfig a recorded run (its run.json ``config``) played ``density`` with
+    (runs written before tiers existed: their agent mode, no violators, no flows)."""
+    from sumo_bridge.config import TrialConfig
+    return TrialConfig(agent_mode=config.get("agent_mode", "follow"), violators=float(config.get("violators", 0.0)),
+                       flow_vph=float((config.get("flow_vph") or {}).get(density, 0.0)))
+
+
+def benchmark_trial(net: str, junction_id: str | None, agent_mode, scene: str, seed: int,
                     approach: str | None = None):
     """(TrialSpec, TrialConfig) of the benchmark's trial of ``scene`` with ``seed`` on ``net``
-    (its junction ``junction_id``, the ego on ``approach``): what every worker plays, and
-    what a replay or a bare re-run must rebuild."""
+    (its junction ``junction_id``, the ego on ``approach``; ``agent_mode`` a mode's name or
+    the whole TrialConfig): what every worker plays, and what a replay or a bare re-run
+    must rebuild."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.junction import Junction
     from sumo_bridge.localnet import play_net
     from sumo_bridge.scenes import get_scene, make_trial
-    cfg = TrialConfig(agent_mode=agent_mode)
+    cfg = agent_mode if isinstance(agent_mode, TrialConfig) else TrialConfig(agent_mode=agent_mode)
     junction = Junction.from_net(play_net(net, junction_id), junction_id)  # a city: the net cut around it
     return make_trial(get_scene(scene), junction, seed, cfg, ego=approach or None), cfg
 
@@ -133,7 +151,7 @@ def _run_job(job: Job) -> tuple[dict, list[tuple]]:
     row = base_row(job)
     traces: list[tuple] = []
     try:
-        spec, cfg = benchmark_trial(job.net, job.junction, job.agent_mode, row["scene"], job.seed, job.approach)
+        spec, cfg = benchmark_trial(job.net, job.junction, job.trial_config, row["scene"], job.seed, job.approach)
         policy = _policy(job.method)
         full = job.traces and job.trial == 0
         res = run_trial(_sim(job.net, cfg), spec, policy, trial_cfg=cfg, record=job.traces, record_agents=full,

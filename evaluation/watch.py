@@ -75,7 +75,7 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
 
 def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False):
     """Play the trial again; (TrialResult, frames) with one RGB frame per ``every`` steps."""
-    from evaluation.runner import benchmark_trial, net_path
+    from evaluation.runner import benchmark_trial, net_path, trial_config_of
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.render import TopDown
     from sumo_bridge.sim import Simulation, check_gui
@@ -84,7 +84,7 @@ def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: i
         check_gui()
     net = net_path(config["net"])
     junction = row.get("junction") or config.get("junction")  # a run over several junctions: the row's
-    trial, cfg = benchmark_trial(net, junction, config.get("agent_mode", "follow"), row["scene"],
+    trial, cfg = benchmark_trial(net, junction, trial_config_of(config, row["density"]), row["scene"],
                                  int(row["seed"]), row.get("approach") or None)
     from sumo_bridge.junction import Junction
     center = Junction.from_net(net, junction).center

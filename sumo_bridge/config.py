@@ -22,6 +22,39 @@ def check_agent_mode(mode: str) -> str:
     return mode
 
 
+@dataclass(frozen=True)
+class Tier:
+    """A benchmark traffic tier: how agents treat the ego, the share of violators and the
+    flows per density (``--tier``; every value is recorded in a run's run.json)."""
+
+    name: str
+    agent_mode: str
+    violators: float = 0.0
+    flow_vph: tuple = ()
+    """((density, vehicles per hour and arm), ...); a density not named has no flow."""
+    about: str = ""
+
+    def flow_for(self, density: str) -> float:
+        return dict(self.flow_vph).get(density, 0.0)
+
+
+TIERS = {
+    "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
+                                           "(and follow it on a lane), no flows, no violators"),
+    "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)),
+                     about="the nine scenes with the junction's right of way played between agents and the ego, "
+                           "three in ten agents violating it, and flows on every arm"),
+}
+"""The benchmark's traffic tiers; ``paper`` is the default."""
+
+
+def check_tier(name: str) -> Tier:
+    """The tier named ``name``; a one-line error naming the known ones otherwise."""
+    if name not in TIERS:
+        raise ConfigError(f"unknown --tier {name!r}; known: {', '.join(TIERS)}")
+    return TIERS[name]
+
+
 def _check_positive(obj, *names: str) -> None:
     for name in names:
         value = getattr(obj, name)
@@ -29,6 +62,8 @@ def _check_positive(obj, *names: str) -> None:
             raise ConfigError(f"{type(obj).__name__}.{name} must be a positive number, got {value!r}")
 
 
+MAX_FLOW_VPH = 3600.0
+"""The highest flow per arm a configuration may ask for (one vehicle a second)."""
 MAX_TIMEOUT_S = 3600.0
 """The longest trial (simulated seconds) a configuration may ask for."""
 
@@ -102,9 +137,20 @@ class TrialConfig:
     yield to the ego. It still yields to the other agents (SUMO's ``jmIgnoreFoeProb`` would
     make it ignore every foe, agents crashing into each other, not the ego's problem)."""
 
+    flow_vph: float = 0.0
+    """Traffic that keeps coming: on every arm of the junction (the ego's included) vehicles
+    arrive at this rate (per hour, Poisson arrivals drawn from the trial seed) through the
+    whole trial, each entering at the start of its arm with a type from
+    :data:`sumo_bridge.scenes.FLOW_TYPES` and a movement uniform over those its arm has; 0
+    (default): only the scene's agents, all there from the start."""
+
     def __post_init__(self) -> None:
         _check_positive(self, *(f.name for f in fields(self)
-                                if f.name not in ("lateral_resolution_m", "agent_mode", "violators")))
+                                if f.name not in ("lateral_resolution_m", "agent_mode", "violators", "flow_vph")))
+        if isinstance(self.flow_vph, bool) or not isinstance(self.flow_vph, (int, float)) \
+                or not 0.0 <= self.flow_vph <= MAX_FLOW_VPH:
+            raise ConfigError(f"TrialConfig.flow_vph must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, "
+                              f"got {self.flow_vph!r}")
         if isinstance(self.violators, bool) or not isinstance(self.violators, (int, float)) or not 0.0 <= self.violators <= 1.0:
             raise ConfigError(f"TrialConfig.violators must be a probability in [0, 1], got {self.violators!r}")
         if self.violators and self.agent_mode != "right-of-way":

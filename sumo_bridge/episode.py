@@ -202,6 +202,8 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     # Front-most first: a vehicle inserted ahead of one already on the lane could be
     # refused because the one behind could not brake for it.
     for a in sorted(spec.agents, key=lambda a: a.movement.entry_s_m - a.depart_pos_m):
+        if a.depart_time_s > 0.0:
+            continue  # a flow's vehicle: the trial inserts it when it comes (TrialLoop)
         rid, lane, pos = place(a.movement, a.depart_pos_m)
         api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
         if a.max_speed_mps is not None:
@@ -214,28 +216,32 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     mode = (cfg or sim.cfg).agent_mode
     paper = mode == "paper"
     for a in spec.agents:
-        if a.vehicle_id in missing:
-            continue
-        # agents never yield to the ego at the junction (but in right-of-way mode, where
-        # only violators do not); in the paper's mode they do not follow it either
-        # (docs/method.md, section 8). Set before the ego exists, so not even their
-        # insertion sees it
-        if mode != "right-of-way" or a.violator:
-            api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
-        if paper:
-            api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
+        if a.vehicle_id not in missing and a.depart_time_s <= 0.0:
+            _treat_ego(api, a, mode)  # set before the ego exists, so not even their insertion sees it
     if not with_ego:
         sim.step()  # the step the ego's insertion takes: a trial's agents move the same with or without it
         return spec.ego_speed_mps, spec.ego_depart_pos_m
     return _insert_ego(sim, spec, place, paper, ego_cfg)
 
 
+def _treat_ego(api, a, mode: str) -> None:
+    """Tell agent ``a`` how to treat the ego: agents never yield to it at the junction (but
+    in right-of-way mode, where only violators do not); in the paper's mode they do not
+    follow it either (docs/method.md, section 8)."""
+    if mode != "right-of-way" or a.violator:
+        api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
+
+    if mode == "paper":
+        api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
+
+
 class _Placer:
     """(route id, lane index, position on the lane) of a vehicle on a movement at an arc
     length: its route holds every edge of the movement from the one it starts on."""
 
-    def __init__(self, api) -> None:
-        self.api, self.routes = api, set()
+    def __init__(self, api, known: bool = False) -> None:
+        """``known``: the routes already added to this simulation are reused."""
+        self.api, self.routes = api, set(api.route.getIDList()) if known else set()
 
     def __call__(self, m, pos: float) -> tuple[str, str, str]:
         edge, index, lane_pos = m.locate(pos)
@@ -284,9 +290,9 @@ tried standing this much further back along its arm, this many times."""
 
 
 def _not_inserted(api, spec: TrialSpec) -> set[str]:
-    """Agents of ``spec`` SUMO has not inserted (pending, or dropped with an error)."""
+    """Agents of ``spec`` there from the start that SUMO has not inserted (pending, or dropped with an error)."""
     present = set(api.vehicle.getIDList())
-    return {a.vehicle_id for a in spec.agents if a.vehicle_id not in present}
+    return {a.vehicle_id for a in spec.agents if a.vehicle_id not in present and a.depart_time_s <= 0.0}
 
 
 MOVE_MATCH_THRESHOLD_M = 5.0
@@ -392,7 +398,8 @@ def run_trial(sim: Simulation, spec: TrialSpec, policy, ego_cfg: EgoConfig = Ego
 
 
 class _JunctionBlindness:
-    """Agents ignore the ego at the junction, car-following included (``follow`` mode).
+    """Agents ignore the ego at the junction, car-following included (``follow`` mode; in
+    ``right-of-way`` mode the violators only).
 
     While any part of the ego is inside the junction (between its path's entry and exit
     arc lengths), SUMO may map the moved ego onto a crossing agent's internal lane; an
@@ -402,11 +409,12 @@ class _JunctionBlindness:
     lane). Agents on the ego's own arm always follow it.
     """
 
-    def __init__(self, api, spec: TrialSpec, half_len_m: float) -> None:
+    def __init__(self, api, spec: TrialSpec, half_len_m: float, violators_only: bool = False) -> None:
         self.set_param = api.vehicle.setParameter
         self.lo = spec.movement.entry_s_m - half_len_m
         self.hi = spec.movement.exit_s_m + half_len_m
-        self.others = [a.vehicle_id for a in spec.agents if a.movement.from_edge != spec.movement.from_edge]
+        self.others = [a.vehicle_id for a in spec.agents if a.movement.from_edge != spec.movement.from_edge
+                       and (a.violator or not violators_only)]
         self.inside = False
 
     def update(self, s_m: float, agents) -> None:
@@ -501,9 +509,15 @@ class TrialLoop:
         self.res = TrialResult(spec.scene, spec.seed, spec.command, "timeout", 0, 0.0)
         self.min_goal = math.hypot(spec.goal_xy[0] - self.ego.x, spec.goal_xy[1] - self.ego.y)
         self.contact = _Contact(ego_cfg, self.sizes)
-        self.blind = _JunctionBlindness(api, spec, self.half_len) if cfg.agent_mode == "follow" else None
+        # follow mode: every agent from another arm is blind to the ego on the junction;
+        # right-of-way: the violators (they drive on as if it were not there)
+        self.blind = _JunctionBlindness(api, spec, self.half_len) if cfg.agent_mode == "follow" else \
+            _JunctionBlindness(api, spec, self.half_len, violators_only=True) \
+            if cfg.agent_mode == "right-of-way" and any(a.violator for a in spec.agents) else None
         self._move, self._set_speed = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed
         self._vstep, self._collisions = api.simulationStep, api.simulation.getCollisions
+        self._arrivals = [a for a in spec.agents if a.depart_time_s > 0.0]  # in order of arrival
+        self._place = _Placer(api, known=True) if self._arrivals else None
         self.last = self._observe()
         """The observation of the latest step, also once the trial has ended."""
         self.observation: Observation | None = self.last
@@ -540,6 +554,8 @@ class TrialLoop:
         self._move(EGO_ID, "", 0, ego.x + half * math.cos(ego.yaw), ego.y + half * math.sin(ego.yaw),
                    yaw_to_sumo_angle(ego.yaw), 2, MOVE_MATCH_THRESHOLD_M)
         self._set_speed(EGO_ID, ego.speed)
+        if self._arrivals and self._arrivals[0].depart_time_s <= (self.k + 1) * self.dt:
+            self._insert_arrivals((self.k + 1) * self.dt)
         self._vstep()
         self.k = k = self.k + 1
         agents = self.agents = read_agents(self.api, self.sizes, self._getters)
@@ -564,6 +580,16 @@ class TrialLoop:
         self.last = self._observe()
         self.observation = None if outcome is not None else self.last
         return self.observation
+
+    def _insert_arrivals(self, t: float) -> None:
+        """Add the flow vehicles due by ``t``; SUMO inserts each at the start of its arm as
+        soon as there is room (until then it waits, as a queue off the net would)."""
+        api, mode = self.api, self.cfg.agent_mode
+        while self._arrivals and self._arrivals[0].depart_time_s <= t:
+            a = self._arrivals.pop(0)
+            rid, lane, pos = self._place(a.movement, a.depart_pos_m)
+            api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
+            _treat_ego(api, a, mode)
 
     def result(self, loop_wall_s: float = 0.0) -> TrialResult:
         """The trial's result so far (steps, outcome, logs); ``timeout`` while it runs."""

@@ -125,14 +125,14 @@ class ExpertConfig:
     yield_braking_mps2: float = 1.5
     """An agent braking at least this hard (m/s^2) is slowing down for the ego (see
     ``yield_trust_frac``); above Krauss's dawdling, which slows a car by up to 1.3."""
-    priority_margin_s: float = 2.5
+    priority_margin_s: float = 1.5
     """Agent mode ``right-of-way``: the time gap kept to an agent that has the right of way
     over the ego (instead of ``margin_s``): SUMO's drivers brake hard for a vehicle in
     their way on the junction, so a gap that is only just enough stops them inside it (s)."""
     stop_line_gap_m: float = 0.5
-    """Agent mode ``right-of-way``: yielding to an agent that has the right of way, the ego
-    stops with its front this far before the stop line, not inside the junction in front of
-    the conflict zone (there it would block the agent, which sees it); where it cannot stop
+    """Agent mode ``right-of-way``: yielding, the ego stops with its front this far before the
+    stop line, not inside the junction in front of the conflict zone (there it would block
+    the agents, which see it, and be stuck when they stop for it); where it cannot stop
     there any more, before the zone as in the other modes (m)."""
     yield_go_mps2: float = 0.5
     """An agent accelerating harder than this (m/s^2) is taken to go: trusted to yield only if
@@ -211,13 +211,13 @@ argument in one step, a tuple field by field, and the decision runs every step."
 def _line_stop(d_zone: float, to_line: float, ego_speed: float, p) -> float:
     """Where a yielding ego stops (distance of its centre) when the agent has the right of
     way: ``ExpertConfig.stop_line_gap_m`` before the line (its front ``to_line`` m from it)
-    if it can still brake for that at its full deceleration, else before the zone."""
+    if it can still stop before the line at its full deceleration, else before the zone."""
     if to_line < 0.0:
         return d_zone  # its front is past the line
     d_line = to_line - p[STOP_LINE_GAP_M]
     d_line = d_line if d_line > 0.0 else 0.0
-    if ego_speed * ego_speed > 2.0 * p[EGO_BRAKE_MPS2] * d_line or d_line >= d_zone:
-        return d_zone
+    if ego_speed * ego_speed > 2.0 * p[EGO_BRAKE_MPS2] * to_line or d_line >= d_zone:
+        return d_zone  # it cannot stop before the line any more
     return d_line
 
 
@@ -534,7 +534,7 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
                          rows[c, 3], rows[c, 4], s_e, goal_s, ego_speed, v_go, m_r, p,
                          rows[c, 6], rows[c, 7], rows[c, 8]):
             d = zones[r, 0] - half_e - s_e - stop_buffer
-            if rows[c, 9] > 0.0 and rows[c, 6] == 0.0:  # the agent has the way: wait at the line
+            if rows[c, 9] > 0.0:  # right of way played: wait at the line, not on the junction
                 d = _line_stop(d, to_line, ego_speed, p)
             must = d if d < must else must
     if must == math.inf:

@@ -241,6 +241,9 @@ class AgentPlan:
     right_of_way: bool = False
     """The trial plays the junction's right of way between this agent and the ego (agent
     mode ``right-of-way``): where the agent has it, the expert waits at the stop line."""
+    depart_time_s: float = 0.0
+    """When it enters (s): 0 for the scene's agents, the arrival time for a flow's
+    vehicles (``TrialConfig.flow_vph``), which the trial inserts as they come."""
 
     @property
     def length_m(self) -> float:
@@ -433,6 +436,21 @@ def scene_fit(preset: ScenePreset, junction: Junction, ego: str | float | None =
 _FITS: dict[tuple, SceneFit] = {}
 VIOLATOR_STREAM = 1
 """Second word of the seed sequence that draws which agents are violators."""
+FLOW_STREAM = 2
+"""Second word of the seed sequence that draws a trial's flows (``TrialConfig.flow_vph``)."""
+FLOW_TYPES = ("car", "van", "truck", "motorcycle", "bicycle")
+FLOW_TYPE_WEIGHTS = (0.55, 0.1, 0.05, 0.15, 0.15)
+"""The type mix of flow vehicles."""
+FLOW_START_GAP_M = 1.0
+"""A flow vehicle enters with its rear this far past the start of its arm (m)."""
+FLOW_WARM_MPS = 10.0
+"""The speed at which the vehicles of a flow that arrived before the trial have come along
+their arm by its start (m/s)."""
+FLOW_BEHIND_GAP_M = 40.0
+"""A flow's vehicle on the ego's arm at the start keeps this gap behind it (m): it comes
+at the road's speed, and SUMO inserts the ego only where such a follower can brake for it."""
+FLOW_WARM_CLEAR_M = 15.0
+"""A flow vehicle that would be closer than this to its stop line at the start is left out (m)."""
 
 
 def make_trial(preset: ScenePreset, junction: Junction, seed: int,
@@ -491,14 +509,76 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
         others = [m for c, m in app.movements.items() if c != spec.command]
         possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
-        alternatives = junction.alternatives(am)
+        alternatives = junction.alternatives(am)  # (a flow's, in _flows, alike)
         agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
                                 alternatives, possible, bool(violators[k]),
                                 _gives_way(junction, move, (am,) + alternatives + possible, trial_cfg),
                                 trial_cfg.agent_mode == "right-of-way"))
-    agents = _separate(agents, move.approach_lane, ego_pos)
+    later = []
+    if trial_cfg.flow_vph > 0.0:  # those already on their arms start with the scene, the rest come later
+        flows = _flows(junction, move, seed, trial_cfg)
+        agents += [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
+        later = [a for a in flows if a.depart_time_s > 0.0]
+    agents = list(_separate(agents, move.approach_lane, ego_pos)) + later
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
+
+
+def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialConfig) -> list[AgentPlan]:
+    """The vehicles of ``trial_cfg.flow_vph`` on every arm (:attr:`TrialConfig.flow_vph`), in
+    order of arrival; drawn from a stream of their own, so the scene's agents are the same
+    with and without flows. Arms are taken in the junction's order (by bearing), each with
+    its own arrivals; a vehicle whose class may not use its movement's lanes is a car.
+
+    The flow has been running before the trial: arrivals start as long before it as a
+    vehicle takes to drive the arm at :data:`FLOW_WARM_MPS`, and one that arrived ``tau``
+    seconds before the start is on its arm at the start, that speed times ``tau`` from
+    where it entered (``depart_time_s`` 0; one that would be within
+    :data:`FLOW_WARM_CLEAR_M` of the stop line has gone through already and is left out).
+    So the junction is as busy when the ego arrives as later on."""
+    rng = np.random.default_rng([int(seed), FLOW_STREAM])
+    mean_gap = 3600.0 / trial_cfg.flow_vph
+    out = []
+    for app in junction.approaches:
+        warm = max((m.entry_s_m for m in app.movements.values()), default=0.0) / FLOW_WARM_MPS
+        t = -warm + float(rng.exponential(mean_gap))
+        while t < trial_cfg.timeout_s:
+            vtype = str(rng.choice(FLOW_TYPES, p=FLOW_TYPE_WEIGHTS))
+            command = str(rng.choice(app.commands)) if app.commands else None
+            violator = bool(rng.random() < trial_cfg.violators)
+            arrival, t = t, t + float(rng.exponential(mean_gap))
+            if command is None:
+                continue
+            am = app.movements[command]
+            if not junction.allows(am, VEHICLE_TYPES[vtype][0]):
+                vtype = "car"  # a lane the class may not use (a bus lane, a cycle ban): a car instead
+            length = VEHICLE_TYPES[vtype][1]
+            pos = length + FLOW_START_GAP_M + FLOW_WARM_MPS * max(-arrival, 0.0)
+            if arrival < 0.0 and pos > am.entry_s_m - FLOW_WARM_CLEAR_M:
+                continue  # through the junction before the trial began
+            pos = am.depart_s(pos, length, length)
+            if pos > am.entry_s_m - 1.0:
+                continue  # an arm too short to enter on
+            alternatives = junction.alternatives(am)
+            others = [m for c, m in app.movements.items() if c != command]
+            possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
+            out.append(AgentPlan(f"flow{len(out)}", vtype, am, pos, None,
+                                 _paths_conflict(ego_move, am, EGO_TYPE[2], VEHICLE_TYPES[vtype][2]),
+                                 alternatives, possible, violator,
+                                 _gives_way(junction, ego_move, (am,) + alternatives + possible, trial_cfg),
+                                 trial_cfg.agent_mode == "right-of-way", max(arrival, 0.0)))
+    return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
+
+
+def _clear_of_ego(a: AgentPlan, ego_move: Movement, ego_pos: float, ego_v: float) -> bool:
+    """Whether a flow's vehicle already on its arm at the start leaves the ego room to be
+    inserted: on the ego's arm, at least :data:`FLOW_BEHIND_GAP_M` behind it or a
+    leader's room (:func:`_leader_room`) in front of it."""
+    if a.movement.from_edge != ego_move.from_edge:
+        return True
+    if a.depart_pos_m <= ego_pos:
+        return ego_pos - EGO_TYPE[1] - a.depart_pos_m >= FLOW_BEHIND_GAP_M
+    return a.depart_pos_m - a.length_m - ego_pos >= _leader_room(ego_v, None)
 
 
 def _gives_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:

@@ -238,9 +238,9 @@ def _stop_distance(expert, obs, crossing, v_go: float, followers_close: bool) ->
             if _must_yield(expert, obs, c, z, v_go, m_c):
                 d_in = z.e0 - 0.5 * expert.ego_cfg.length_m - obs.path_s_m
                 d = d_in - expert.cfg.stop_buffer_m
-                if c.right_of_way and not c.gives_way:  # the agent has the way: wait at the stop line
+                if c.right_of_way:  # right of way played: wait at the stop line, not on the junction
                     d_line = max(to_line - expert.cfg.stop_line_gap_m, 0.0)
-                    if to_line >= 0.0 and obs.ego.speed ** 2 <= 2.0 * expert.ego_cfg.max_brake_mps2 * d_line \
+                    if to_line >= 0.0 and obs.ego.speed ** 2 <= 2.0 * expert.ego_cfg.max_brake_mps2 * to_line \
                             and d_line < d:
                         d = d_line
                 must_stop_at = min(must_stop_at, d)
