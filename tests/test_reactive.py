@@ -1,0 +1,214 @@
+"""The reactive traffic (agent mode ``right-of-way``, violators, flows, ``--tier reactive``):
+real SUMO through libsumo on junctions the tests build with ``author.py new``."""
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+from helpers import AUTHOR, REPO, bench, one_line_exit_2
+
+
+@pytest.fixture(scope="module")
+def major_net(tmp_path_factory):
+    """A four-arm priority junction whose major road runs north-south: the ego (from the
+    south by default) is on it, agents from east and west must yield to it."""
+    out = tmp_path_factory.mktemp("major")
+    res = subprocess.run(AUTHOR + ["new", "--name", "major", "--arms", "0", "90", "180", "270", "--major", "90", "270",
+                                   "--out", str(out)], capture_output=True, text=True, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    return out / "major.net.xml"
+
+
+def _crossing_scene():
+    """The ego forward on the major road, one car from its right going straight across,
+    timed to reach the junction with the ego (a violator hits it in 7 of 8 seeds here)."""
+    from sumo_bridge.scenes import AgentSpec, ScenePreset
+    return ScenePreset("cross", "forward", "easy", (AgentSpec("right", "forward", "car", (44.0, 48.0)),),
+                       ego_start_m=(28.0, 30.0), ego_speed_mps=(7.5, 8.0))
+
+
+def _drive(net, cfg, seed, policy):
+    """Play the crossing scene; (outcome, the agent's lowest speed before its stop line,
+    the ego's lowest speed)."""
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import make_trial
+    from sumo_bridge.sim import Simulation
+    spec = make_trial(_crossing_scene(), Junction.from_net(net), seed, cfg)
+    (agent,) = spec.agents
+    with Simulation(net, cfg) as sim:
+        loop = TrialLoop(sim, spec, trial_cfg=cfg)
+        obs, agent_min, ego_min = loop.observation, math.inf, math.inf
+        while obs is not None:
+            for a in obs.agents:
+                if agent.movement.path.project(a.x, a.y).s_m < agent.movement.entry_s_m:
+                    agent_min = min(agent_min, a.speed)
+            obs = loop.advance(*policy.act(obs, "forward"))
+            ego_min = min(ego_min, loop.last.ego.speed)
+        return loop.result().outcome, agent_min, ego_min
+
+
+def test_the_junction_gives_the_major_road_the_way(major_net):
+    from sumo_bridge.junction import Junction
+    j = Junction.from_net(major_net)
+    ego = j.ego_approach()
+    roles = j.roles(ego)
+    fwd = ego.movements["forward"]
+    assert j.has_priority(fwd, roles["right"].movements["forward"])
+    assert j.has_priority(fwd, roles["left"].movements["forward"])
+    assert j.has_priority(fwd, roles["opposite"].movements["left"])  # oncoming left turns yield
+    assert j.has_priority(roles["opposite"].movements["forward"], ego.movements["left"])  # and ours to them
+    assert not j.gives_way(fwd, roles["right"].movements["forward"])
+
+
+def test_a_minor_road_agent_waits_for_the_major_road_ego_and_a_violator_does_not(major_net):
+    """The blind driver keeps its speed on the major road: in right-of-way mode the car
+    from the minor road stops for it every time; a violator drives on, and the ego is hit."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.policies import BlindPolicy
+    polite, rude = TrialConfig(agent_mode="right-of-way"), TrialConfig(agent_mode="right-of-way", violators=1.0)
+    seeds = range(8)
+    waited = [_drive(major_net, polite, s, BlindPolicy()) for s in seeds]
+    assert all(out == "success" for out, _, _ in waited), waited
+    ignored = [_drive(major_net, rude, s, BlindPolicy()) for s in seeds]
+    assert sum(out == "collision" for out, _, _ in ignored) >= 6, ignored
+    # the violator slows only as any car does for the junction (to about 6 m/s); the polite
+    # one brakes well below that to let the ego by
+    assert all(low > 5.5 for _, low, _ in ignored), ignored
+    assert all(w[1] < i[1] - 1.5 for w, i in zip(waited, ignored)), (waited, ignored)
+
+
+def test_the_expert_goes_where_it_has_the_way_and_still_avoids_a_violator(major_net):
+    """In right-of-way mode the expert on the major road does not stop for the yielding car
+    (in follow mode, where no agent yields to it, it must); a violator it does not hit."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.expert import ExpertPolicy
+    for s in range(4):
+        out, _, ego_min = _drive(major_net, TrialConfig(agent_mode="right-of-way"), s, ExpertPolicy())
+        assert out == "success" and ego_min > 2.0, (s, out, ego_min)
+    follow = [_drive(major_net, TrialConfig(), s, ExpertPolicy()) for s in range(4)]
+    assert all(out == "success" for out, _, _ in follow) and min(e for _, _, e in follow) < 1.0, follow
+    rude = [_drive(major_net, TrialConfig(agent_mode="right-of-way", violators=1.0), s, ExpertPolicy())
+            for s in range(4)]
+    assert all(out == "success" for out, _, _ in rude), rude
+
+
+def test_violators_and_flows_are_drawn_from_the_trial_seed(test_junction):
+    """Same seed, same trial (violators, flow arrivals, types, movements); the scene's agents
+    are the same with and without flows and violators; another seed draws other flows."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TrialConfig(agent_mode="right-of-way", violators=0.5, flow_vph=600.0)
+    scene = get_scene("hard-left")
+    a, b = make_trial(scene, test_junction, 11, cfg), make_trial(scene, test_junction, 11, cfg)
+    assert a == b
+    flows = [p for p in a.agents if p.vehicle_id.startswith("flow")]
+    assert len(flows) > 20 and any(p.violator for p in a.agents) and not all(p.violator for p in a.agents)
+    times = [p.depart_time_s for p in flows]
+    assert times == sorted(times) and times[0] == 0.0 and times[-1] > 20.0  # some on their arms at the start
+    assert {p.vtype for p in flows} >= {"car", "bicycle", "motorcycle"}
+    assert {p.movement.from_edge for p in flows} == {app.edge_id for app in test_junction.approaches}
+    plain = make_trial(scene, test_junction, 11, TrialConfig(agent_mode="right-of-way"))
+    scene_agents = {p.vehicle_id: (p.movement, p.depart_pos_m) for p in a.agents if p.vehicle_id.startswith("agent")}
+    assert scene_agents == {p.vehicle_id: (p.movement, p.depart_pos_m) for p in plain.agents}
+    other = make_trial(scene, test_junction, 12, cfg)
+    assert [p.depart_time_s for p in other.agents if p.vehicle_id.startswith("flow")] != times
+
+
+def test_flow_vehicles_enter_when_they_come_and_the_same_seed_inserts_the_same(sim, test_junction):
+    """A trial with flows: a flow vehicle due later is not on the net at the start, every one
+    due by the end has been added to SUMO, and two runs insert the same vehicles at the
+    same steps."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TrialConfig(agent_mode="right-of-way", violators=0.3, flow_vph=500.0, timeout_s=15.0)
+    spec = make_trial(get_scene("middle-forward"), test_junction, 3, cfg)
+    later = [p.vehicle_id for p in spec.agents if p.depart_time_s > 0.0]
+    assert later
+
+    def first_seen():
+        loop = TrialLoop(sim, spec, trial_cfg=cfg)
+        seen = {a.id: 0 for a in loop.observation.agents}
+        assert not seen.keys() & set(later)
+        obs, expert = loop.observation, ExpertPolicy()
+        while obs is not None:
+            obs = loop.advance(*expert.act(obs, spec.command))
+            for a in loop.last.agents:
+                seen.setdefault(a.id, loop.k)
+        due = [p.vehicle_id for p in spec.agents if 0.0 < p.depart_time_s <= loop.k * cfg.step_length_s - 1.0]
+        known = set(sim.api.vehicle.getIDList()) | set(sim.api.simulation.getPendingVehicles()) | seen.keys() \
+            | set(sim.api.simulation.getArrivedIDList())
+        assert set(due) <= known
+        return seen, loop.result().outcome
+
+    one, two = first_seen(), first_seen()
+    assert one == two
+    plans = {p.vehicle_id: p for p in spec.agents}
+    for vid, k in one[0].items():
+        if vid in later:
+            assert k * cfg.step_length_s >= plans[vid].depart_time_s - 1e-9
+
+
+def test_the_compiled_expert_equals_the_reference_with_the_right_of_way(sim, test_junction):
+    """Every state of expert-driven reactive trials (right of way, violators, flows): the
+    compiled decision equals the oracle, and the states include trusted yielders, stops
+    at the line and goes."""
+    import oracles as O
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.scenes import get_scene, make_trial
+    expert = ExpertPolicy()
+    cfg = TrialConfig(agent_mode="right-of-way", violators=0.3, flow_vph=300.0, timeout_s=25.0)
+    stops = goes = 0
+    for scene, approach in (("hard-left", None), ("hard-forward", "E_in")):
+        loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 7, cfg, ego=approach), trial_cfg=cfg,
+                         record=False)
+        obs = loop.observation
+        while obs is not None:
+            got, want = expert.target_speed(obs), O.target_speed_reference(expert, obs)
+            assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
+            np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
+            stops += want[1] < math.inf
+            goes += want[1] == math.inf
+            obs = loop.advance(*expert.act(obs, loop.spec.command))
+    assert stops > 20 and goes > 50
+
+
+def test_the_reactive_tier_is_recorded_and_a_resume_must_repeat_it(tmp_path):
+    out = tmp_path / "r"
+    args = ["--density", "easy", "--command", "right", "--method", "expert", "--trials", "2", "--workers", "1",
+            "--quiet", "--no-traces", "--out", str(out)]
+    res = bench(*args, "--tier", "reactive")
+    assert res.returncode == 0, res.stderr
+    config = json.loads((out / "run.json").read_text())["config"]
+    assert config["tier"] == "reactive" and config["agent_mode"] == "right-of-way"
+    assert config["violators"] == 0.3 and config["flow_vph"] == {"easy": 100.0}
+    assert config["trial_config"]["violators"] == 0.3 and "yield_trust_frac" in config["expert_config"]
+    one_line_exit_2(bench(*args, "--tier", "reactive", "--violators", "0.1", "--resume"), "another configuration")
+    assert bench(*args, "--tier", "reactive", "--resume").returncode == 0
+
+
+@pytest.mark.parametrize("extra, needle", [
+    (["--tier", "rush"], "unknown --tier 'rush'"),
+    (["--violators", "0.2"], "--violators needs --agent-mode right-of-way"),
+    (["--tier", "reactive", "--violators", "1.5"], "--violators must be a probability"),
+    (["--flow", "-5"], "--flow must be 0-3600"),
+    (["--agent-mode", "polite"], "unknown --agent-mode 'polite'"),
+])
+def test_bad_traffic_options_are_one_line_and_exit_2(tmp_path, extra, needle):
+    one_line_exit_2(bench("--density", "easy", "--method", "blind", "--trials", "1", "--quiet",
+                          "--out", str(tmp_path / "x"), *extra), needle)
+
+
+def test_trial_config_refuses_bad_traffic():
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.errors import ConfigError
+    for kwargs in ({"violators": 0.3}, {"agent_mode": "right-of-way", "violators": -0.1},
+                   {"agent_mode": "right-of-way", "violators": True}, {"flow_vph": 1e9}, {"flow_vph": float("nan")}):
+        with pytest.raises(ConfigError):
+            TrialConfig(**kwargs)
