@@ -323,7 +323,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
             noise_prob: float, noise_max: float, argv: list[str], progress: bool = True,
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
             address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0,
-            junctions: list[str] | None = None, ego_approach: str | None = None, sample: int | None = None) -> dict:
+            junctions: list[str] | None = None, ego_approach: str | None = None, sample: int | None = None,
+            violators: float = 0.0, flow_vph: float = 0.0) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -332,7 +333,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     from sumo_bridge.scenes import get_scene
 
     presets = [get_scene(s) for s in scenes]
-    ego_cfg, trial_cfg, expert_cfg = EgoConfig(), TrialConfig(agent_mode=agent_mode), ExpertConfig(intent=expert_intent)
+    ego_cfg, expert_cfg = EgoConfig(), ExpertConfig(intent=expert_intent)
+    trial_cfg = TrialConfig(agent_mode=agent_mode, violators=violators, flow_vph=flow_vph)
     where = sites(nets or [None], junctions, ego_approach, sample, seed)
     plan = list(_episodes(where, presets, episodes, seed, random_scenes if nets else 0, leader_prob))
     if not plan:
@@ -372,7 +374,7 @@ def _relative_net(net: str) -> str:
 
 def _checked(args) -> Path:
     """The output path, once every option is valid (each bad one: a one-line error)."""
-    from sumo_bridge.config import check_agent_mode
+    from sumo_bridge.config import TrialConfig, check_agent_mode
 
     from .parallel import check_executor
     check_executor(args.executor, args.workers, args.address)
@@ -380,6 +382,15 @@ def _checked(args) -> Path:
     ExpertConfig(intent=args.expert_intent)  # an unknown intent: one line before anything runs
     from sumo_bridge.scenes import get_scene
     check_agent_mode(args.agent_mode)
+    if not 0.0 <= args.violators <= 1.0:
+        raise GcilError(f"--violators must be a probability in [0, 1], got {args.violators:g}")
+    if args.violators and args.agent_mode != "right-of-way":
+        raise GcilError("--violators needs --agent-mode right-of-way (in the other modes every agent ignores the "
+                        "ego at the junction)")
+    from sumo_bridge.config import MAX_FLOW_VPH
+    if not 0.0 <= args.flow <= MAX_FLOW_VPH:
+        raise GcilError(f"--flow must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, got {args.flow:g}")
+    TrialConfig(agent_mode=args.agent_mode, violators=args.violators, flow_vph=args.flow)
     if args.episodes < 1:
         raise GcilError("--episodes must be at least 1")
     if args.seed < 0:
@@ -428,7 +439,14 @@ def main(argv: list[str] | None = None) -> int:
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
     ap.add_argument("--agent-mode", default="follow",
-                    help="follow (default: agents follow the ego on a lane) or paper (they ignore it everywhere)")
+                    help="follow (default: agents follow the ego on a lane), paper (they ignore it everywhere) or "
+                         "right-of-way (they treat it as any vehicle: the benchmark's reactive tier)")
+    ap.add_argument("--violators", type=float, default=0.0,
+                    help="with --agent-mode right-of-way: the probability that an agent ignores the ego's right of "
+                         "way (default: 0)")
+    ap.add_argument("--flow", type=float, default=0.0,
+                    help="vehicles per hour arriving on every arm through each episode (default: 0, the scene's "
+                         "agents only)")
     ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
                     "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
     add_parallel_options(ap, "episodes", 1)
@@ -440,7 +458,8 @@ def main(argv: list[str] | None = None) -> int:
                           args.noise_max, argv, progress=not args.quiet, agent_mode=args.agent_mode,
                           random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
                           address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob,
-                          junctions=args.junction, ego_approach=args.ego_approach, sample=args.sample)
+                          junctions=args.junction, ego_approach=args.ego_approach, sample=args.sample,
+                          violators=args.violators, flow_vph=args.flow)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

@@ -45,9 +45,12 @@ the last step ``success``, ``collision`` or ``off_route``. A timeout adds nothin
 Constructor options: ``net`` (a .net.xml, default the test junction), ``junction`` (its
 id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
 ``"random"``) or ``density`` + ``command``, ``features`` (``paper``, ``route`` or ``conflict``),
-``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow`` or
-``paper``), ``expert`` (compute ``info["expert_action"]``), ``reward``, ``render_mode``,
-``backend`` (``libsumo``, or ``traci`` for several envs in one process), ``timeout_s``.
+``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow``,
+``paper`` or ``right-of-way``), ``violators`` and ``flow_vph`` (the reactive traffic: the
+share of agents that ignore the ego's right of way, vehicles per hour arriving on every
+arm; :class:`~sumo_bridge.config.TrialConfig`), ``expert`` (compute
+``info["expert_action"]``), ``reward``, ``render_mode``, ``backend`` (``libsumo``, or
+``traci`` for several envs in one process), ``timeout_s``.
 
 ``info``: ``outcome`` (None while the trial runs), ``collision_kind`` and
 ``collision_with`` (after a collision), ``expert_action`` (the expert's (steer,
@@ -160,7 +163,8 @@ class JunctionEnv(gym.Env):
                  density: str | None = None, command: str | None = None, features: str = "paper",
                  graph: str = "n-close", max_agents: int = 10, agent_mode: str = "follow", expert: bool = True,
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
-                 backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None) -> None:
+                 backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None,
+                 violators: float = 0.0, flow_vph: float = 0.0) -> None:
         from sumo_bridge.junction import Junction
         from sumo_bridge.localnet import play_net
         from sumo_bridge.scenes import get_scene
@@ -185,7 +189,8 @@ class JunctionEnv(gym.Env):
         if backend not in ("libsumo", "traci"):
             raise ConfigError(f"unknown SUMO backend {backend!r}; known: libsumo, traci")
         self.max_agents, self.reward_cfg, self.render_mode, self.backend = max_agents, reward, render_mode, backend
-        self.trial_cfg = TrialConfig(agent_mode=check_agent_mode(agent_mode), timeout_s=timeout_s)
+        self.trial_cfg = TrialConfig(agent_mode=check_agent_mode(agent_mode), timeout_s=timeout_s, violators=violators,
+                                     flow_vph=flow_vph)
         self.ego_cfg = EgoConfig()
         self._expert = None
         if expert:

@@ -212,3 +212,46 @@ def test_trial_config_refuses_bad_traffic():
                    {"agent_mode": "right-of-way", "violators": True}, {"flow_vph": 1e9}, {"flow_vph": float("nan")}):
         with pytest.raises(ConfigError):
             TrialConfig(**kwargs)
+
+
+def test_the_env_plays_the_reactive_traffic_as_the_benchmark_does():
+    """``JunctionEnv(agent_mode="right-of-way", violators=..., flow_vph=...)``: an episode
+    driven by the expert's labels equals run_trial with the expert on the same seed (flows
+    inserted as they come), and more vehicles than the scene's appear."""
+    import gcil.env as E
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.expert import ExpertPolicy
+    env = E.JunctionEnv(scene="middle-left", agent_mode="right-of-way", violators=0.3, flow_vph=400.0,
+                        timeout_s=20.0)
+    try:
+        obs, info = env.reset(seed=5)
+        ids, steps, done = set(), 0, False
+        while not done:
+            obs, _, term, trunc, info = env.step(info["expert_action"])
+            last = env.unwrapped.observation
+            ids |= {a.id for a in last.agents} if last is not None else set()
+            steps, done = steps + 1, term or trunc
+        outcome, spec = info["outcome"], env.unwrapped.spec_trial
+        cfg = TrialConfig(agent_mode="right-of-way", violators=0.3, flow_vph=400.0, timeout_s=20.0)
+        assert env.unwrapped.trial_cfg == cfg
+        res = run_trial(env.unwrapped._sim, spec, ExpertPolicy(), trial_cfg=cfg, record=False)
+    finally:
+        env.close()
+    assert any(i.startswith("flow") for i in ids)
+    assert (res.outcome, res.steps) == (outcome, steps)
+
+
+def test_the_collector_takes_the_reactive_traffic_and_records_it(tmp_path):
+    import sys
+    from gcil.dataset import load
+    out = tmp_path / "r.npz"
+    res = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(out), "--episodes", "2", "--quiet",
+                          "--scenes", "easy-left", "--agent-mode", "right-of-way", "--violators", "0.3", "--flow",
+                          "300"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    cfg = load(out).meta["trial_config"]
+    assert (cfg["agent_mode"], cfg["violators"], cfg["flow_vph"]) == ("right-of-way", 0.3, 300.0)
+    bad = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(tmp_path / "x.npz"), "--violators",
+                          "0.3"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    one_line_exit_2(bad, "--violators needs --agent-mode right-of-way")
