@@ -108,7 +108,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--tier", default="paper",
                     help="traffic tier: paper (default: the paper's scenes, agents ignore the ego at the junction) "
                          "or reactive (the junction's right of way played with the ego, violators, flows on every "
-                         "arm); the three options below replace a tier's values")
+                         "arm, the ego on every approach); the options below and --ego-approach replace a tier's values")
     ap.add_argument("--agent-mode", default=None, help="how agents treat the ego: follow (the paper tier's; they "
                     "ignore it at the junction but follow it on a lane), paper (they ignore it everywhere) or "
                     "right-of-way (they treat it as any vehicle; the reactive tier's)")
@@ -141,6 +141,8 @@ class Site:
     skipped: tuple = ()
     """(scene, status, why) of the run's scenes this site does not play (status ``no-command``
     or ``cannot``, :func:`sumo_bridge.scenes.scene_status`)."""
+    road: str = ""
+    """The ego's road here: major, minor or equal (:meth:`~sumo_bridge.junction.Junction.road_of`)."""
 
 
 @dataclass(frozen=True)
@@ -284,6 +286,9 @@ def plan(args) -> RunPlan:
 
     densities, commands, names, trials, graphs = _scenes_of(args)
     tier, agent_mode, violators, flows = _traffic(args, densities)
+    if args.ego_approach is None and not args.ablation:
+        from sumo_bridge.config import TIERS
+        args.ego_approach = TIERS[tier].ego_approach  # the reactive tier: every approach
     if not 1 <= trials <= MAX_TRIALS:
         raise ConfigError(f"--trials must be 1-{MAX_TRIALS} per scene (for more, run several benchmarks with "
                           "other --seed values)")
@@ -361,7 +366,7 @@ def _site(junction, approach, densities: list[str], commands: list[str]) -> Site
             else:
                 cells.append((d, c))
     return Site(junction.junction_id, approach.edge_id, tuple(cells), junction.junction_type,
-                len(junction.approaches), tuple(skipped))
+                len(junction.approaches), tuple(skipped), junction.road_of(approach))
 
 
 def _sites(args, net: Path, densities: list[str], commands: list[str]) -> list[Site]:
@@ -425,7 +430,9 @@ def run_config(p: RunPlan) -> dict:
             "expert_config": asdict(ExpertConfig()), "trial_wall_s": p.trial_wall_s,
             **({"junctions": list(p.junction_option) if p.junction_option else None, "ego_approach": p.ego_approach,
                 "sample": p.sample, "sites": [{"junction": s.junction, "approach": s.approach, "type": s.junction_type,
-                                               "arms": s.arms, "scenes": [f"{d}-{c}" for d, c in s.cells]}
+                                               "arms": s.arms, **({"road": s.road} if p.agent_mode == "right-of-way"
+                                                                  else {}),
+                                               "scenes": [f"{d}-{c}" for d, c in s.cells]}
                                               for s in p.sites]} if p.several else {})}
 
 
@@ -756,6 +763,8 @@ def _finish(p: RunPlan, meta: dict, done: dict, wanted: set, wall_s: float) -> i
     print(R.format_table2(summary) if p.ablation else R.format_table1(summary))
     if sites:
         print(R.format_sites([r for r in rows if r["outcome"] != "error"], sites))
+        if any("road" in s for s in sites):
+            print(R.format_roads([r for r in rows if r["outcome"] != "error"], sites))
     clamped = R.format_clamped(rows)
     if clamped:
         print(clamped, file=sys.stderr)

@@ -405,6 +405,36 @@ def format_sites(rows: list[dict], sites: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def format_roads(rows: list[dict], sites: list[dict]) -> str:
+    """Success (%) and mean navigation time (s) per method and density, by the road the ego
+    comes from (major, minor or equal; run.json's ``sites[].road``): an ego that has the way
+    should not wait like one that must yield."""
+    from sumo_bridge.metrics import summarise
+    road = {(s["junction"], s["approach"]): s.get("road", "") for s in sites}
+    tagged = [{**r, "road": road.get((r["junction"], r["approach"]), "")} for r in rows]
+    summary = summarise(tagged, ("method", "graph", "road", "density"))
+    methods = list(dict.fromkeys((s["method"], s["graph"]) for s in summary))
+    roads = [r for r in ("major", "minor", "equal") if any(s["road"] == r for s in summary)]
+    densities = [d for d in ("easy", "middle", "hard") if any(s["density"] == d for s in summary)]
+    cell = {(s["method"], s["graph"], s["road"], s["density"]): s for s in summary}
+    head = f"{'road':6s} {'method':22s} " + " ".join(f"{d + ' SR':>9s} {'t':>5s}" for d in densities)
+    lines = [head, "-" * len(head)]
+    for rd in roads:
+        for m, g in methods:
+            vals = []
+            for d in densities:
+                c = cell.get((m, g, rd, d))
+                if c is None or not c["n"]:
+                    vals.append(f"{'-':>9s} {'-':>5s}")
+                else:
+                    t = c["nav_time_mean_s"]
+                    vals.append(f"{c['success_rate']:9.1f} {'-' if t != t else format(t, '.1f'):>5s}")
+            lines.append(f"{rd:6s} {(m if not g or g == 'n-close' else m + '[' + g + ']')[:22]:22s} " + " ".join(vals))
+    lines.append("SR: success rate (%); t: mean navigation time of successful trials (s); by the road the ego comes "
+                 "from (major: it has the way over the minor road's traffic)")
+    return "\n".join(lines)
+
+
 def format_clamped(rows: list[dict]) -> str:
     """One note line per method whose actions were clipped into [-1, 1] in some trials
     (``clamped_steps``), or "" when none were: a policy's out-of-range outputs are never silent."""

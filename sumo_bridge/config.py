@@ -32,6 +32,8 @@ class Tier:
     violators: float = 0.0
     flow_vph: tuple = ()
     """((density, vehicles per hour and arm), ...); a density not named has no flow."""
+    ego_approach: str | None = None
+    """The benchmark's ``--ego-approach`` unless one is given (None: the arm nearest south)."""
     about: str = ""
 
     def flow_for(self, density: str) -> float:
@@ -41,9 +43,10 @@ class Tier:
 TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
                                            "(and follow it on a lane), no flows, no violators"),
-    "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)),
+    "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
                      about="the nine scenes with the junction's right of way played between agents and the ego, "
-                           "three in ten agents violating it, and flows on every arm"),
+                           "three in ten agents violating it, flows on every arm, the ego on every approach (major and "
+                           "minor roads)"),
 }
 """The benchmark's traffic tiers; ``paper`` is the default."""
 

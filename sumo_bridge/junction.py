@@ -164,6 +164,8 @@ class Approach:
     """command -> :class:`Movement`."""
     length_m: float = 0.0
     """Length of the arm up to the stop line, edges upstream included (m)."""
+    priority: int = 0
+    """The approach edge's ``priority`` in the net (netconvert ranks roads by it)."""
 
     @property
     def commands(self) -> tuple[str, ...]:
@@ -205,6 +207,17 @@ class Junction:
             return False
         response, index = mine[1], theirs[0]
         return 0 <= index < len(response) and response[-(index + 1)] == "1"
+
+    def road_of(self, approach: Approach) -> str:
+        """``major``, ``minor`` or ``equal``: the road ``approach`` is on, for a driver coming
+        from it (``equal`` where no road has the way: right_before_left, left_before_right,
+        all-way stop, or every approach ranked alike)."""
+        if self.junction_type in ("right_before_left", "left_before_right", "allway_stop"):
+            return "equal"
+        ranks = [a.priority for a in self.approaches]
+        if min(ranks) == max(ranks):
+            return "equal"
+        return "major" if approach.priority == max(ranks) else "minor"
 
     def has_priority(self, movement: Movement, other: Movement) -> bool:
         """``other`` must yield to ``movement`` and not the other way round."""
@@ -620,7 +633,7 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
     arm = Polyline.concat([lanes.add(ln) for ln in up(first) + [first]])
     px, py, _ = arm.point_at(max(0.0, arm.length - 20.0))
     bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
-    return Approach(edge.getID(), bearing, first.getLength(), len(road), movements, arm.length)
+    return Approach(edge.getID(), bearing, first.getLength(), len(road), movements, arm.length, edge.getPriority())
 
 
 def _usable(net, lane) -> list:

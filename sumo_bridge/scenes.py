@@ -446,9 +446,6 @@ FLOW_START_GAP_M = 1.0
 FLOW_WARM_MPS = 10.0
 """The speed at which the vehicles of a flow that arrived before the trial have come along
 their arm by its start (m/s)."""
-FLOW_BEHIND_GAP_M = 40.0
-"""A flow's vehicle on the ego's arm at the start keeps this gap behind it (m): it comes
-at the road's speed, and SUMO inserts the ego only where such a follower can brake for it."""
 FLOW_WARM_CLEAR_M = 15.0
 """A flow vehicle that would be closer than this to its stop line at the start is left out (m)."""
 
@@ -572,13 +569,12 @@ def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialCo
 
 def _clear_of_ego(a: AgentPlan, ego_move: Movement, ego_pos: float, ego_v: float) -> bool:
     """Whether a flow's vehicle already on its arm at the start leaves the ego room to be
-    inserted: on the ego's arm, at least :data:`FLOW_BEHIND_GAP_M` behind it or a
-    leader's room (:func:`_leader_room`) in front of it."""
+    inserted: on the ego's arm, only in front of it, a leader's room (:func:`_leader_room`)
+    ahead. (Behind it, coming at the road's speed, SUMO refused the ego even standing 40 m
+    ahead of a van; the flow's later vehicles enter behind it at the start of the arm.)"""
     if a.movement.from_edge != ego_move.from_edge:
         return True
-    if a.depart_pos_m <= ego_pos:
-        return ego_pos - EGO_TYPE[1] - a.depart_pos_m >= FLOW_BEHIND_GAP_M
-    return a.depart_pos_m - a.length_m - ego_pos >= _leader_room(ego_v, None)
+    return a.depart_pos_m > ego_pos and a.depart_pos_m - a.length_m - ego_pos >= _leader_room(ego_v, None)
 
 
 def _gives_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:

@@ -182,6 +182,7 @@ def test_the_compiled_expert_equals_the_reference_with_the_right_of_way(sim, tes
 def test_the_reactive_tier_is_recorded_and_a_resume_must_repeat_it(tmp_path):
     out = tmp_path / "r"
     args = ["--density", "easy", "--command", "right", "--method", "expert", "--trials", "2", "--workers", "1",
+            "--ego-approach", "S_in",
             "--quiet", "--no-traces", "--out", str(out)]
     res = bench(*args, "--tier", "reactive")
     assert res.returncode == 0, res.stderr
