@@ -256,3 +256,18 @@ def test_the_collector_takes_the_reactive_traffic_and_records_it(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(tmp_path / "x.npz"), "--violators",
                           "0.3"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
     one_line_exit_2(bad, "--violators needs --agent-mode right-of-way")
+
+
+def test_tierbench_compares_the_tiers_in_one_run():
+    """The cost benchmark plays both tiers per seed: the reactive one has more vehicles on
+    the net (flows) and the same number of trials; figures, not timed assertions."""
+    import sys
+    res = subprocess.run([sys.executable, "-m", "evaluation.tierbench", "--trials", "2", "--policy", "blind",
+                          "--scene", "middle-left", "--json"], capture_output=True, text=True, cwd=REPO, timeout=120)
+    assert res.returncode == 0, res.stderr
+    rows = {r["tier"]: r for r in json.loads(res.stdout)}
+    assert set(rows) == {"paper", "reactive"} and rows["paper"]["ratio"] == 1.0
+    assert rows["reactive"]["agents_per_step"] > rows["paper"]["agents_per_step"]
+    assert rows["paper"]["trials"] == rows["reactive"]["trials"] == 2 and rows["reactive"]["us_per_step"] > 0
+    one_line_exit_2(subprocess.run([sys.executable, "-m", "evaluation.tierbench", "--tier", "rush"],
+                                   capture_output=True, text=True, cwd=REPO, timeout=60), "unknown --tier 'rush'")
