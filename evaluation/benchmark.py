@@ -117,7 +117,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
                          "way (per agent, drawn from the trial seed)")
     ap.add_argument("--flow", type=float, default=None,
                     help="vehicles per hour arriving on every arm through each trial (every density; the "
-                         "reactive tier: 150 / 300 / 450 for easy / middle / hard)")
+                         "reactive tier: 100 / 150 / 200 for easy / middle / hard)")
+    ap.add_argument("--pedestrians", type=float, default=None,
+                    help="pedestrians per hour at every zebra crossing of the junction (every density; the reactive "
+                         "tier: 100 / 200 / 300; junctions without crossings have none)")
     ap.add_argument("--no-traces", action="store_true",
                     help="write no traces.csv.gz (tables only; plots.py needs the traces)")
     ap.add_argument("--trial-wall-s", type=float, default=DEFAULT_TRIAL_WALL_S,
@@ -172,6 +175,8 @@ class RunPlan:
     violators: float = 0.0
     flows: tuple = ()
     """((density, vehicles per hour and arm), ...) of the densities with a flow."""
+    pedestrians: tuple = ()
+    """((density, pedestrians per hour and crossing), ...) of the densities with pedestrians."""
     traces: bool = True
     """Record traces (every Left trial and trial 0 of each cell) into traces.csv.gz."""
     executor: str = "process"
@@ -285,7 +290,7 @@ def plan(args) -> RunPlan:
     from sumo_bridge.junction import Junction
 
     densities, commands, names, trials, graphs = _scenes_of(args)
-    tier, agent_mode, violators, flows = _traffic(args, densities)
+    tier, agent_mode, violators, flows, pedestrians = _traffic(args, densities)
     if args.ego_approach is None and not args.ablation:
         from sumo_bridge.config import TIERS
         args.ego_approach = TIERS[tier].ego_approach  # the reactive tier: every approach
@@ -316,14 +321,15 @@ def plan(args) -> RunPlan:
     if not 0 < args.trial_wall_s <= 86400:
         raise ConfigError(f"--trial-wall-s must be 0-86400 seconds, got {args.trial_wall_s}")
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
-                   sites[0].junction, out, bool(args.ablation), agent_mode, tier, violators, flows, not args.no_traces,
+                   sites[0].junction, out, bool(args.ablation), agent_mode, tier, violators, flows, pedestrians,
+                   not args.no_traces,
                    args.executor, args.address, float(args.trial_wall_s), tuple(sites),
                    tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
 
 
-def _traffic(args, densities: list[str]) -> tuple[str, str, float, tuple]:
-    """(tier, agent mode, violators, flows per density) from ``--tier`` and the options
-    that replace its values; bad values are one line."""
+def _traffic(args, densities: list[str]) -> tuple[str, str, float, tuple, tuple]:
+    """(tier, agent mode, violators, flows per density, pedestrians per density) from
+    ``--tier`` and the options that replace its values; bad values are one line."""
     from sumo_bridge.config import MAX_FLOW_VPH, TrialConfig, check_agent_mode, check_tier
     tier = check_tier(args.tier)
     mode = check_agent_mode(args.agent_mode) if args.agent_mode is not None else tier.agent_mode
@@ -337,8 +343,13 @@ def _traffic(args, densities: list[str]) -> tuple[str, str, float, tuple]:
         raise ConfigError(f"--flow must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, got {args.flow:g}")
     flows = tuple((d, float(args.flow) if args.flow is not None else tier.flow_for(d)) for d in densities)
     flows = tuple((d, v) for d, v in flows if v > 0.0)
+    if args.pedestrians is not None and not 0.0 <= args.pedestrians <= MAX_FLOW_VPH:
+        raise ConfigError(f"--pedestrians must be 0-{MAX_FLOW_VPH:.0f} per hour and crossing, got {args.pedestrians:g}")
+    peds = tuple((d, float(args.pedestrians) if args.pedestrians is not None else tier.pedestrians_for(d))
+                 for d in densities)
+    peds = tuple((d, v) for d, v in peds if v > 0.0)
     TrialConfig(agent_mode=mode, violators=violators)  # anything else it refuses: one line
-    return tier.name, mode, float(violators), flows
+    return tier.name, mode, float(violators), flows, peds
 
 
 def _cut_nets(net: Path, sites) -> None:
@@ -407,7 +418,8 @@ def jobs_for(p: RunPlan) -> list:
     from evaluation.runner import Job, trial_seed
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, site.junction,
                 traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s,
-                approach=site.approach, violators=p.violators, flow_vph=dict(p.flows).get(d, 0.0))
+                approach=site.approach, violators=p.violators, flow_vph=dict(p.flows).get(d, 0.0),
+                pedestrians_ph=dict(p.pedestrians).get(d, 0.0))
             for spec in p.specs for site in p.sites for d, c in site.cells for i in range(p.trials)]
 
 
@@ -423,7 +435,8 @@ def run_config(p: RunPlan) -> dict:
     return {"densities": p.densities, "commands": p.commands, "methods": spec_json,
             "trials_per_scene": p.trials, "seed": p.seed, "net": p.net_label,
             "junction": p.junction, "ablation": p.ablation, "agent_mode": p.agent_mode, "tier": p.tier,
-            "violators": p.violators, "flow_vph": dict(p.flows), "traces": p.traces,
+            "violators": p.violators, "flow_vph": dict(p.flows), "pedestrians_ph": dict(p.pedestrians),
+            "traces": p.traces,
             "trial_seeds": "evaluation.runner.trial_seed(seed, density, command, trial): "
                            "SeedSequence([seed, density index, command index, trial])",
             "ego_config": asdict(EgoConfig()), "trial_config": asdict(p.trial_config),
@@ -443,7 +456,7 @@ def _with_defaults(config: dict) -> dict:
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.expert import ExpertConfig
     out = {"trial_wall_s": DEFAULT_TRIAL_WALL_S, "tier": "paper", "violators": 0.0, "flow_vph": {},
-           **config}  # sites etc. are recorded only by runs that have them
+           "pedestrians_ph": {}, **config}  # sites etc. are recorded only by runs that have them
     # fields added to the trial and expert configurations since: at their defaults, which
     # change nothing in the modes those runs could play
     for key, now in (("trial_config", asdict(TrialConfig())), ("expert_config", asdict(ExpertConfig()))):

@@ -42,11 +42,14 @@ class Job:
     """``TrialConfig.violators`` (agent mode ``right-of-way``)."""
     flow_vph: float = 0.0
     """``TrialConfig.flow_vph``: vehicles per hour arriving on every arm during the trial."""
+    pedestrians_ph: float = 0.0
+    """``TrialConfig.pedestrians_ph``: pedestrians per hour at every crossing."""
 
     @property
     def trial_config(self):
         from sumo_bridge.config import TrialConfig
-        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_vph)
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_vph,
+                           pedestrians_ph=self.pedestrians_ph)
 
     @property
     def key(self) -> tuple:
@@ -111,7 +114,8 @@ def trial_config_of(config: dict, density: str):
     (runs written before tiers existed: their agent mode, no violators, no flows)."""
     from sumo_bridge.config import TrialConfig
     return TrialConfig(agent_mode=config.get("agent_mode", "follow"), violators=float(config.get("violators", 0.0)),
-                       flow_vph=float((config.get("flow_vph") or {}).get(density, 0.0)))
+                       flow_vph=float((config.get("flow_vph") or {}).get(density, 0.0)),
+                       pedestrians_ph=float((config.get("pedestrians_ph") or {}).get(density, 0.0)))
 
 
 def benchmark_trial(net: str, junction_id: str | None, agent_mode, scene: str, seed: int,

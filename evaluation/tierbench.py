@@ -1,12 +1,13 @@
 """Per-step cost of a traffic tier against the paper's, in one run.
 
     python -m evaluation.tierbench [--scene hard-forward] [--trials 20] [--policy expert gcil]
-                                   [--tier paper reactive] [--approach S_in] [--json]
+                                   [--tier paper reactive] [--net NET] [--approach S_in] [--json]
 
 For each trial seed and policy the scene is played once per tier in the same SUMO process,
 the tiers interleaved seed by seed (the machine's noise falls on all of them alike), each
 through :func:`~sumo_bridge.episode.run_trial` as the benchmark plays it: the reactive
-tier's flows (vehicles inserted as they come), right of way and violators included.
+tier's flows (vehicles inserted as they come), right of way, violators and, on a net with
+zebra crossings (``--net networks/zebra/zebra.net.xml``), pedestrians included.
 Figures are medians over trials of the loop's wall time per step (observe, act, step,
 read agents, judge), with the agents on the net per step and the steps per trial; the
 ratio is to the first tier's median. Compare ratios of one run: the machine is noisy.
@@ -40,7 +41,8 @@ class _Counting:
         return self.policy.act(obs, command)
 
 
-def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list[str], approach: str | None) -> list[dict]:
+def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list[str], approach: str | None,
+            net: str | None = None) -> list[dict]:
     from sumo_bridge import TEST_NET
     from sumo_bridge.config import TIERS, TrialConfig
     from sumo_bridge.episode import run_trial
@@ -48,12 +50,14 @@ def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list
     from sumo_bridge.scenes import get_scene, make_trial
     from sumo_bridge.sim import Simulation
     preset = get_scene(scene)
-    junction = Junction.from_net(TEST_NET)
+    net = str(net or TEST_NET)
+    junction = Junction.from_net(net)
     configs = {t: TrialConfig(agent_mode=TIERS[t].agent_mode, violators=TIERS[t].violators,
-                              flow_vph=TIERS[t].flow_for(preset.density)) for t in tiers}
+                              flow_vph=TIERS[t].flow_for(preset.density),
+                              pedestrians_ph=TIERS[t].pedestrians_for(preset.density)) for t in tiers}
     built = {p: make_policy(p) for p in policies}
     per: dict[tuple, list] = {}
-    with Simulation(TEST_NET) as sim:
+    with Simulation(net) as sim:
         for k in range(trials):
             for p in policies:
                 for t in tiers:
@@ -92,6 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--policy", nargs="+", default=["expert", "gcil"], help="methods to drive (default: expert gcil)")
     ap.add_argument("--tier", nargs="+", default=["paper", "reactive"],
                     help="tiers to compare; ratios are to the first (default: paper reactive)")
+    ap.add_argument("--net", default=None, help="a .net.xml with one junction (default: the test junction)")
     ap.add_argument("--approach", default=None, help="the ego's approach edge (default: the arm nearest south)")
     ap.add_argument("--json", action="store_true", help="print one JSON list instead of a table")
     args = ap.parse_args(argv)
@@ -106,7 +111,10 @@ def main(argv: list[str] | None = None) -> int:
             raise ConfigError(f"unknown --policy {p!r}; known: {', '.join(METHODS)}")
     if get_scene(args.scene).density not in ("easy", "middle", "hard"):
         raise ConfigError(f"--scene {args.scene} is not a test scene (easy, middle or hard); its density has no flow")
-    rows = measure(args.scene, args.trials, args.seed, args.policy, args.tier, args.approach)
+    if args.net is not None:
+        from sumo_bridge.junction import Junction
+        Junction.from_net(args.net)  # a missing or unplayable net: one line
+    rows = measure(args.scene, args.trials, args.seed, args.policy, args.tier, args.approach, args.net)
     if args.json:
         print(json.dumps(rows))
         return 0

@@ -48,7 +48,8 @@ id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
 ``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow``,
 ``paper`` or ``right-of-way``), ``violators`` and ``flow_vph`` (the reactive traffic: the
 share of agents that ignore the ego's right of way, vehicles per hour arriving on every
-arm; :class:`~sumo_bridge.config.TrialConfig`), ``expert`` (compute
+arm; ``pedestrians_ph``, pedestrians per hour at each zebra crossing;
+:class:`~sumo_bridge.config.TrialConfig`), ``expert`` (compute
 ``info["expert_action"]``), ``reward``, ``render_mode``, ``backend`` (``libsumo``, or
 ``traci`` for several envs in one process), ``timeout_s``.
 
@@ -164,7 +165,7 @@ class JunctionEnv(gym.Env):
                  graph: str = "n-close", max_agents: int = 10, agent_mode: str = "follow", expert: bool = True,
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
                  backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None,
-                 violators: float = 0.0, flow_vph: float = 0.0) -> None:
+                 violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0) -> None:
         from sumo_bridge.junction import Junction
         from sumo_bridge.localnet import play_net
         from sumo_bridge.scenes import get_scene
@@ -190,7 +191,7 @@ class JunctionEnv(gym.Env):
             raise ConfigError(f"unknown SUMO backend {backend!r}; known: libsumo, traci")
         self.max_agents, self.reward_cfg, self.render_mode, self.backend = max_agents, reward, render_mode, backend
         self.trial_cfg = TrialConfig(agent_mode=check_agent_mode(agent_mode), timeout_s=timeout_s, violators=violators,
-                                     flow_vph=flow_vph)
+                                     flow_vph=flow_vph, pedestrians_ph=pedestrians_ph)
         self.ego_cfg = EgoConfig()
         self._expert = None
         if expert:

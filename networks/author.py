@@ -131,17 +131,33 @@ def plain_xml(p: dict) -> tuple[str, str]:
         nid = f"A{k}"
         nodes.append(f'    <node id="{nid}" x="{length * math.cos(a):.2f}" y="{length * math.sin(a):.2f}" type="priority"/>')
         prio = 2 if bearing in p["major"] else 1
+        walk = f' sidewalkWidth="{SIDEWALK_M:g}"' if p.get("crossings") else ""
         for eid, frm, to in ((f"{nid}_in", nid, "C"), (f"{nid}_out", "C", nid)):
             edges.append(f'    <edge id="{eid}" from="{frm}" to="{to}" numLanes="{lanes[k]}" '
-                         f'speed="{speeds[k]:g}" width="{p["lane_width"]:g}" priority="{prio}"/>')
+                         f'speed="{speeds[k]:g}" width="{p["lane_width"]:g}" priority="{prio}"{walk}/>')
     nodes.append("</nodes>")
     edges.append("</edges>")
     return "\n".join(nodes) + "\n", "\n".join(edges) + "\n"
 
 
+SIDEWALK_M = 2.0
+"""Sidewalk width of a junction authored with ``--crossings`` (m)."""
+
+
+def connections_xml(p: dict) -> str | None:
+    """With ``crossings``: a zebra crossing over every arm (both its edges), pedestrians
+    having priority over vehicles (SUMO's ``priority="true"``); None otherwise."""
+    if not p.get("crossings"):
+        return None
+    rows = [f'    <crossing node="C" edges="A{k}_in A{k}_out" priority="true"/>' for k in range(len(p["arms"]))]
+    return "\n".join(['<?xml version="1.0" encoding="UTF-8"?>', "<connections>", *rows, "</connections>"]) + "\n"
+
+
 def new(args) -> int:
     p = validate({"arms": args.arms, "lengths": args.lengths, "lanes": args.lanes, "lane_width": args.lane_width,
                   "speed": args.speed, "type": args.type, "radius": args.radius, "major": args.major})
+    if args.crossings:
+        p["crossings"] = True  # recorded only when asked: the parameters of junctions authored before stay
     if not args.name.replace("-", "").replace("_", "").isalnum():
         raise ConfigError(f"--name {args.name!r} must be letters, digits, '-' or '_'")
     folder = Path(args.out) if args.out else HERE / args.name
@@ -162,6 +178,11 @@ def make(name: str, p: dict, folder: Path, made_by: str) -> Path:
     nod, edg = plain_xml(p)
     (folder / f"{name}.nod.xml").write_text(nod)
     (folder / f"{name}.edg.xml").write_text(edg)
+    con = connections_xml(p)
+    if con is not None:
+        (folder / f"{name}.con.xml").write_text(con)
+    else:
+        (folder / f"{name}.con.xml").unlink(missing_ok=True)
     net = run_netconvert(folder, name)
     (folder / f"{name}.params.json").write_text(json.dumps({"made_by": made_by, "name": name, **p}, indent=2) + "\n")
     return net
@@ -353,6 +374,8 @@ def main(argv: list[str] | None = None) -> int:
     n.add_argument("--type", default="priority", help=f"junction type ({', '.join(UNSIGNALLED)}; default: priority)")
     n.add_argument("--radius", type=float, default=6.0, help="corner radius (m, default: 6)")
     n.add_argument("--major", nargs=2, type=float, help="bearings of the two arms of the major road")
+    n.add_argument("--crossings", action="store_true",
+                   help="sidewalks on every road and a zebra crossing (pedestrians have priority) over every arm")
     n.add_argument("--out", help="output folder (default: networks/<name>)")
     g = sub.add_parser("city", help="a city-like network from netgenerate (seeded)")
     g.add_argument("--kind", default="rand", help=f"{', '.join(CITY_KINDS)} (default: rand)")

@@ -34,19 +34,25 @@ class Tier:
     """((density, vehicles per hour and arm), ...); a density not named has no flow."""
     ego_approach: str | None = None
     """The benchmark's ``--ego-approach`` unless one is given (None: the arm nearest south)."""
+    pedestrians_ph: tuple = ()
+    """((density, pedestrians per hour and crossing), ...); only junctions with crossings have any."""
     about: str = ""
 
     def flow_for(self, density: str) -> float:
         return dict(self.flow_vph).get(density, 0.0)
+
+    def pedestrians_for(self, density: str) -> float:
+        return dict(self.pedestrians_ph).get(density, 0.0)
 
 
 TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
                                            "(and follow it on a lane), no flows, no violators"),
     "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
+                     (("easy", 100.0), ("middle", 200.0), ("hard", 300.0)),
                      about="the nine scenes with the junction's right of way played between agents and the ego, "
-                           "three in ten agents violating it, flows on every arm, the ego on every approach (major and "
-                           "minor roads)"),
+                           "three in ten agents violating it, flows on every arm, pedestrians at zebra crossings (where a "
+                           "junction has them), the ego on every approach (major and minor roads)"),
 }
 """The benchmark's traffic tiers; ``paper`` is the default."""
 
@@ -147,9 +153,20 @@ class TrialConfig:
     :data:`sumo_bridge.scenes.FLOW_TYPES` and a movement uniform over those its arm has; 0
     (default): only the scene's agents, all there from the start."""
 
+    pedestrians_ph: float = 0.0
+    """Pedestrians per hour arriving at every crossing of the junction (Poisson, from the
+    trial seed), each walking over it from the sidewalk of one neighbouring road to the
+    other's, in either direction; they have the way on the junction's zebra crossings
+    (``author.py new --crossings``). 0 (default), or a junction without crossings: none."""
+
     def __post_init__(self) -> None:
         _check_positive(self, *(f.name for f in fields(self)
-                                if f.name not in ("lateral_resolution_m", "agent_mode", "violators", "flow_vph")))
+                                if f.name not in ("lateral_resolution_m", "agent_mode", "violators", "flow_vph",
+                                                  "pedestrians_ph")))
+        if isinstance(self.pedestrians_ph, bool) or not isinstance(self.pedestrians_ph, (int, float)) \
+                or not 0.0 <= self.pedestrians_ph <= MAX_FLOW_VPH:
+            raise ConfigError(f"TrialConfig.pedestrians_ph must be 0-{MAX_FLOW_VPH:.0f} pedestrians per hour and "
+                              f"crossing, got {self.pedestrians_ph!r}")
         if isinstance(self.flow_vph, bool) or not isinstance(self.flow_vph, (int, float)) \
                 or not 0.0 <= self.flow_vph <= MAX_FLOW_VPH:
             raise ConfigError(f"TrialConfig.flow_vph must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, "

@@ -174,7 +174,10 @@ class TrialResult:
 
 
 def collision_kind(ego: EgoState, agent: AgentState) -> str:
-    """Classify a contact by relative heading and where the agent sits in the ego frame."""
+    """Classify a contact by relative heading and where the agent sits in the ego frame; a
+    person hit is its own kind, ``pedestrian``."""
+    if agent.vclass == "pedestrian":
+        return "pedestrian"
     diff = abs(wrap_angle(agent.yaw - ego.yaw))
     if diff < math.radians(45):
         ahead = math.cos(ego.yaw) * (agent.x - ego.x) + math.sin(ego.yaw) * (agent.y - ego.y)
@@ -204,6 +207,9 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     for a in sorted(spec.agents, key=lambda a: a.movement.entry_s_m - a.depart_pos_m):
         if a.depart_time_s > 0.0:
             continue  # a flow's vehicle: the trial inserts it when it comes (TrialLoop)
+        if a.is_person:
+            _add_person(api, a)
+            continue
         rid, lane, pos = place(a.movement, a.depart_pos_m)
         api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
         if a.max_speed_mps is not None:
@@ -224,10 +230,20 @@ def spawn(sim: Simulation, spec: TrialSpec, with_ego: bool = True, cfg: TrialCon
     return _insert_ego(sim, spec, place, paper, ego_cfg)
 
 
+def _add_person(api, a) -> None:
+    """Start pedestrian ``a`` walking its movement: from its sidewalk over the crossing to
+    the other (SUMO routes the walk through the walking areas)."""
+    (start, pos), (goal, goal_pos) = a.movement.spans
+    api.person.add(a.vehicle_id, start, pos)
+    api.person.appendWalkingStage(a.vehicle_id, list(a.movement.edges), goal_pos)
+
+
 def _treat_ego(api, a, mode: str) -> None:
     """Tell agent ``a`` how to treat the ego: agents never yield to it at the junction (but
     in right-of-way mode, where only violators do not); in the paper's mode they do not
     follow it either (docs/method.md, section 8)."""
+    if a.is_person:
+        return  # pedestrians have the way on the zebra crossings; they do not look at the ego
     if mode != "right-of-way" or a.violator:
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
 
@@ -292,7 +308,8 @@ tried standing this much further back along its arm, this many times."""
 def _not_inserted(api, spec: TrialSpec) -> set[str]:
     """Agents of ``spec`` there from the start that SUMO has not inserted (pending, or dropped with an error)."""
     present = set(api.vehicle.getIDList())
-    return {a.vehicle_id for a in spec.agents if a.vehicle_id not in present and a.depart_time_s <= 0.0}
+    return {a.vehicle_id for a in spec.agents if a.vehicle_id not in present and a.depart_time_s <= 0.0
+            and not a.is_person}
 
 
 MOVE_MATCH_THRESHOLD_M = 5.0
@@ -312,7 +329,7 @@ def vehicle_getters(api) -> tuple:
     return v.getIDList, v.getPosition, v.getAngle, v.getSpeed, v.getAcceleration
 
 
-def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentState, ...]:
+def read_agents(api, sizes: dict, getters: tuple | None = None, persons=None) -> tuple[AgentState, ...]:
     """Agents present now (sorted by id), centres from SUMO's front-bumper positions.
 
     Plain getters: measured faster here than a context subscription, whose cost moves
@@ -337,7 +354,23 @@ def read_agents(api, sizes: dict, getters: tuple | None = None) -> tuple[AgentSt
         half = size[3]
         append(new(AgentState, (vid, fx - half * cos(yaw), fy - half * sin(yaw), yaw,
                                 get_speed(vid), size[0], size[1], size[2], get_accel(vid))))
+    if persons is not None:
+        out += _read_persons(persons, sizes)
     return tuple(out)
+
+
+def _read_persons(persons, sizes: dict) -> list:
+    """Pedestrians on the net now (sorted by id) as agents of class ``pedestrian``: the
+    position SUMO gives is the person's centre, the footprint :data:`PERSON_TYPE`'s."""
+    from .scenes import PERSON_TYPE
+    out = []
+    for pid in sorted(persons.getIDList()):
+        x, y = persons.getPosition(pid)
+        deg = 90.0 - persons.getAngle(pid)
+        yaw = (deg + 360.0 if deg <= -180.0 else deg) * _DEG
+        sizes.setdefault(pid, (PERSON_TYPE[1], PERSON_TYPE[2], PERSON_TYPE[0], 0.5 * PERSON_TYPE[1]))
+        out.append(AgentState(pid, x, y, yaw, persons.getSpeed(pid), PERSON_TYPE[1], PERSON_TYPE[2], PERSON_TYPE[0]))
+    return out
 
 
 _DEG = math.pi / 180.0
@@ -414,7 +447,7 @@ class _JunctionBlindness:
         self.lo = spec.movement.entry_s_m - half_len_m
         self.hi = spec.movement.exit_s_m + half_len_m
         self.others = [a.vehicle_id for a in spec.agents if a.movement.from_edge != spec.movement.from_edge
-                       and (a.violator or not violators_only)]
+                       and (a.violator or not violators_only) and not a.is_person]
         self.inside = False
 
     def update(self, s_m: float, agents) -> None:
@@ -500,7 +533,8 @@ class TrialLoop:
         self.sizes: dict = {}
         self.plans = {a.vehicle_id: a for a in spec.agents}
         self._getters = vehicle_getters(api)
-        self.agents = read_agents(api, self.sizes, self._getters)
+        self._persons = api.person if any(a.is_person for a in spec.agents) else None
+        self.agents = read_agents(api, self.sizes, self._getters, self._persons)
         self.proj = path.project(self.ego.x, self.ego.y)
         self.k = 0
         self.outcome: str | None = None
@@ -558,7 +592,7 @@ class TrialLoop:
             self._insert_arrivals((self.k + 1) * self.dt)
         self._vstep()
         self.k = k = self.k + 1
-        agents = self.agents = read_agents(self.api, self.sizes, self._getters)
+        agents = self.agents = read_agents(self.api, self.sizes, self._getters, self._persons)
         t = k * self.dt
         if self.log is not None:
             self.log.append((t, steer, throttle, ego.x, ego.y, ego.yaw, ego.speed))
@@ -587,6 +621,9 @@ class TrialLoop:
         api, mode = self.api, self.cfg.agent_mode
         while self._arrivals and self._arrivals[0].depart_time_s <= t:
             a = self._arrivals.pop(0)
+            if a.is_person:
+                _add_person(api, a)
+                continue
             rid, lane, pos = self._place(a.movement, a.depart_pos_m)
             api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
             _treat_ego(api, a, mode)

@@ -61,6 +61,19 @@ def agent_accel(vclass: str, cfg: "ExpertConfig") -> float:
     return _VCLASS_ACCEL.get(vclass, cfg.agent_accel_mps2)
 
 
+PED_CORRIDOR_M = 1.0
+"""Width (m) the expert allows a pedestrian's walk in its conflict zones: the sidewalk's,
+since SUMO's walkers keep to any stripe of it and cut across the walking areas (one
+walking the curb at a corner was clipped by a right-turning ego with the person's own
+0.5 m)."""
+
+
+def zone_width(a) -> float:
+    """The width an agent's path is given in its conflict zones: its own, a pedestrian's
+    corridor (:data:`PED_CORRIDOR_M`)."""
+    return PED_CORRIDOR_M if a.vclass == "pedestrian" else a.width
+
+
 def agent_decel(vclass: str) -> float:
     """The deceleration the expert assumes an agent of ``vclass`` can brake at (m/s^2)."""
     return _VCLASS_DECEL.get(vclass, 4.5)
@@ -277,7 +290,7 @@ class _TrialTable:
         self._sizes.append((a.length, a.width, _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps),
                             agent_accel(a.vclass, cfg), agent_decel(a.vclass), float(plan.right_of_way)))
         for m in cands:
-            z = self.expert._zones_of(self.movement, m, a.width, packed=True)
+            z = self.expert._zones_of(self.movement, m, zone_width(a), packed=True)
             self._cinfo.append((self._n_pts, len(m.path._s), m.entry_s_m, self._n_zones, len(z),
                                 float(m.lanes in plan.gives_way)))
             self._pts.append(m.path._pts)

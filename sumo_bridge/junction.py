@@ -172,6 +172,32 @@ class Approach:
         return tuple(c for c in COMMANDS if c in self.movements)
 
 
+@dataclass(frozen=True)
+class Crossing:
+    """A pedestrian crossing over one arm of the junction and the two ways across it."""
+
+    crossing_id: str
+    """SUMO's crossing edge (``:<junction>_c<k>``)."""
+    crossed: tuple[str, ...]
+    """The road edges it crosses (the arm's incoming and outgoing edges)."""
+    width_m: float
+    walks: tuple = ()
+    """The two :class:`Movement` s across it, one per direction: from the sidewalk nearest one
+    end (``from_edge``, :data:`PED_START_M` from the node; usually the crossed arm's own,
+    so pedestrians cross the street beside the junction) over the crossing to the sidewalk
+    nearest the other end (``to_edge``); ``edges`` is the walking route (sidewalk, walking
+    area, crossing, walking area, sidewalk); the path
+    runs along the sidewalk to its end at the node, straight to the crossing, over it, and
+    on to the other sidewalk (``entry_s_m`` / ``exit_s_m``: where the crossing begins and
+    ends; SUMO's walkers keep to a stripe of the sidewalk and cut across the walking areas
+    near it: the expert allows for the sidewalk's width, ``PED_CORRIDOR_M``). ``spans``
+    hold each end's ``(edge, lane position)``."""
+
+
+PED_START_M = 8.0
+"""A pedestrian starts on its sidewalk this far from the junction's node (m; about 6 s away)."""
+
+
 @dataclass
 class Junction:
     """An unsignalled junction of a SUMO network and everything scenes need from it."""
@@ -191,6 +217,8 @@ class Junction:
     """lane id -> the vehicle classes that may use it (SUMO's ``allow`` / ``disallow``)."""
     lane_speeds: dict = field(default_factory=dict, repr=False)
     """lane id -> its speed limit (m/s)."""
+    crossings: tuple = ()
+    """The :class:`Crossing` s over its arms (pedestrians); empty where the net has none."""
     link_response: dict = field(default_factory=dict, repr=False)
     """(approach lane, exit lane) of each connection through the junction -> (its link
     index, SUMO's ``response`` bits: the links it must yield to; the net's ``<request>``)."""
@@ -446,7 +474,86 @@ def _load(path: str, junction_id: str | None) -> Junction:
     shape = [tuple(p[:2]) for p in node.getShape()]
     return Junction(Path(path), node.getID(), node.getType(), (cx, cy), shape, approaches,
                     lanes.shapes, lanes.widths, {k: tuple(v) for k, v in lane_movements.items()},
-                    lanes.allowed, lanes.speeds, _link_response(node))
+                    lanes.allowed, lanes.speeds, _crossings(net, node), _link_response(node))
+
+
+def _crossings(net, node) -> tuple:
+    """The node's pedestrian crossings (:class:`Crossing`), each with its two walks."""
+    out = []
+    prefix = f":{node.getID()}_c"
+    ends = []  # (point near the node, edge id, lane position) of every sidewalk at the node
+    for edge in list(node.getIncoming()) + list(node.getOutgoing()):
+        if edge.getFunction() not in ("", "normal"):
+            continue  # internal lanes, walking areas and the crossings themselves
+        for lane in edge.getLanes():
+            if lane.allows("pedestrian") and not lane.allows(VCLASS):
+                shape, length = lane.getShape(), lane.getLength()
+                incoming = edge.getToNode() is node
+                pos = max(length - PED_START_M, 0.0) if incoming else min(PED_START_M, length)
+                ends.append((shape[-1] if incoming else shape[0], edge.getID(), pos, shape, incoming))
+    areas = []  # (id, polygon) of the node's walking areas (SUMO names them :<node>_w<k>)
+    while True:
+        try:
+            wa = net.getEdge(f":{node.getID()}_w{len(areas)}")
+        except KeyError:
+            break
+        areas.append((wa.getID(), [tuple(p[:2]) for p in wa.getLanes()[0].getShape()]))
+    crossing_edges = []
+    for lid in node.getInternal():  # the node's internal lanes, its crossings' among them
+        if lid.startswith(prefix):
+            try:
+                crossing_edges.append(net.getLane(lid).getEdge())
+            except KeyError:
+                continue
+    for edge in dict.fromkeys(crossing_edges):
+        if edge.getFunction() != "crossing":
+            continue
+        crossed = tuple(e.getID() for e in edge.getCrossingEdges())
+        lane = edge.getLanes()[0]
+        pts = [tuple(p[:2]) for p in lane.getShape()]
+        if len(pts) < 2 or len(ends) < 2:
+            continue
+
+        def nearest(p, other=None):
+            return min((e for e in ends if e[1] != other),
+                       key=lambda e: math.hypot(e[0][0] - p[0], e[0][1] - p[1]))
+
+        walks = []
+        for a, b in ((pts[0], pts[-1]), (pts[-1], pts[0])):
+            start = nearest(a)
+            goal = nearest(b, other=start[1])
+            # SUMO walks the route it is given; only the sidewalks, it may take the long way
+            # round (seen: away from the junction, over a dead end's walking area)
+            route = (start[1], _walking_area(areas, a), edge.getID(), _walking_area(areas, b), goal[1])
+            s_pt = _point_along(start[3], start[2], start[4])
+            g_pt = _point_along(goal[3], goal[2], goal[4])
+            s_end, g_end = tuple(start[0][:2]), tuple(goal[0][:2])  # the sidewalks' ends at the node
+            line = [s_pt, s_end, a] + (pts[1:-1] if a == pts[0] else pts[-2:0:-1]) + [b, g_end, g_pt]
+            path = Polyline(np.array(line, dtype=float))
+            entry = Polyline(np.array([s_pt, s_end, a], dtype=float)).length
+            cross = Polyline(np.array([a] + (pts[1:-1] if a == pts[0] else pts[-2:0:-1]) + [b], dtype=float)).length
+            walks.append(Movement("forward", start[1], goal[1], (lane.getID(),), path, entry, entry + cross,
+                                  tuple(e for e in route if e), 0, ((start[1], start[2]), (goal[1], goal[2]))))
+        out.append(Crossing(edge.getID(), crossed, lane.getWidth(), tuple(walks)))
+    return tuple(sorted(out, key=lambda c: c.crossing_id))
+
+
+def _walking_area(areas, p) -> str:
+    """The walking area (id) whose outline passes nearest point ``p`` (a crossing's end);
+    "" where the node has none."""
+    best, best_d = "", math.inf
+    for wid, poly in areas:
+        d = min(math.hypot(x - p[0], y - p[1]) for x, y in poly)
+        if d < best_d:
+            best, best_d = wid, d
+    return best
+
+
+def _point_along(shape, pos: float, incoming: bool) -> tuple[float, float]:
+    """The point ``pos`` metres along a lane's ``shape`` (measured from its start)."""
+    pl = Polyline(np.array([tuple(p[:2]) for p in shape], dtype=float))
+    x, y, _ = pl.point_at(min(max(pos, 0.0), pl.length))
+    return (float(x), float(y))
 
 
 def _link_response(node) -> dict:

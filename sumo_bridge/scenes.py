@@ -44,6 +44,9 @@ VEHICLE_TYPES = {
     "bicycle": ("bicycle", 1.7, 0.65),
 }
 EGO_TYPE = ("ego", 4.5, 1.8)
+PERSON_TYPE = ("pedestrian", 0.3, 0.5)
+"""(vClass, length_m, width_m) of a pedestrian (``TrialConfig.pedestrians_ph``): SUMO's
+default pedestrian is 0.215 m by 0.478 m; its footprint is what the collision check uses."""
 
 
 @dataclass(frozen=True)
@@ -246,12 +249,17 @@ class AgentPlan:
     vehicles (``TrialConfig.flow_vph``), which the trial inserts as they come."""
 
     @property
+    def is_person(self) -> bool:
+        """A pedestrian (inserted as a SUMO person walking ``movement``'s ends)."""
+        return self.vtype == PERSON_TYPE[0]
+
+    @property
     def length_m(self) -> float:
-        return VEHICLE_TYPES[self.vtype][1]
+        return (PERSON_TYPE if self.is_person else VEHICLE_TYPES[self.vtype])[1]
 
     @property
     def width_m(self) -> float:
-        return VEHICLE_TYPES[self.vtype][2]
+        return (PERSON_TYPE if self.is_person else VEHICLE_TYPES[self.vtype])[2]
 
 
 @dataclass(frozen=True)
@@ -438,6 +446,8 @@ VIOLATOR_STREAM = 1
 """Second word of the seed sequence that draws which agents are violators."""
 FLOW_STREAM = 2
 """Second word of the seed sequence that draws a trial's flows (``TrialConfig.flow_vph``)."""
+PED_STREAM = 3
+"""Second word of the seed sequence that draws a trial's pedestrians (``TrialConfig.pedestrians_ph``)."""
 FLOW_TYPES = ("car", "van", "truck", "motorcycle", "bicycle")
 FLOW_TYPE_WEIGHTS = (0.55, 0.1, 0.05, 0.15, 0.15)
 """The type mix of flow vehicles."""
@@ -517,6 +527,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         agents += [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
         later = [a for a in flows if a.depart_time_s > 0.0]
     agents = list(_separate(agents, move.approach_lane, ego_pos)) + later
+    if trial_cfg.pedestrians_ph > 0.0 and junction.crossings:
+        agents += _pedestrians(junction, move, seed, trial_cfg)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
 
@@ -565,6 +577,30 @@ def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialCo
                                  _gives_way(junction, ego_move, (am,) + alternatives + possible, trial_cfg),
                                  trial_cfg.agent_mode == "right-of-way", max(arrival, 0.0)))
     return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
+
+
+def _pedestrians(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialConfig) -> list[AgentPlan]:
+    """The pedestrians of ``trial_cfg.pedestrians_ph`` at every crossing, in order of arrival
+    (their own seed stream): Poisson arrivals through the trial, each walking one of the
+    crossing's two ways (:attr:`~sumo_bridge.junction.Crossing.walks`), the direction
+    drawn; the first ones may start with the trial."""
+    rng = np.random.default_rng([int(seed), PED_STREAM])
+    mean_gap = 3600.0 / trial_cfg.pedestrians_ph
+    out = []
+    for crossing in junction.crossings:
+        t = float(rng.exponential(mean_gap)) - PED_WARM_S
+        while t < trial_cfg.timeout_s:
+            walk = crossing.walks[int(rng.integers(0, len(crossing.walks)))]
+            arrival, t = max(t, 0.0), t + float(rng.exponential(mean_gap))
+            conflicts = _paths_conflict(ego_move, walk, EGO_TYPE[2], PERSON_TYPE[2])
+            out.append(AgentPlan(f"ped{len(out)}", PERSON_TYPE[0], walk, 0.0, None, conflicts, (), (), False,
+                                 frozenset(), trial_cfg.agent_mode == "right-of-way", arrival))
+    return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
+
+
+PED_WARM_S = 4.0
+"""Pedestrian arrivals are drawn from this long before the trial on: those that came before
+it start with it, so a crossing may be busy when the ego arrives (s)."""
 
 
 def _clear_of_ego(a: AgentPlan, ego_move: Movement, ego_pos: float, ego_v: float) -> bool:

@@ -19,5 +19,5 @@ for tables and feeds trial seeds (its index): append only."""
 OUTCOMES = ("success", "collision", "timeout", "off_route", "error")
 """How a trial ends; ``error`` is a trial that could not be played (SUMO or scene failure)."""
 
-COLLISION_KINDS = ("rear_end_by_agent", "rear_end_by_ego", "side", "head_on")
+COLLISION_KINDS = ("rear_end_by_agent", "rear_end_by_ego", "side", "head_on", "pedestrian")
 """How a collision is classified from the relative heading and position."""

@@ -20,7 +20,8 @@ from typing import NamedTuple
 import numpy as np
 
 from sumo_bridge.conflict import CLIP_M, LAT_CLIP_M, MIN_SPEED_MPS, T_CLIP_S, _MAP, _clip
-from sumo_bridge.expert import _VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover, agent_accel, agent_decel
+from sumo_bridge.expert import (_VCLASS_TOP_SPEED, Zone, _stays_ahead_sim, _time_to_cover, agent_accel, agent_decel,
+                                zone_width)
 from sumo_bridge.features import CONFLICT_FEATURES, LOOKAHEAD_M, ROUTE_CLIP_M, ROUTE_FEATURES
 from sumo_bridge.geometry import Projection
 
@@ -196,7 +197,7 @@ def _crossing_zones(expert, obs, crossing, followers_close: bool = False) -> lis
         top = _VCLASS_TOP_SPEED.get(a.vclass, cfg.agent_top_speed_mps)
         accel = agent_accel(a.vclass, cfg) if a.speed < cfg.stopped_mps and not followers_close \
             else cfg.agent_accel_mps2
-        out += [Crossing(a, p.s_m, top, accel, expert._zones_of(ego_move, m, a.width), m.lanes in plan.gives_way,
+        out += [Crossing(a, p.s_m, top, accel, expert._zones_of(ego_move, m, zone_width(a)), m.lanes in plan.gives_way,
                          agent_decel(a.vclass), plan.right_of_way)
                 for m, p in _agent_moves(expert, a, plan)]
     return out
@@ -353,7 +354,7 @@ def conflict_features_reference(obs) -> np.ndarray:
         if plan is None:
             continue
         live = [(max(z.a0 - pa.s_m, 0.0) / max(a.speed, MIN_SPEED_MPS), z.e0 - s_e, z.a0 - pa.s_m)
-                for m, pa in _agent_moves(_MAP, a, plan) for z in _MAP._zones_of(obs.movement, m, a.width)
+                for m, pa in _agent_moves(_MAP, a, plan) for z in _MAP._zones_of(obs.movement, m, zone_width(a))
                 if not (s_e - half_e > z.e1 or pa.s_m - 0.5 * a.length > z.a1)]
         if live:
             _, d_e, d_a = min(live, key=lambda r: (r[0], r[1]))

@@ -29,25 +29,23 @@ def _crossing_scene():
                        ego_start_m=(28.0, 30.0), ego_speed_mps=(7.5, 8.0))
 
 
-def _drive(net, cfg, seed, policy):
-    """Play the crossing scene; (outcome, the agent's lowest speed before its stop line,
-    the ego's lowest speed)."""
+def _drive(sim, net, cfg, seed, policy):
+    """Play the crossing scene in ``sim`` (the session's libsumo: one per process); (outcome,
+    the agent's lowest speed before its stop line, the ego's lowest speed)."""
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import make_trial
-    from sumo_bridge.sim import Simulation
     spec = make_trial(_crossing_scene(), Junction.from_net(net), seed, cfg)
     (agent,) = spec.agents
-    with Simulation(net, cfg) as sim:
-        loop = TrialLoop(sim, spec, trial_cfg=cfg)
-        obs, agent_min, ego_min = loop.observation, math.inf, math.inf
-        while obs is not None:
-            for a in obs.agents:
-                if agent.movement.path.project(a.x, a.y).s_m < agent.movement.entry_s_m:
-                    agent_min = min(agent_min, a.speed)
-            obs = loop.advance(*policy.act(obs, "forward"))
-            ego_min = min(ego_min, loop.last.ego.speed)
-        return loop.result().outcome, agent_min, ego_min
+    loop = TrialLoop(sim, spec, trial_cfg=cfg)
+    obs, agent_min, ego_min = loop.observation, math.inf, math.inf
+    while obs is not None:
+        for a in obs.agents:
+            if agent.movement.path.project(a.x, a.y).s_m < agent.movement.entry_s_m:
+                agent_min = min(agent_min, a.speed)
+        obs = loop.advance(*policy.act(obs, "forward"))
+        ego_min = min(ego_min, loop.last.ego.speed)
+    return loop.result().outcome, agent_min, ego_min
 
 
 def test_the_junction_gives_the_major_road_the_way(major_net):
@@ -63,16 +61,16 @@ def test_the_junction_gives_the_major_road_the_way(major_net):
     assert not j.gives_way(fwd, roles["right"].movements["forward"])
 
 
-def test_a_minor_road_agent_waits_for_the_major_road_ego_and_a_violator_does_not(major_net):
+def test_a_minor_road_agent_waits_for_the_major_road_ego_and_a_violator_does_not(sim, major_net):
     """The blind driver keeps its speed on the major road: in right-of-way mode the car
     from the minor road stops for it every time; a violator drives on, and the ego is hit."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.policies import BlindPolicy
     polite, rude = TrialConfig(agent_mode="right-of-way"), TrialConfig(agent_mode="right-of-way", violators=1.0)
     seeds = range(8)
-    waited = [_drive(major_net, polite, s, BlindPolicy()) for s in seeds]
+    waited = [_drive(sim, major_net, polite, s, BlindPolicy()) for s in seeds]
     assert all(out == "success" for out, _, _ in waited), waited
-    ignored = [_drive(major_net, rude, s, BlindPolicy()) for s in seeds]
+    ignored = [_drive(sim, major_net, rude, s, BlindPolicy()) for s in seeds]
     assert sum(out == "collision" for out, _, _ in ignored) >= 6, ignored
     # the violator slows only as any car does for the junction (to about 6 m/s); the polite
     # one brakes well below that to let the ego by
@@ -80,17 +78,17 @@ def test_a_minor_road_agent_waits_for_the_major_road_ego_and_a_violator_does_not
     assert all(w[1] < i[1] - 1.5 for w, i in zip(waited, ignored)), (waited, ignored)
 
 
-def test_the_expert_goes_where_it_has_the_way_and_still_avoids_a_violator(major_net):
+def test_the_expert_goes_where_it_has_the_way_and_still_avoids_a_violator(sim, major_net):
     """In right-of-way mode the expert on the major road does not stop for the yielding car
     (in follow mode, where no agent yields to it, it must); a violator it does not hit."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.expert import ExpertPolicy
     for s in range(4):
-        out, _, ego_min = _drive(major_net, TrialConfig(agent_mode="right-of-way"), s, ExpertPolicy())
+        out, _, ego_min = _drive(sim, major_net, TrialConfig(agent_mode="right-of-way"), s, ExpertPolicy())
         assert out == "success" and ego_min > 2.0, (s, out, ego_min)
-    follow = [_drive(major_net, TrialConfig(), s, ExpertPolicy()) for s in range(4)]
+    follow = [_drive(sim, major_net, TrialConfig(), s, ExpertPolicy()) for s in range(4)]
     assert all(out == "success" for out, _, _ in follow) and min(e for _, _, e in follow) < 1.0, follow
-    rude = [_drive(major_net, TrialConfig(agent_mode="right-of-way", violators=1.0), s, ExpertPolicy())
+    rude = [_drive(sim, major_net, TrialConfig(agent_mode="right-of-way", violators=1.0), s, ExpertPolicy())
             for s in range(4)]
     assert all(out == "success" for out, _, _ in rude), rude
 
@@ -271,3 +269,91 @@ def test_tierbench_compares_the_tiers_in_one_run():
     assert rows["paper"]["trials"] == rows["reactive"]["trials"] == 2 and rows["reactive"]["us_per_step"] > 0
     one_line_exit_2(subprocess.run([sys.executable, "-m", "evaluation.tierbench", "--tier", "rush"],
                                    capture_output=True, text=True, cwd=REPO, timeout=60), "unknown --tier 'rush'")
+
+
+@pytest.fixture(scope="module")
+def zebra_net(tmp_path_factory):
+    """A four-arm junction with sidewalks and a zebra crossing over every arm."""
+    out = tmp_path_factory.mktemp("zebra")
+    res = subprocess.run(AUTHOR + ["new", "--name", "zebra", "--arms", "0", "90", "180", "270", "--crossings",
+                                   "--out", str(out)], capture_output=True, text=True, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    return out / "zebra.net.xml"
+
+
+def test_author_builds_zebra_crossings_and_the_junction_reads_their_walks(zebra_net):
+    from sumo_bridge.junction import Junction
+    j = Junction.from_net(zebra_net)
+    assert len(j.crossings) == 4 and {a.edge_id for a in j.approaches} == {"A0_in", "A1_in", "A2_in", "A3_in"}
+    for c in j.crossings:
+        assert len(c.walks) == 2 and c.width_m > 0
+        for w in c.walks:
+            start, area, crossing, area2, goal = w.edges
+            assert crossing == c.crossing_id and area.startswith(":C_w") and area2.startswith(":C_w")
+            assert {start, goal} == set(c.crossed)  # the street beside the junction, sidewalk to sidewalk
+            assert 0.0 < w.entry_s_m < w.exit_s_m < w.path.length
+    assert all(a.num_lanes == 1 for a in j.approaches)  # the sidewalk is not a lane scenes drive on
+
+
+def _ped_trial(sim, net, walk_index, policy):
+    """The ego forward from 72 m at 7 m/s, one pedestrian starting on the crossing of the
+    ego's own arm at the trial's start, walking it one way (then the ego meets it there
+    for one of the two ways). (outcome, collision kind, the ego's lowest speed)."""
+    from dataclasses import replace
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import AgentPlan, ScenePreset, make_trial
+    j = Junction.from_net(net)
+    ego = j.ego_approach()
+    crossing = next(c for c in j.crossings if ego.edge_id in c.crossed)
+    preset = ScenePreset("ped", "forward", "easy", (), ego_start_m=(72.0, 72.0), ego_speed_mps=(7.0, 7.0))
+    spec = make_trial(preset, j, 1, TrialConfig())
+    spec = replace(spec, agents=(AgentPlan("ped0", "pedestrian", crossing.walks[walk_index], 0.0, None, True),))
+    loop = TrialLoop(sim, spec)
+    obs, low = loop.observation, math.inf
+    while obs is not None:
+        obs = loop.advance(*policy.act(obs, "forward"))
+        low = min(low, loop.last.ego.speed)
+    res = loop.result()
+    return res.outcome, res.collision_kind, low
+
+
+def test_a_pedestrian_on_the_crossing_stops_the_expert_and_hitting_one_is_its_own_kind(sim, zebra_net):
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.policies import BlindPolicy
+    blind = [_ped_trial(sim, zebra_net, k, BlindPolicy()) for k in (0, 1)]
+    expert = [_ped_trial(sim, zebra_net, k, ExpertPolicy()) for k in (0, 1)]
+    hit = [k for k in (0, 1) if blind[k][0] == "collision"]
+    assert hit and all(blind[k][1] == "pedestrian" for k in hit), blind
+    assert all(out == "success" for out, _, _ in expert), expert
+    assert all(expert[k][2] < 2.5 for k in hit), expert  # it slowed (from 7 m/s) or stopped for that person
+
+
+def test_pedestrians_are_drawn_from_the_trial_seed_and_walk_their_crossing(sim, zebra_net):
+    """Same seed, same pedestrians; each is a SUMO person once its time comes, on the
+    sidewalks, walking areas and crossing of its route."""
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    j = Junction.from_net(zebra_net)
+    cfg = TrialConfig(agent_mode="right-of-way", pedestrians_ph=600.0, timeout_s=20.0)
+    a, b = make_trial(get_scene("easy-left"), j, 4, cfg), make_trial(get_scene("easy-left"), j, 4, cfg)
+    assert a == b
+    peds = [p for p in a.agents if p.is_person]
+    assert len(peds) >= 8 and {p.movement.lanes[0] for p in peds} <= {c.walks[0].lanes[0] for c in j.crossings}
+    loop = TrialLoop(sim, a, trial_cfg=cfg)
+    obs, expert, where = loop.observation, ExpertPolicy(), {}
+    while obs is not None:
+        obs = loop.advance(*expert.act(obs, a.command))
+        for pid in sim.api.person.getIDList():
+            where.setdefault(pid, set()).add(sim.api.person.getRoadID(pid))
+        for agent in loop.last.agents:
+            if agent.vclass == "pedestrian":
+                assert agent.id.startswith("ped") and agent.width == 0.5
+    plans = {p.vehicle_id: p for p in peds}
+    assert where and all(roads <= set(plans[pid].movement.edges) for pid, roads in where.items())
+    assert any(plans[pid].movement.lanes[0].rsplit("_", 1)[0] in roads for pid, roads in where.items())
+    assert loop.result().outcome != "collision"
