@@ -177,6 +177,8 @@ class RunPlan:
     """((density, vehicles per hour and arm), ...) of the densities with a flow."""
     pedestrians: tuple = ()
     """((density, pedestrians per hour and crossing), ...) of the densities with pedestrians."""
+    timeout_s: float = 40.0
+    """Simulated seconds a trial may take (the tier's)."""
     traces: bool = True
     """Record traces (every Left trial and trial 0 of each cell) into traces.csv.gz."""
     executor: str = "process"
@@ -204,7 +206,7 @@ class RunPlan:
     def trial_config(self):
         """The trial configuration without flows (they differ per density: ``flows``)."""
         from sumo_bridge.config import TrialConfig
-        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators)
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, timeout_s=self.timeout_s)
 
 
 def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, ...] | None]:
@@ -291,8 +293,8 @@ def plan(args) -> RunPlan:
 
     densities, commands, names, trials, graphs = _scenes_of(args)
     tier, agent_mode, violators, flows, pedestrians = _traffic(args, densities)
+    from sumo_bridge.config import TIERS
     if args.ego_approach is None and not args.ablation:
-        from sumo_bridge.config import TIERS
         args.ego_approach = TIERS[tier].ego_approach  # the reactive tier: every approach
     if not 1 <= trials <= MAX_TRIALS:
         raise ConfigError(f"--trials must be 1-{MAX_TRIALS} per scene (for more, run several benchmarks with "
@@ -322,7 +324,7 @@ def plan(args) -> RunPlan:
         raise ConfigError(f"--trial-wall-s must be 0-86400 seconds, got {args.trial_wall_s}")
     return RunPlan(densities, commands, specs, trials, args.seed, workers, net.resolve(), _label(net),
                    sites[0].junction, out, bool(args.ablation), agent_mode, tier, violators, flows, pedestrians,
-                   not args.no_traces,
+                   TIERS[tier].timeout_s, not args.no_traces,
                    args.executor, args.address, float(args.trial_wall_s), tuple(sites),
                    tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
 
@@ -419,7 +421,7 @@ def jobs_for(p: RunPlan) -> list:
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, site.junction,
                 traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s,
                 approach=site.approach, violators=p.violators, flow_vph=dict(p.flows).get(d, 0.0),
-                pedestrians_ph=dict(p.pedestrians).get(d, 0.0))
+                pedestrians_ph=dict(p.pedestrians).get(d, 0.0), timeout_s=p.timeout_s)
             for spec in p.specs for site in p.sites for d, c in site.cells for i in range(p.trials)]
 
 

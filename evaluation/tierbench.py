@@ -54,7 +54,8 @@ def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list
     junction = Junction.from_net(net)
     configs = {t: TrialConfig(agent_mode=TIERS[t].agent_mode, violators=TIERS[t].violators,
                               flow_vph=TIERS[t].flow_for(preset.density),
-                              pedestrians_ph=TIERS[t].pedestrians_for(preset.density)) for t in tiers}
+                              pedestrians_ph=TIERS[t].pedestrians_for(preset.density), timeout_s=TIERS[t].timeout_s)
+               for t in tiers}
     built = {p: make_policy(p) for p in policies}
     per: dict[tuple, list] = {}
     with Simulation(net) as sim:

@@ -36,6 +36,8 @@ class Tier:
     """The benchmark's ``--ego-approach`` unless one is given (None: the arm nearest south)."""
     pedestrians_ph: tuple = ()
     """((density, pedestrians per hour and crossing), ...); only junctions with crossings have any."""
+    timeout_s: float = 40.0
+    """``TrialConfig.timeout_s`` of the tier's trials."""
     about: str = ""
 
     def flow_for(self, density: str) -> float:
@@ -49,10 +51,12 @@ TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
                                            "(and follow it on a lane), no flows, no violators"),
     "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
-                     (("easy", 100.0), ("middle", 200.0), ("hard", 300.0)),
+                     (("easy", 100.0), ("middle", 200.0), ("hard", 300.0)), 60.0,
                      about="the nine scenes with the junction's right of way played between agents and the ego, "
                            "three in ten agents violating it, flows on every arm, pedestrians at zebra crossings (where a "
-                           "junction has them), the ego on every approach (major and minor roads)"),
+                           "junction has them), the ego on every approach (major and minor roads), 60 s a trial (a "
+                           "left turn from the minor road waits for gaps in both flows: at 40 s the expert timed out "
+                           "in 23 of 80 such hard trials on networks/zebra, at 60 s in 3)"),
 }
 """The benchmark's traffic tiers; ``paper`` is the default."""
 

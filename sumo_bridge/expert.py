@@ -539,8 +539,10 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
         m_r = margin
         if rows[c, 9] > 0.0:  # the right of way is played
             if to_line < 0.0 and rows[c, 1] < stopped_mps and rows[c, 7] <= p[YIELD_GO_MPS2] \
-                    and zones[r, 2] - 0.5 * rows[c, 2] - rows[c, 0] > 0.0:
-                continue  # the ego is on the junction: a stopped agent before the zone waits for it
+                    and zones[r, 2] - 0.5 * rows[c, 2] - rows[c, 0] > -p[ZONE_MARGIN_M]:
+                # the ego is on the junction: a stopped agent that has not reached into its
+                # path (the zone's clearance band) waits for it, as SUMO's drivers do
+                continue
             if rows[c, 6] == 0.0:
                 m_r = margin if margin > p[PRIORITY_MARGIN_S] else p[PRIORITY_MARGIN_S]
         if _must_yield_z(zones[r, 0], zones[r, 1], zones[r, 2], zones[r, 3], rows[c, 0], rows[c, 1], rows[c, 2],

@@ -232,7 +232,7 @@ def _stop_distance(expert, obs, crossing, v_go: float, followers_close: bool) ->
             m_c = margin
             if c.right_of_way:
                 if to_line < 0.0 and c.agent.speed < cfg.stopped_mps and c.agent.accel <= cfg.yield_go_mps2 \
-                        and z.a0 - 0.5 * c.agent.length - c.s_m > 0.0:
+                        and z.a0 - 0.5 * c.agent.length - c.s_m > -cfg.zone_margin_m:
                     continue  # the ego is on the junction: a stopped agent before the zone waits for it
                 if not c.gives_way:
                     m_c = max(margin, cfg.priority_margin_s)
