@@ -67,7 +67,17 @@ $B --net networks/city/city-rand-s1.net.xml --junction all --ego-approach all --
    --method gcil nn-cil set-cil attn-cil expert blind --no-traces --out results/city > results/city/report.txt \
    || [ $? -eq 3 ]  # exit 3: some trials are error rows (counted in the report; results/README.md says which)
 
-for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
+# the reactive tier (right of way, violators, flows, pedestrians at zebra crossings; every approach, 25 trials per
+# approach and scene: 100 per scene), before any retraining
+for spec in "test reactive" "skew reactive_skew" "zebra reactive_zebra"; do
+  set -- $spec
+  fresh "$2"; mkdir -p "results/$2"
+  $B --tier reactive --density all --trials 25 --net "networks/$1/$1.net.xml" \
+     --method gcil nn-cil set-cil attn-cil expert blind --no-traces --out "results/$2" > "results/$2/report.txt"
+done
+$PY -m evaluation.tierbench --net networks/zebra/zebra.net.xml --trials 20 --policy expert gcil blind \
+    > results/reactive_zebra/tierbench.txt
+ benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null

@@ -124,6 +124,14 @@ class Observation:
             cached = self.__dict__["_conflict"] = conflict_features(self)
         return cached
 
+    def class_features(self) -> np.ndarray:
+        """``k_i`` (N, 6) of every agent, :data:`sumo_bridge.features.CLASS_FEATURES` (computed
+        once per observation, like :meth:`features`)."""
+        cached = self.__dict__.get("_class")
+        if cached is None:
+            cached = self.__dict__["_class"] = F.class_features([a.vclass for a in self.agents])
+        return cached
+
     def agent_inputs(self, feature_set) -> np.ndarray:
         """The agents' rows as a model with ``feature_set`` (a name or a
         :class:`~sumo_bridge.features.FeatureSet`) takes them: ``x_i`` (N, 6), or

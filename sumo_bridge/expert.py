@@ -221,6 +221,47 @@ argument in one step, a tuple field by field, and the decision runs every step."
 
 
 @njit(cache=True)
+def _back_off_z(zones, must: float, s_e: float, half_e: float, ego_len: float, stop_buffer: float) -> float:
+    """Never stop with the front inside another zone: the stop distance backed off before
+    it (the oracle's ``_back_off``; the zones' spans sorted by start, then end)."""
+    m = zones.shape[0]
+    order = np.arange(m)
+    for i in range(1, m):
+        j = i
+        while j > 0 and (zones[order[j - 1], 0] > zones[order[j], 0] or (
+                zones[order[j - 1], 0] == zones[order[j], 0] and zones[order[j - 1], 1] > zones[order[j], 1])):
+            order[j - 1], order[j] = order[j], order[j - 1]
+            j -= 1
+    moved = True
+    while moved:
+        moved = False
+        front = s_e + must + half_e
+        for i in range(m):
+            e0, e1 = zones[order[i], 0], zones[order[i], 1]
+            if e0 < front <= e1 + ego_len and e0 - half_e - s_e - stop_buffer > -half_e:
+                new = e0 - half_e - s_e - stop_buffer
+                if new < must - 1e-6:
+                    must, moved = new, True
+    return must
+
+
+@njit(cache=True)
+def _rules_margin(a0: float, row, to_line: float, margin: float, p) -> float:
+    """With the right of way played: the time gap to keep to the agent of ``row`` (a
+    :func:`_decide` row) at a zone starting at its arc length ``a0``, or -1.0 where it does
+    not stop the ego: the ego is on the junction (its front ``to_line`` < 0 past the line)
+    and the agent, stopped, has not reached into its path (the zone's clearance band); it
+    waits for the ego, as SUMO's drivers do. An agent that has the way gets
+    ``priority_margin_s``."""
+    if to_line < 0.0 and row[1] < p[STOPPED_MPS] and row[7] <= p[YIELD_GO_MPS2] \
+            and a0 - 0.5 * row[2] - row[0] > -p[ZONE_MARGIN_M]:
+        return -1.0
+    if row[6] == 0.0:
+        return margin if margin > p[PRIORITY_MARGIN_S] else p[PRIORITY_MARGIN_S]
+    return margin
+
+
+@njit(cache=True)
 def _line_stop(d_zone: float, to_line: float, ego_speed: float, p) -> float:
     """Where a yielding ego stops (distance of its centre) when the agent has the right of
     way: ``ExpertConfig.stop_line_gap_m`` before the line (its front ``to_line`` m from it)
@@ -536,15 +577,9 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
     to_line = line - s_e - half_e
     for r in range(m):
         c = owner[r]
-        m_r = margin
-        if rows[c, 9] > 0.0:  # the right of way is played
-            if to_line < 0.0 and rows[c, 1] < stopped_mps and rows[c, 7] <= p[YIELD_GO_MPS2] \
-                    and zones[r, 2] - 0.5 * rows[c, 2] - rows[c, 0] > -p[ZONE_MARGIN_M]:
-                # the ego is on the junction: a stopped agent that has not reached into its
-                # path (the zone's clearance band) waits for it, as SUMO's drivers do
-                continue
-            if rows[c, 6] == 0.0:
-                m_r = margin if margin > p[PRIORITY_MARGIN_S] else p[PRIORITY_MARGIN_S]
+        m_r = _rules_margin(zones[r, 2], rows[c], to_line, margin, p) if rows[c, 9] > 0.0 else margin
+        if m_r < 0.0:
+            continue
         if _must_yield_z(zones[r, 0], zones[r, 1], zones[r, 2], zones[r, 3], rows[c, 0], rows[c, 1], rows[c, 2],
                          rows[c, 3], rows[c, 4], s_e, goal_s, ego_speed, v_go, m_r, p,
                          rows[c, 6], rows[c, 7], rows[c, 8]):
@@ -554,24 +589,7 @@ def _decide(zones, rows, s_e, goal_s, ego_speed, v_pref, target, followers_close
             must = d if d < must else must
     if must == math.inf:
         return target, must
-    # never stop with the front inside another zone: back off before it (spans sorted)
-    order = np.arange(m)
-    for i in range(1, m):
-        j = i
-        while j > 0 and (zones[order[j - 1], 0] > zones[order[j], 0] or (
-                zones[order[j - 1], 0] == zones[order[j], 0] and zones[order[j - 1], 1] > zones[order[j], 1])):
-            order[j - 1], order[j] = order[j], order[j - 1]
-            j -= 1
-    moved = True
-    while moved:
-        moved = False
-        front = s_e + must + half_e
-        for i in range(m):
-            e0, e1 = zones[order[i], 0], zones[order[i], 1]
-            if e0 < front <= e1 + ego_len and e0 - half_e - s_e - stop_buffer > -half_e:
-                new = e0 - half_e - s_e - stop_buffer
-                if new < must - 1e-6:
-                    must, moved = new, True
+    must = _back_off_z(zones, must, s_e, half_e, ego_len, stop_buffer)
     d = 0.0 if 0.0 > must else must
     v = math.sqrt(2.0 * brake * d)
     return (v if v < target else target), must

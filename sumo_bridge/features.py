@@ -67,6 +67,21 @@ def node_features(x_ego: np.ndarray, x_agents: np.ndarray) -> np.ndarray:
 CONFLICT_FEATURES = ("path_s", "path_lat", "zone_ego", "zone_agent", "t_ego", "t_agent", "has_zone")
 """Per-agent conflict features (``c_i``, 7-d), defined in :mod:`sumo_bridge.conflict`."""
 
+CLASS_FEATURES = ("is_car", "is_van", "is_truck", "is_motorcycle", "is_bicycle", "is_pedestrian")
+"""Per-agent class (``k_i``, 6-d one-hot) from SUMO's vehicle class: passenger, delivery,
+truck, motorcycle, bicycle, pedestrian; a class not listed is all zeros."""
+CLASS_OF_VCLASS = {"passenger": 0, "delivery": 1, "truck": 2, "motorcycle": 3, "bicycle": 4, "pedestrian": 5}
+
+
+def class_features(vclasses) -> np.ndarray:
+    """(N, 6) :data:`CLASS_FEATURES` of agents of these SUMO classes (pure)."""
+    out = np.zeros((len(vclasses), len(CLASS_FEATURES)))
+    for i, vc in enumerate(vclasses):
+        k = CLASS_OF_VCLASS.get(vc)
+        if k is not None:
+            out[i, k] = 1.0
+    return out
+
 
 LOOKAHEAD_M = (5.0, 10.0, 20.0)
 """Arc lengths ahead of the ego's projection at which the reference path is sampled (m)."""
@@ -145,6 +160,7 @@ class FeatureBlock:
 
 ROUTE = FeatureBlock("route_features", ROUTE_FEATURES)
 CONFLICT = FeatureBlock("conflict_features", CONFLICT_FEATURES)
+CLASS = FeatureBlock("class_features", CLASS_FEATURES)
 
 
 @dataclass(frozen=True)
@@ -291,3 +307,7 @@ register_feature_set(FeatureSet(
     "conflict", (ROUTE,), (CONFLICT,),
     doc="``route``, each agent's ``x_i`` extended by :data:`CONFLICT_FEATURES` (where its possible "
         "paths meet the ego's: :mod:`sumo_bridge.conflict`)."))
+register_feature_set(FeatureSet(
+    "classed", (ROUTE,), (CONFLICT, CLASS),
+    doc="``conflict``, each agent's row extended by its class (:data:`CLASS_FEATURES`: pedestrians "
+        "among the nodes, told apart from vehicles, and vehicles from each other)."))

@@ -513,24 +513,42 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
         pos = am.depart_s(pos, -math.inf, length)  # off a node: back only (forward could close on the ego)
         if pos < length or pos > am.entry_s_m:
             continue  # no room for it where its arm begins
-        conflicts = _paths_conflict(move, am, EGO_TYPE[2], VEHICLE_TYPES[spec.vtype][2])
-        others = [m for c, m in app.movements.items() if c != spec.command]
-        possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
-        alternatives = junction.alternatives(am)  # (a flow's, in _flows, alike)
-        agents.append(AgentPlan(f"agent{k}", spec.vtype, am, pos, spec.max_speed_mps, conflicts,
-                                alternatives, possible, bool(violators[k]),
-                                _gives_way(junction, move, (am,) + alternatives + possible, trial_cfg),
-                                trial_cfg.agent_mode == "right-of-way"))
-    later = []
-    if trial_cfg.flow_vph > 0.0:  # those already on their arms start with the scene, the rest come later
-        flows = _flows(junction, move, seed, trial_cfg)
-        agents += [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
-        later = [a for a in flows if a.depart_time_s > 0.0]
-    agents = list(_separate(agents, move.approach_lane, ego_pos)) + later
-    if trial_cfg.pedestrians_ph > 0.0 and junction.crossings:
-        agents += _pedestrians(junction, move, seed, trial_cfg)
+        agents.append(_plan(f"agent{k}", spec.vtype, app, spec.command, am, pos, spec.max_speed_mps, junction, move,
+                            trial_cfg, bool(violators[k])))
+    agents = _with_traffic(agents, junction, move, seed, trial_cfg, ego_pos, ego_v)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
+
+
+def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max_speed: float | None,
+          junction: Junction, ego_move: Movement, trial_cfg: TrialConfig, violator: bool,
+          depart_time_s: float = 0.0) -> AgentPlan:
+    """The :class:`AgentPlan` of a vehicle taking ``command`` from approach ``app`` on
+    movement ``am``, its front at arc length ``pos``: whether it meets the ego's path, the
+    lane-level alternatives, the movements to its arm's other exits and, with the right of
+    way played, where it must give way to the ego."""
+    alternatives = junction.alternatives(am)
+    possible = tuple(x for c, m in app.movements.items() if c != command for x in (m,) + junction.alternatives(m))
+    return AgentPlan(vid, vtype, am, pos, max_speed, _paths_conflict(ego_move, am, EGO_TYPE[2], VEHICLE_TYPES[vtype][2]),
+                     alternatives, possible, violator,
+                     _gives_way(junction, ego_move, (am,) + alternatives + possible, trial_cfg),
+                     trial_cfg.agent_mode == "right-of-way", depart_time_s)
+
+
+def _with_traffic(agents: list, junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig,
+                  ego_pos: float, ego_v: float) -> list:
+    """The scene's agents with the flows' vehicles and the pedestrians of ``trial_cfg``: the
+    flows' vehicles already on their arms start with the scene (kept apart from it on a
+    lane like its own agents), the rest, and the pedestrians, come later."""
+    later = []
+    if trial_cfg.flow_vph > 0.0:
+        flows = _flows(junction, move, seed, trial_cfg)
+        agents = agents + [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
+        later = [a for a in flows if a.depart_time_s > 0.0]
+    out = list(_separate(agents, move.approach_lane, ego_pos)) + later
+    if trial_cfg.pedestrians_ph > 0.0 and junction.crossings:
+        out += _pedestrians(junction, move, seed, trial_cfg)
+    return out
 
 
 def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialConfig) -> list[AgentPlan]:
@@ -568,14 +586,8 @@ def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialCo
             pos = am.depart_s(pos, length, length)
             if pos > am.entry_s_m - 1.0:
                 continue  # an arm too short to enter on
-            alternatives = junction.alternatives(am)
-            others = [m for c, m in app.movements.items() if c != command]
-            possible = tuple(x for m in others for x in (m,) + junction.alternatives(m))
-            out.append(AgentPlan(f"flow{len(out)}", vtype, am, pos, None,
-                                 _paths_conflict(ego_move, am, EGO_TYPE[2], VEHICLE_TYPES[vtype][2]),
-                                 alternatives, possible, violator,
-                                 _gives_way(junction, ego_move, (am,) + alternatives + possible, trial_cfg),
-                                 trial_cfg.agent_mode == "right-of-way", max(arrival, 0.0)))
+            out.append(_plan(f"flow{len(out)}", vtype, app, command, am, pos, None, junction, ego_move, trial_cfg,
+                             violator, max(arrival, 0.0)))
     return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
 
 

@@ -82,3 +82,25 @@ def netconvert(folder: Path, nodes: str, edges: str) -> Path:
     subprocess.run([checkBinary("netconvert"), "-n", str(folder / "n.nod.xml"), "-e", str(folder / "n.edg.xml"),
                     "-o", str(out), "--no-warnings"], check=True, capture_output=True)
     return out
+
+
+def drive_comparing_expert(loop, expert) -> tuple[int, int, int]:
+    """Drive ``loop`` with ``expert``, checking at every state that the compiled decision
+    (target speed, stop distance, follower flag) equals the plain-Python reference in
+    ``oracles`` (to rounding); (stops, goes, follower-close states) seen."""
+    import math
+
+    import numpy as np
+
+    import oracles as O
+    stops = goes = close = 0
+    obs = loop.observation
+    while obs is not None:
+        got, want = expert.target_speed(obs), O.target_speed_reference(expert, obs)
+        assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
+        np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
+        stops += want[1] < math.inf
+        goes += want[1] == math.inf
+        close += want[2]
+        obs = loop.advance(*expert.act(obs, loop.spec.command))
+    return stops, goes, close

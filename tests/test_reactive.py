@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from helpers import AUTHOR, REPO, bench, one_line_exit_2
+from helpers import AUTHOR, REPO, bench, drive_comparing_expert, one_line_exit_2
 
 
 @pytest.fixture(scope="module")
@@ -155,7 +155,6 @@ def test_the_compiled_expert_equals_the_reference_with_the_right_of_way(sim, tes
     """Every state of expert-driven reactive trials (right of way, violators, flows): the
     compiled decision equals the oracle, and the states include trusted yielders, stops
     at the line and goes."""
-    import oracles as O
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.expert import ExpertPolicy
@@ -166,14 +165,8 @@ def test_the_compiled_expert_equals_the_reference_with_the_right_of_way(sim, tes
     for scene, approach in (("hard-left", None), ("hard-forward", "E_in")):
         loop = TrialLoop(sim, make_trial(get_scene(scene), test_junction, 7, cfg, ego=approach), trial_cfg=cfg,
                          record=False)
-        obs = loop.observation
-        while obs is not None:
-            got, want = expert.target_speed(obs), O.target_speed_reference(expert, obs)
-            assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
-            np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
-            stops += want[1] < math.inf
-            goes += want[1] == math.inf
-            obs = loop.advance(*expert.act(obs, loop.spec.command))
+        s, g, _ = drive_comparing_expert(loop, expert)
+        stops, goes = stops + s, goes + g
     assert stops > 20 and goes > 50
 
 
@@ -250,8 +243,11 @@ def test_the_collector_takes_the_reactive_traffic_and_records_it(tmp_path):
                           "--scenes", "easy-left", "--agent-mode", "right-of-way", "--violators", "0.3", "--flow",
                           "300"], cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
-    cfg = load(out).meta["trial_config"]
+    data = load(out)
+    cfg = data.meta["trial_config"]
     assert (cfg["agent_mode"], cfg["violators"], cfg["flow_vph"]) == ("right-of-way", 0.3, 300.0)
+    k = data["class_features"]  # every dataset records the classes, so any feature set trains from it
+    assert k.shape == (len(data["agent_features"]), 6) and set(k.sum(axis=1)) == {1.0}
     bad = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(tmp_path / "x.npz"), "--violators",
                           "0.3"], cwd=tmp_path, capture_output=True, text=True, timeout=60)
     one_line_exit_2(bad, "--violators needs --agent-mode right-of-way")
@@ -358,3 +354,30 @@ def test_pedestrians_are_drawn_from_the_trial_seed_and_walk_their_crossing(sim, 
     assert where and all(roads <= set(plans[pid].movement.edges) for pid, roads in where.items())
     assert any(plans[pid].movement.lanes[0].rsplit("_", 1)[0] in roads for pid, roads in where.items())
     assert loop.result().outcome != "collision"
+
+
+def test_the_classed_feature_set_tells_pedestrians_and_vehicle_classes_apart(sim, zebra_net):
+    """``classed``: each agent row ends with its one-hot class (pedestrians included); the
+    rest of the row is the ``conflict`` set's."""
+    from sumo_bridge import features as F
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TrialConfig(agent_mode="right-of-way", pedestrians_ph=900.0, flow_vph=300.0, timeout_s=15.0)
+    spec = make_trial(get_scene("hard-forward"), Junction.from_net(zebra_net), 2, cfg)
+    loop = TrialLoop(sim, spec, trial_cfg=cfg)
+    classed, conflict = F.feature_set("classed"), F.feature_set("conflict")
+    assert classed.agent_width == conflict.agent_width + len(F.CLASS_FEATURES)
+    obs, expert, seen = loop.observation, ExpertPolicy(), set()
+    while obs is not None:
+        rows = classed.agent_rows(obs)
+        np.testing.assert_array_equal(rows[:, :conflict.agent_width], conflict.agent_rows(obs))
+        for a, k in zip(obs.agents, rows[:, conflict.agent_width:]):
+            assert k.sum() == 1.0 and F.CLASS_FEATURES[int(np.argmax(k))] == {
+                "passenger": "is_car", "delivery": "is_van", "truck": "is_truck", "motorcycle": "is_motorcycle",
+                "bicycle": "is_bicycle", "pedestrian": "is_pedestrian"}[a.vclass]
+            seen.add(a.vclass)
+        obs = loop.advance(*expert.act(obs, spec.command))
+    assert {"pedestrian", "passenger", "bicycle"} <= seen

@@ -12,6 +12,7 @@ from sumo_bridge.expert import _stays_ahead_sim
 from sumo_bridge.junction import Junction
 
 import oracles as O
+from helpers import drive_comparing_expert
 
 
 def test_merge_simulation_equals_the_python_reference():
@@ -136,15 +137,8 @@ def test_compiled_expert_decision_equals_the_python_reference(sim, test_junction
             if scene_fit(get_scene(scene), junction).reason:
                 continue
             loop = TrialLoop(sim, make_trial(get_scene(scene), junction, 5, cfg), record=False)
-            obs = loop.observation
-            while obs is not None:
-                got, want = expert.target_speed(obs), O.target_speed_reference(expert, obs)
-                assert got[2] == want[2] and (got[1] == math.inf) == (want[1] == math.inf)
-                np.testing.assert_allclose(got[:2], want[:2], rtol=1e-12, atol=1e-12)
-                stops += want[1] < math.inf
-                goes += want[1] == math.inf
-                close += want[2]
-                obs = loop.advance(*expert.act(obs, loop.spec.command))
+            counts = drive_comparing_expert(loop, expert)
+            stops, goes, close = stops + counts[0], goes + counts[1], close + counts[2]
     assert stops > 50 and goes > 200 and close > 0
 
 
