@@ -1,6 +1,7 @@
-"""Watch one benchmark trial: replay it from its seed and write an animated GIF, or show it in sumo-gui.
+"""Watch one benchmark trial: replay it from its seed and write an animated GIF or an MP4, or show it in sumo-gui.
 
     python -m evaluation.watch DIR --scene hard-left --trial 0 --method gcil --gif out.gif
+    python -m evaluation.watch DIR --scene hard-left --trial 0 --method gcil --mp4 out.mp4   # the video extra
     python -m evaluation.watch DIR --scene hard-left --trial 0 --method expert --gui
 
 DIR is a benchmark results folder. The trial's seed comes from ``DIR/trials.csv``, the
@@ -120,6 +121,32 @@ def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500, comment: s
     return path
 
 
+VIDEO_EXTRA = 'the video extra (pip install -e ".[video]": imageio with its own ffmpeg, and moviepy for Gymnasium\'s RecordVideo)'
+
+
+def write_mp4(frames, path: Path, fps: float) -> Path:
+    """An H.264 MP4 of RGB frames at ``fps`` (imageio's ffmpeg, which brings its own binary:
+    :data:`VIDEO_EXTRA`)."""
+    try:
+        import imageio.v2 as imageio
+        import imageio_ffmpeg  # noqa: F401  (the ffmpeg binary)
+    except ImportError:
+        raise ConfigError(f"--mp4 needs {VIDEO_EXTRA}") from None
+    if not frames:
+        raise ConfigError("no frames to write")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".part.mp4")  # ffmpeg picks the container by the extension
+    try:
+        with imageio.get_writer(tmp, format="FFMPEG", mode="I", fps=fps, codec="libx264", macro_block_size=2,
+                                ffmpeg_log_level="error", output_params=["-pix_fmt", "yuv420p"]) as w:
+            for f in frames:
+                w.append_data(f)
+        tmp.replace(path)  # a full disk leaves no half video behind
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
 @guarded
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
@@ -132,12 +159,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--junction", default=None, help="the trial's junction (runs over several junctions)")
     ap.add_argument("--approach", default=None, help="the trial's ego approach edge (runs over several approaches)")
     ap.add_argument("--gif", default=None, help="write the animation here (default: DIR/watch_<method>_<scene>_<trial>.gif)")
+    ap.add_argument("--mp4", default=None, help="write an MP4 video here instead of the GIF (the video extra: "
+                                                "pip install -e \".[video]\")")
     ap.add_argument("--every", type=int, default=2, help="draw every N-th step (default: 2, i.e. 5 frames per s)")
     ap.add_argument("--size", type=int, default=360, help="frame size in pixels (default: 360)")
     ap.add_argument("--gui", action="store_true", help="show the trial in sumo-gui instead (needs a display)")
     args = ap.parse_args(argv)
     if args.every < 1 or not 64 <= args.size <= 2048:
         raise ConfigError("--every must be at least 1 and --size from 64 to 2048 pixels")
+    if args.mp4 and args.gif:
+        raise ConfigError("--mp4 and --gif each name the one file written; give one of them")
+    if args.mp4:
+        try:
+            import imageio_ffmpeg  # noqa: F401
+        except ImportError:
+            raise ConfigError(f"--mp4 needs {VIDEO_EXTRA}") from None
     d = Path(args.dir)
     run = open_run(d)
     config, rows = run.config, run.trials
@@ -150,10 +186,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"replayed in sumo-gui: {got} ({note})")
         return 0
     tag = spec.label.replace("/", "_").replace(":", "_").replace("[", "_").replace("]", "")
-    out = Path(args.gif) if args.gif else d / f"watch_{tag}_{args.scene}_{args.trial}.gif"
+    out = Path(args.mp4) if args.mp4 else Path(args.gif) if args.gif else d / f"watch_{tag}_{args.scene}_{args.trial}.gif"
     try:
-        write_gif(frames, out, frame_ms=100 * args.every,
-                  comment="made by: python -m evaluation.watch " + " ".join(argv))
+        if args.mp4:
+            write_mp4(frames, out, fps=10.0 / args.every)
+        else:
+            write_gif(frames, out, frame_ms=100 * args.every,
+                      comment="made by: python -m evaluation.watch " + " ".join(argv))
     except OSError as exc:
         raise ConfigError(f"cannot write {out}: {exc.strerror or exc}") from None
     print(f"{out}: {len(frames)} frames, {got} ({note})")

@@ -294,3 +294,24 @@ def _fake_observation(agents):
     path = Polyline(np.array([[0.0, -50.0], [0.0, 50.0]]))
     return Observation(0.0, 0, "forward", EgoState(0.0, -5.0, np.pi / 2, 6.0), agents, (0.0, 40.0), path,
                        45.0, 0.0, 90.0, 8.0)
+
+
+def test_gymnasiums_record_video_writes_an_mp4_of_an_episode(tmp_path):
+    """RecordVideo (moviepy, from the video extra) on the registered env in rgb_array mode:
+    one MP4 per episode, a frame for each step of it (Gymnasium's wrapper records the
+    reset's and drops one at the end), the env's frame size."""
+    import imageio.v2 as iio
+    env = gym.wrappers.RecordVideo(gym.make(E.ENV_ID, density="easy", command="right", render_mode="rgb_array"),
+                                   str(tmp_path), episode_trigger=lambda _: True, disable_logger=True)
+    obs, info = env.reset(seed=1)
+    first = env.render()
+    steps, done = 0, False
+    while not done:
+        obs, _, term, trunc, info = env.step(info["expert_action"])
+        steps, done = steps + 1, term or trunc
+    env.close()
+    (video,) = tmp_path.glob("*.mp4")
+    reader = iio.get_reader(video)
+    assert steps <= reader.count_frames() <= steps + 1 and steps > 50
+    assert tuple(reader.get_meta_data()["size"]) == first.shape[1::-1]
+    reader.close()

@@ -112,7 +112,20 @@ def test_watch_replays_a_trial_into_a_gif_and_checks_it_against_the_row(policy_f
     im = Image.open(gif)
     assert im.size == (120, 120)
     assert im.n_frames == row["steps"] // 3 + 1 + (1 if row["steps"] % 3 else 0)
-    for args, needle in (((str(out), "--scene", "hard-left"), "choose one with --method"),
+    # the same frames as an MP4 (the video extra), at 10 / --every frames per second
+    import imageio.v2 as iio
+    mp4 = tmp_path / "w.mp4"
+    res = _watch(str(out), "--scene", "hard-left", "--trial", "2", "--method", "blind", "--mp4", str(mp4),
+                 "--every", "3", "--size", "120")
+    assert res.returncode == 0, res.stderr
+    reader = iio.get_reader(mp4)
+    meta = reader.get_meta_data()
+    assert meta["codec"] == "h264" and tuple(meta["size"]) == (120, 120) and abs(meta["fps"] - 10 / 3) < 0.01
+    assert reader.count_frames() == im.n_frames
+    reader.close()
+    assert not list(tmp_path.glob("*.part*"))
+    for args, needle in (((str(out), "--scene", "hard-left", "--mp4", "a.mp4", "--gif", "a.gif"), "give one of them"),
+                         ((str(out), "--scene", "hard-left"), "choose one with --method"),
                          ((str(out), "--scene", "easy-left", "--method", "blind"), "no trial 0 of easy-left"),
                          ((str(out), "--scene", "hard-left", "--method", "gcil"), "no method 'gcil'"),
                          ((str(tmp_path), "--scene", "hard-left"), "not a benchmark results folder")):
