@@ -50,7 +50,9 @@ id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
 share of agents that ignore the ego's right of way, vehicles per hour arriving on every
 arm; ``pedestrians_ph``, pedestrians per hour at each zebra crossing;
 :class:`~sumo_bridge.config.TrialConfig`), ``expert`` (compute
-``info["expert_action"]``), ``reward``, ``render_mode``, ``backend`` (``libsumo``, or
+``info["expert_action"]``; on by default, for behaviour cloning and DAgger; it costs about
+a sixth of the step rate (``python -m evaluation.envbench``), so RL that does not read it
+should pass ``expert=False``), ``reward``, ``render_mode``, ``backend`` (``libsumo``, or
 ``traci`` for several envs in one process), ``timeout_s``.
 
 ``info``: ``outcome`` (None while the trial runs), ``collision_kind`` and
