@@ -33,6 +33,13 @@ Observation (``Dict``), the inputs of the learned models:
   the chosen strategy over the ego (node 0) and the agent rows (padding rows zero);
 - ``command`` Discrete(3): 0 forward, 1 left, 2 right.
 
+``observation="flat"``: one float32 Box instead, for libraries that take only flat
+observations (Gymnasium's ``NormalizeObservation``, imitation's DAgger, SB3's
+``VecNormalize``): the ego row and every agent slot divided by the per-column feature
+scales a shipped G-CIL of the same feature set was trained with (:func:`feature_scales`;
+``paper`` and ``conflict`` have one), the mask, the command one-hot; the adjacency is
+left out (:func:`flatten_observation`).
+
 Action: ``Box([-1, 1]^2)`` = (steer, throttle); positive steer turns left, throttle
 above 0 accelerates and below 0 brakes (as every policy of the benchmark).
 
@@ -139,6 +146,36 @@ def observation_dict(obs, features: str = "paper", graph: str = "n-close", max_a
             "command": COMMANDS.index(obs.command)}
 
 
+OBSERVATIONS = ("dict", "flat")
+"""The env's observation layouts (``observation=``)."""
+
+
+def feature_scales(features: str) -> tuple[np.ndarray, np.ndarray]:
+    """(ego row scale, agent row scale) of ``features``: those a shipped G-CIL checkpoint
+    of that feature set was trained with (the per-column scales the models divide by; read
+    as data, ``weights_only``); a one-line error where no shipped set has one."""
+    from .checkpoint import load
+    from .shipped import CHECKPOINT_SETS, shipped_checkpoint
+    fs, known = feature_set(features), []
+    for name in CHECKPOINT_SETS:
+        model, _ = load(shipped_checkpoint("gcil", name))
+        if model.features.name == fs.name:
+            return model.ego_scale.numpy().astype(np.float32), model.agent_scale.numpy().astype(np.float32)
+        known.append(repr(model.features.name))
+    raise ConfigError(f"no shipped checkpoint was trained on feature set {fs.name!r}, so observation='flat' has no "
+                      f"scales for it; use observation='dict', or features {' or '.join(known)}")
+
+
+def flatten_observation(d: dict, ego_scale: np.ndarray, agent_scale: np.ndarray) -> np.ndarray:
+    """The ``flat`` observation of a ``Dict`` one: the ego's row and every agent slot's row
+    divided by the feature scales (padding stays zero), the mask, the command one-hot;
+    float32 (the adjacency is left out: a function of the agents' positions)."""
+    command = np.zeros(len(COMMANDS), dtype=np.float32)
+    command[d["command"]] = 1.0
+    return np.concatenate([d["ego"] / ego_scale, (d["agents"] / agent_scale * d["mask"][:, None]).ravel(),
+                           d["mask"].astype(np.float32), command]).astype(np.float32)
+
+
 class DictPolicy:
     """A policy on the env's observations as a benchmark policy: ``act(obs, command)``
     calls ``fn(observation_dict(obs, ...))``, which returns (steer, throttle). Give the
@@ -167,7 +204,8 @@ class JunctionEnv(gym.Env):
                  graph: str = "n-close", max_agents: int = 10, agent_mode: str = "follow", expert: bool = True,
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
                  backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None,
-                 violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0) -> None:
+                 violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0,
+                 observation: str = "dict") -> None:
         from sumo_bridge.junction import Junction
         from sumo_bridge.localnet import play_net
         from sumo_bridge.scenes import get_scene
@@ -201,13 +239,21 @@ class JunctionEnv(gym.Env):
             self._expert = ExpertPolicy(self.ego_cfg)
         fs = feature_set(self.features)
         n = max_agents
-        self.observation_space = spaces.Dict({
-            "ego": spaces.Box(-np.inf, np.inf, (fs.ego_width,), np.float32),
-            "agents": spaces.Box(-np.inf, np.inf, (n, fs.agent_width), np.float32),
-            "mask": spaces.MultiBinary(n),
-            "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
-            "command": spaces.Discrete(len(COMMANDS)),
-        })
+        if observation not in OBSERVATIONS:
+            raise ConfigError(f"unknown observation {observation!r}; known: {', '.join(OBSERVATIONS)}")
+        self.observation_layout = observation
+        self._scales = feature_scales(self.features) if observation == "flat" else None
+        if observation == "flat":
+            width = fs.ego_width + n * fs.agent_width + n + len(COMMANDS)
+            self.observation_space = spaces.Box(-np.inf, np.inf, (width,), np.float32)
+        else:
+            self.observation_space = spaces.Dict({
+                "ego": spaces.Box(-np.inf, np.inf, (fs.ego_width,), np.float32),
+                "agents": spaces.Box(-np.inf, np.inf, (n, fs.agent_width), np.float32),
+                "mask": spaces.MultiBinary(n),
+                "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
+                "command": spaces.Discrete(len(COMMANDS)),
+            })
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
         self._sim = None
         self._private = False
@@ -287,9 +333,9 @@ class JunctionEnv(gym.Env):
         return self._obs(obs), float(reward), terminated, truncated, self._info(obs)
 
     # -- observation ------------------------------------------------------------
-    def _obs(self, obs) -> dict:
-        return observation_dict(obs if obs is not None else self._loop.last, self.features, self.graph,
-                                self.max_agents)
+    def _obs(self, obs):
+        d = observation_dict(obs if obs is not None else self._loop.last, self.features, self.graph, self.max_agents)
+        return d if self._scales is None else flatten_observation(d, *self._scales)
 
     def _info(self, obs) -> dict:
         loop, spec = self._loop, self.spec_trial

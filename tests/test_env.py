@@ -315,3 +315,34 @@ def test_gymnasiums_record_video_writes_an_mp4_of_an_episode(tmp_path):
     assert steps <= reader.count_frames() <= steps + 1 and steps > 50
     assert tuple(reader.get_meta_data()["size"]) == first.shape[1::-1]
     reader.close()
+
+
+def test_the_flat_observation_is_the_dict_one_scaled_and_passes_the_checkers():
+    """``observation="flat"``: one float32 Box (the scaled ego row, every agent slot scaled,
+    the mask, the command one-hot), passing Gymnasium's checker and its NormalizeObservation
+    wrapper (which needs a flat Box); the same numbers as the Dict observation divided by
+    the shipped G-CIL's feature scales."""
+    from gymnasium.wrappers import NormalizeObservation
+    flat = gym.make(E.ENV_ID, density="hard", command="left", features="conflict", observation="flat")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        check_env(flat.unwrapped)
+    ego_s, agent_s = E.feature_scales("conflict")
+    obs, info = flat.reset(seed=4)
+    d = E.observation_dict(flat.unwrapped.observation, "conflict", "n-close", 10)
+    np.testing.assert_array_equal(obs, E.flatten_observation(d, ego_s, agent_s))
+    n, fs = 10, E.feature_set("conflict")
+    assert obs.shape == (fs.ego_width + n * fs.agent_width + n + 3,) and obs.dtype == np.float32
+    np.testing.assert_allclose(obs[:fs.ego_width], d["ego"] / ego_s, rtol=1e-6)
+    assert list(obs[-3:]) == [0.0, 1.0, 0.0]  # left
+    assert obs[-3 - n:-3].sum() == d["mask"].sum() > 0
+    normed = NormalizeObservation(flat)
+    o, _ = normed.reset(seed=4)
+    for _ in range(5):
+        o, *_ = normed.step(np.zeros(2, dtype=np.float32))
+    assert o.shape == obs.shape and np.isfinite(o).all()
+    normed.close()
+    with pytest.raises(ConfigError, match="unknown observation 'vector'"):
+        E.JunctionEnv(observation="vector")
+    with pytest.raises(ConfigError, match="no shipped checkpoint was trained on feature set 'route'"):
+        E.JunctionEnv(observation="flat", features="route")
