@@ -192,6 +192,34 @@ class DictPolicy:
         return float(steer), float(throttle)
 
 
+class FlatPolicy:
+    """A policy on the env's ``flat`` observations as a benchmark policy: ``act(obs, command)``
+    calls ``fn(flat observation)``, which returns (steer, throttle). Give the env's
+    ``features`` and ``max_agents`` (the scales are those of :func:`feature_scales`)."""
+
+    def __init__(self, fn, features: str = "paper", max_agents: int = 10, name: str = "flat-policy") -> None:
+        self.fn, self.name = fn, name
+        self.features, self.max_agents = check_feature_set(features), max_agents
+        self._scales = feature_scales(self.features)
+
+    def act(self, obs, command: str) -> tuple[float, float]:
+        flat = flatten_observation(observation_dict(obs, self.features, "n-close", self.max_agents), *self._scales)
+        steer, throttle = self.fn(flat)
+        return float(steer), float(throttle)
+
+
+def sb3_policy(model, features: str = "paper", max_agents: int = 10, normalizer=None) -> FlatPolicy:
+    """A Stable-Baselines3 model trained on the ``flat`` env as a benchmark policy (its
+    deterministic action); ``normalizer``: the ``VecNormalize`` it was trained behind, whose
+    observation statistics are applied first. Return it from a factory and the benchmark
+    plays it: ``--method my_sb3.py:make`` (loading the model is the user's own code)."""
+    def act(flat):
+        x = normalizer.normalize_obs(flat[None])[0] if normalizer is not None else flat
+        action, _ = model.predict(x, deterministic=True)
+        return float(action[0]), float(action[1])
+    return FlatPolicy(act, features, max_agents, name="sb3")
+
+
 class JunctionEnv(gym.Env):
     """One unsignalled junction, one ego, the benchmark's traffic (see the module doc)."""
 

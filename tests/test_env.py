@@ -346,3 +346,31 @@ def test_the_flat_observation_is_the_dict_one_scaled_and_passes_the_checkers():
         E.JunctionEnv(observation="vector")
     with pytest.raises(ConfigError, match="no shipped checkpoint was trained on feature set 'route'"):
         E.JunctionEnv(observation="flat", features="route")
+
+
+def test_stable_baselines3_trains_on_the_flat_env_and_its_model_plays_in_the_benchmark_loop():
+    """SB3's own checker passes on the flat env; PPO behind VecNormalize learns a few steps;
+    ``sb3_policy`` plays that model through run_trial exactly as driving the env with
+    model.predict does (same outcome, same steps)."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.env_checker import check_env as sb3_check
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+    kw = dict(density="easy", command="right", features="conflict", observation="flat", expert=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        sb3_check(gym.make(E.ENV_ID, **kw).unwrapped)
+    venv = VecNormalize(DummyVecEnv([lambda: gym.make(E.ENV_ID, **kw)]))
+    model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
+    model.learn(128)
+    venv.training = False
+    env = gym.make(E.ENV_ID, **kw)
+    obs, info = env.reset(seed=7)
+    steps, done = 0, False
+    while not done:
+        action, _ = model.predict(venv.normalize_obs(obs[None])[0], deterministic=True)
+        obs, _, term, trunc, info = env.step(action)
+        steps, done = steps + 1, term or trunc
+    ref = run_trial(env.unwrapped._sim, env.unwrapped.spec_trial, E.sb3_policy(model, "conflict", normalizer=venv),
+                    trial_cfg=env.unwrapped.trial_cfg)
+    env.close()
+    assert (ref.outcome, ref.steps) == (info["outcome"], steps)
