@@ -192,6 +192,20 @@ class DictPolicy:
         return float(steer), float(throttle)
 
 
+def _observation_space(fs, n: int, observation: str):
+    """The env's observation space for feature set ``fs``, ``n`` agent slots and a layout
+    of :data:`OBSERVATIONS`."""
+    if observation == "flat":
+        return spaces.Box(-np.inf, np.inf, (fs.ego_width + n * fs.agent_width + n + len(COMMANDS),), np.float32)
+    return spaces.Dict({
+        "ego": spaces.Box(-np.inf, np.inf, (fs.ego_width,), np.float32),
+        "agents": spaces.Box(-np.inf, np.inf, (n, fs.agent_width), np.float32),
+        "mask": spaces.MultiBinary(n),
+        "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
+        "command": spaces.Discrete(len(COMMANDS)),
+    })
+
+
 class FlatPolicy:
     """A policy on the env's ``flat`` observations as a benchmark policy: ``act(obs, command)``
     calls ``fn(flat observation)``, which returns (steer, throttle). Give the env's
@@ -265,23 +279,11 @@ class JunctionEnv(gym.Env):
         if expert:
             from sumo_bridge.expert import ExpertPolicy
             self._expert = ExpertPolicy(self.ego_cfg)
-        fs = feature_set(self.features)
-        n = max_agents
         if observation not in OBSERVATIONS:
             raise ConfigError(f"unknown observation {observation!r}; known: {', '.join(OBSERVATIONS)}")
         self.observation_layout = observation
         self._scales = feature_scales(self.features) if observation == "flat" else None
-        if observation == "flat":
-            width = fs.ego_width + n * fs.agent_width + n + len(COMMANDS)
-            self.observation_space = spaces.Box(-np.inf, np.inf, (width,), np.float32)
-        else:
-            self.observation_space = spaces.Dict({
-                "ego": spaces.Box(-np.inf, np.inf, (fs.ego_width,), np.float32),
-                "agents": spaces.Box(-np.inf, np.inf, (n, fs.agent_width), np.float32),
-                "mask": spaces.MultiBinary(n),
-                "adjacency": spaces.Box(0.0, 1.0, (n + 1, n + 1), np.float32),
-                "command": spaces.Discrete(len(COMMANDS)),
-            })
+        self.observation_space = _observation_space(feature_set(self.features), max_agents, observation)
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)
         self._sim = None
         self._private = False

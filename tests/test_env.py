@@ -356,9 +356,11 @@ def test_stable_baselines3_trains_on_the_flat_env_and_its_model_plays_in_the_ben
     from stable_baselines3.common.env_checker import check_env as sb3_check
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
     kw = dict(density="easy", command="right", features="conflict", observation="flat", expert=False)
+    checked = gym.make(E.ENV_ID, **kw)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        sb3_check(gym.make(E.ENV_ID, **kw).unwrapped)
+        sb3_check(checked.unwrapped)
+    checked.close()  # libsumo: one simulation per process, released by the env that holds it
     venv = VecNormalize(DummyVecEnv([lambda: gym.make(E.ENV_ID, **kw)]))
     model = PPO("MlpPolicy", venv, n_steps=64, batch_size=32, n_epochs=1, seed=0, device="cpu")
     model.learn(128)
@@ -373,4 +375,5 @@ def test_stable_baselines3_trains_on_the_flat_env_and_its_model_plays_in_the_ben
     ref = run_trial(env.unwrapped._sim, env.unwrapped.spec_trial, E.sb3_policy(model, "conflict", normalizer=venv),
                     trial_cfg=env.unwrapped.trial_cfg)
     env.close()
+    venv.close()
     assert (ref.outcome, ref.steps) == (info["outcome"], steps)
