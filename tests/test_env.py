@@ -236,7 +236,9 @@ def test_gymnasiums_own_checker_passes_headless_on_the_registered_id():
     environ = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=environ)
     assert res.returncode == 0, res.stderr[-600:]
-    assert res.stdout.strip() == "['rgb_array']"  # human (sumo-gui) is declared only where it can be played
+    # human (sumo-gui) is declared only where it can be played; the last line: libsumo itself
+    # prints a warning on import where pyarrow is installed (the imitation extra brings it)
+    assert res.stdout.strip().splitlines()[-1] == "['rgb_array']"
 
 
 def test_bad_actions_are_refused(env):

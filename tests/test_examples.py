@@ -26,3 +26,24 @@ def test_bc_example_trains_through_the_env_and_runs_in_the_benchmark(tmp_path):
     t = pd.read_csv(out / "trials.csv")
     assert len(t) == 2 and set(t["method"]) == {"examples/bc_expert.py:make"}
     assert set(t["outcome"]) <= {"success", "collision", "off_route", "timeout"}
+
+
+def test_imitation_bc_example_clones_the_expert_on_an_easy_scene():
+    """examples/bc_imitation.py with the imitation library (the imitation extra, on
+    gymnasium 0.29: .ci/run's second venv): 50 noisy expert episodes, 30 epochs, then at
+    least 90 % on easy-right of the training junction in the benchmark's loop, where the
+    untrained policy has 0 %. Without the library: one line, exit 2."""
+    import re
+
+    import pytest
+    cmd = [sys.executable, str(REPO / "examples" / "bc_imitation.py"), "--trials", "10"]
+    try:
+        import imitation  # noqa: F401
+    except ImportError:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
+        assert res.returncode == 2 and "needs the imitation extra" in res.stderr, res.stderr
+        pytest.skip("the imitation extra is not installed here (.ci/run's gymnasium-0.29 venv has it)")
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    after, before = map(float, re.search(r"seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)", res.stdout).groups())
+    assert after >= 90.0 and before < 50.0, res.stdout
