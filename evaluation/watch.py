@@ -124,14 +124,20 @@ def write_gif(frames, path: Path, frame_ms: int, hold_ms: int = 1500, comment: s
 VIDEO_EXTRA = 'the video extra (pip install -e ".[video]": imageio with its own ffmpeg, and moviepy for Gymnasium\'s RecordVideo)'
 
 
-def write_mp4(frames, path: Path, fps: float) -> Path:
-    """An H.264 MP4 of RGB frames at ``fps`` (imageio's ffmpeg, which brings its own binary:
-    :data:`VIDEO_EXTRA`)."""
+def _imageio():
+    """imageio's v2 API with its ffmpeg binary; a one-line error without :data:`VIDEO_EXTRA`."""
     try:
         import imageio.v2 as imageio
         import imageio_ffmpeg  # noqa: F401  (the ffmpeg binary)
     except ImportError:
         raise ConfigError(f"--mp4 needs {VIDEO_EXTRA}") from None
+    return imageio
+
+
+def write_mp4(frames, path: Path, fps: float) -> Path:
+    """An H.264 MP4 of RGB frames at ``fps`` (imageio's ffmpeg, which brings its own binary:
+    :data:`VIDEO_EXTRA`)."""
+    imageio = _imageio()
     if not frames:
         raise ConfigError("no frames to write")
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -170,10 +176,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.mp4 and args.gif:
         raise ConfigError("--mp4 and --gif each name the one file written; give one of them")
     if args.mp4:
-        try:
-            import imageio_ffmpeg  # noqa: F401
-        except ImportError:
-            raise ConfigError(f"--mp4 needs {VIDEO_EXTRA}") from None
+        _imageio()  # missing: one line before the replay, not after it
     d = Path(args.dir)
     run = open_run(d)
     config, rows = run.config, run.trials

@@ -30,7 +30,7 @@ from .conflict import conflict_features
 from .errors import PolicyError, SimulationError
 from .geometry import Polyline, boxes_overlap, wrap_angle, yaw_to_sumo_angle
 from .kinematics import EgoState, step as kin_step
-from .scenes import EGO_TYPE, TrialSpec
+from .scenes import EGO_TYPE, PERSON_TYPE, TrialSpec
 from .sim import Simulation
 
 EGO_ID = "ego"
@@ -254,7 +254,6 @@ def _treat_ego(api, a, mode: str) -> None:
         return  # pedestrians have the way on the zebra crossings; they do not look at the ego
     if mode != "right-of-way" or a.violator:
         api.vehicle.setParameter(a.vehicle_id, "junctionModel.ignoreIDs", EGO_ID)
-
     if mode == "paper":
         api.vehicle.setParameter(a.vehicle_id, "carFollowModel.ignoreIDs", EGO_ID)
 
@@ -370,7 +369,6 @@ def read_agents(api, sizes: dict, getters: tuple | None = None, persons=None) ->
 def _read_persons(persons, sizes: dict) -> list:
     """Pedestrians on the net now (sorted by id) as agents of class ``pedestrian``: the
     position SUMO gives is the person's centre, the footprint :data:`PERSON_TYPE`'s."""
-    from .scenes import PERSON_TYPE
     out = []
     for pid in sorted(persons.getIDList()):
         x, y = persons.getPosition(pid)
@@ -552,10 +550,10 @@ class TrialLoop:
         self.min_goal = math.hypot(spec.goal_xy[0] - self.ego.x, spec.goal_xy[1] - self.ego.y)
         self.contact = _Contact(ego_cfg, self.sizes)
         # follow mode: every agent from another arm is blind to the ego on the junction;
-        # right-of-way: the violators (they drive on as if it were not there)
-        self.blind = _JunctionBlindness(api, spec, self.half_len) if cfg.agent_mode == "follow" else \
-            _JunctionBlindness(api, spec, self.half_len, violators_only=True) \
-            if cfg.agent_mode == "right-of-way" and any(a.violator for a in spec.agents) else None
+        # right-of-way: the violators (they drive on as if it were not there); paper: none
+        self.blind = None
+        if cfg.agent_mode == "follow" or any(a.violator for a in spec.agents):
+            self.blind = _JunctionBlindness(api, spec, self.half_len, violators_only=cfg.agent_mode != "follow")
         self._move, self._set_speed = api.vehicle.moveToXY, api.vehicle.setPreviousSpeed
         self._vstep, self._collisions = api.simulationStep, api.simulation.getCollisions
         self._arrivals = [a for a in spec.agents if a.depart_time_s > 0.0]  # in order of arrival

@@ -490,7 +490,7 @@ def _crossings(net, node) -> tuple:
                 shape, length = lane.getShape(), lane.getLength()
                 incoming = edge.getToNode() is node
                 pos = max(length - PED_START_M, 0.0) if incoming else min(PED_START_M, length)
-                ends.append((shape[-1] if incoming else shape[0], edge.getID(), pos, shape, incoming))
+                ends.append((shape[-1] if incoming else shape[0], edge.getID(), pos, shape))
     areas = []  # (id, polygon) of the node's walking areas (SUMO names them :<node>_w<k>)
     while True:
         try:
@@ -525,13 +525,12 @@ def _crossings(net, node) -> tuple:
             # SUMO walks the route it is given; only the sidewalks, it may take the long way
             # round (seen: away from the junction, over a dead end's walking area)
             route = (start[1], _walking_area(areas, a), edge.getID(), _walking_area(areas, b), goal[1])
-            s_pt = _point_along(start[3], start[2], start[4])
-            g_pt = _point_along(goal[3], goal[2], goal[4])
+            s_pt, g_pt = _point_along(start[3], start[2]), _point_along(goal[3], goal[2])
             s_end, g_end = tuple(start[0][:2]), tuple(goal[0][:2])  # the sidewalks' ends at the node
-            line = [s_pt, s_end, a] + (pts[1:-1] if a == pts[0] else pts[-2:0:-1]) + [b, g_end, g_pt]
-            path = Polyline(np.array(line, dtype=float))
+            over = pts if a == pts[0] else pts[::-1]  # the crossing in this walk's direction
+            path = Polyline(np.array([s_pt, s_end] + over + [g_end, g_pt], dtype=float))
             entry = Polyline(np.array([s_pt, s_end, a], dtype=float)).length
-            cross = Polyline(np.array([a] + (pts[1:-1] if a == pts[0] else pts[-2:0:-1]) + [b], dtype=float)).length
+            cross = Polyline(np.array(over, dtype=float)).length
             walks.append(Movement("forward", start[1], goal[1], (lane.getID(),), path, entry, entry + cross,
                                   tuple(e for e in route if e), 0, ((start[1], start[2]), (goal[1], goal[2]))))
         out.append(Crossing(edge.getID(), crossed, lane.getWidth(), tuple(walks)))
@@ -549,7 +548,7 @@ def _walking_area(areas, p) -> str:
     return best
 
 
-def _point_along(shape, pos: float, incoming: bool) -> tuple[float, float]:
+def _point_along(shape, pos: float) -> tuple[float, float]:
     """The point ``pos`` metres along a lane's ``shape`` (measured from its start)."""
     pl = Polyline(np.array([tuple(p[:2]) for p in shape], dtype=float))
     x, y, _ = pl.point_at(min(max(pos, 0.0), pl.length))
