@@ -545,10 +545,10 @@ def _with_traffic(agents: list, junction: Junction, move: Movement, seed: int, t
         flows = _flows(junction, move, seed, trial_cfg)
         agents = agents + [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
         later = [a for a in flows if a.depart_time_s > 0.0]
-    out = list(_separate(agents, move.approach_lane, ego_pos)) + later
     if trial_cfg.pedestrians_ph > 0.0 and junction.crossings:
-        out += _pedestrians(junction, move, seed, trial_cfg)
-    return out
+        later += _pedestrians(junction, move, seed, trial_cfg)  # those that start with the trial have time 0
+    # in order of arrival, flows and pedestrians merged: the trial loop inserts the next one due
+    return list(_separate(agents, move.approach_lane, ego_pos)) + sorted(later, key=lambda a: a.depart_time_s)
 
 
 def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialConfig) -> list[AgentPlan]:

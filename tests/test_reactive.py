@@ -356,6 +356,39 @@ def test_pedestrians_are_drawn_from_the_trial_seed_and_walk_their_crossing(sim, 
     assert loop.result().outcome != "collision"
 
 
+def test_flow_vehicles_and_pedestrians_enter_when_due_not_after_each_other(sim, zebra_net):
+    """With flows and pedestrians together every later arrival is in SUMO by the step after
+    its time (a pedestrian is not held back behind a flow vehicle that comes later: the
+    arrivals were once queued flows first)."""
+    import math
+
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.scenes import get_scene, make_trial
+    j = Junction.from_net(zebra_net)
+    cfg = TrialConfig(agent_mode="right-of-way", flow_vph=300.0, pedestrians_ph=600.0, timeout_s=15.0)
+    spec = make_trial(get_scene("easy-right"), j, 11, cfg)
+    later = [a for a in spec.agents if a.depart_time_s > 0.0]
+    assert [a.depart_time_s for a in later] == sorted(a.depart_time_s for a in later)
+    peds = [a for a in later if a.is_person]
+    assert peds and any(not a.is_person for a in later)
+    # a pedestrian due before the last flow vehicle that comes ahead of it in the old order
+    flows_after = [p for p in peds if any(not a.is_person and a.depart_time_s > p.depart_time_s for a in later)]
+    assert flows_after
+    loop = TrialLoop(sim, spec, trial_cfg=cfg)
+    obs, expert, seen = loop.observation, ExpertPolicy(), {}
+    while obs is not None:
+        obs = loop.advance(*expert.act(obs, spec.command))
+        for pid in sim.api.person.getIDList():
+            seen.setdefault(pid, loop.k * cfg.step_length_s)
+    for p in flows_after:
+        if p.depart_time_s < loop.k * cfg.step_length_s - 1.0:
+            assert p.vehicle_id in seen and seen[p.vehicle_id] <= math.ceil(p.depart_time_s * 10) / 10 + 0.2, \
+                (p.vehicle_id, p.depart_time_s, seen.get(p.vehicle_id))
+
+
 def test_the_classed_feature_set_tells_pedestrians_and_vehicle_classes_apart(sim, zebra_net):
     """``classed``: each agent row ends with its one-hot class (pedestrians included); the
     rest of the row is the ``conflict`` set's."""
