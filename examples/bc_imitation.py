@@ -66,8 +66,20 @@ def collect(episodes: int, seed: int):
                        next_obs=np.array(next_l), dones=np.array(done_l))
 
 
-def train(transitions, epochs: int, seed: int):
-    """imitation's BC on the transitions; the trainer (its ``policy`` is an SB3 policy)."""
+def quiet_logger():
+    """An imitation logger writing to a temporary folder (removed at exit), not to stdout."""
+    import atexit
+    import tempfile
+
+    from imitation.util.logger import configure
+    folder = tempfile.TemporaryDirectory(prefix="gcil-imitation-")
+    atexit.register(folder.cleanup)
+    return configure(folder.name, format_strs=["log"])
+
+
+def train(transitions, epochs: int, seed: int, logger=None):
+    """imitation's BC on the transitions; the trainer (its ``policy`` is an SB3 policy).
+    ``logger``: imitation's (default: :func:`quiet_logger`)."""
     import gymnasium as gym
     import torch
 
@@ -80,7 +92,7 @@ def train(transitions, epochs: int, seed: int):
     policy = ActorCriticPolicy(env.observation_space, env.action_space, lambda _: 1e-3, net_arch=[256, 256])
     trainer = bc.BC(observation_space=env.observation_space, action_space=env.action_space, policy=policy,
                     demonstrations=transitions, rng=np.random.default_rng(seed), batch_size=64, device="cpu",
-                    ent_weight=0.0, l2_weight=0.0)
+                    ent_weight=0.0, l2_weight=0.0, custom_logger=logger or quiet_logger())
     env.close()
     if epochs:
         trainer.train(n_epochs=epochs, progress_bar=False, log_interval=10**9)

@@ -47,3 +47,26 @@ def test_imitation_bc_example_clones_the_expert_on_an_easy_scene():
     assert res.returncode == 0, res.stderr
     after, before = map(float, re.search(r"seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)", res.stdout).groups())
     assert after >= 90.0 and before < 50.0, res.stdout
+
+
+def test_imitation_dagger_example_learns_from_its_own_mistakes():
+    """examples/dagger_imitation.py: imitation's SimpleDAggerTrainer with the env's expert
+    as its expert policy (the kept info["expert_action"]), 2,000 env steps over rounds
+    where beta falls to 0 after 3, then at least 90 % on easy-right of the training
+    junction in the benchmark's loop, the untrained policy below 50 %."""
+    import re
+
+    import pytest
+    cmd = [sys.executable, str(REPO / "examples" / "dagger_imitation.py"), "--trials", "10", "--timesteps", "2000",
+           "--rounds", "3"]
+    try:
+        import imitation  # noqa: F401
+    except ImportError:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
+        assert res.returncode == 2 and "needs the imitation extra" in res.stderr, res.stderr
+        pytest.skip("the imitation extra is not installed here (.ci/run's gymnasium-0.29 venv has it)")
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    rounds, after, before = re.search(r"DAgger: (\d+) rounds.*seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)",
+                                      res.stdout).groups()
+    assert int(rounds) >= 3 and float(after) >= 90.0 and float(before) < 50.0, res.stdout
