@@ -68,9 +68,9 @@ def base_policy():
 
 
 def residual_action(base, residual) -> np.ndarray:
-    """What is executed: ``clip(base + RESIDUAL_SCALE * residual, -1, 1)``."""
-    return np.clip(np.asarray(base, dtype=np.float32) + RESIDUAL_SCALE * np.asarray(residual, dtype=np.float32),
-                   -1.0, 1.0)
+    """What is executed: ``clip(base + RESIDUAL_SCALE * residual, -1, 1)`` (float64: a zero
+    residual executes the base policy's action bit for bit)."""
+    return np.clip(np.asarray(base, dtype=float) + RESIDUAL_SCALE * np.asarray(residual, dtype=float), -1.0, 1.0)
 
 
 def make_env():
@@ -91,13 +91,13 @@ def make_env():
             low = np.concatenate([env.observation_space.low, [-1.0, -1.0]]).astype(np.float32)
             high = np.concatenate([env.observation_space.high, [1.0, 1.0]]).astype(np.float32)
             self.observation_space = spaces.Box(low, high, dtype=np.float32)
-            self._base = np.zeros(2, dtype=np.float32)
+            self._base = np.zeros(2)
 
         def _with_base(self, obs):
             u = self.env.unwrapped
             if u.observation is not None:  # None after the last step
-                self._base = np.clip(np.asarray(u.base_act(), dtype=np.float32), -1.0, 1.0)
-            return np.concatenate([obs, self._base]).astype(np.float32)
+                self._base = np.clip(np.asarray(u.base_act(), dtype=float), -1.0, 1.0)
+            return np.concatenate([obs, self._base.astype(np.float32)])
 
         def reset(self, **kw):
             obs, info = self.env.reset(**kw)
@@ -128,9 +128,9 @@ class ResidualPolicy:
 
     def act(self, obs, command: str) -> tuple[float, float]:
         from gcil.env import flatten_observation, observation_dict
-        base = np.clip(np.asarray(self.base.act(obs, command), dtype=np.float32), -1.0, 1.0)
+        base = np.clip(np.asarray(self.base.act(obs, command), dtype=float), -1.0, 1.0)
         flat = flatten_observation(observation_dict(obs, "conflict", "n-close", 10), *self.scales)
-        residual, _ = self.model.predict(np.concatenate([flat, base]), deterministic=True)
+        residual, _ = self.model.predict(np.concatenate([flat, base.astype(np.float32)]), deterministic=True)
         steer, throttle = residual_action(base, residual)
         return float(steer), float(throttle)
 
@@ -196,6 +196,19 @@ def fine_tune(timesteps: int, workers: int, eval_every: int, valid_trials: int, 
     return model, best[0], history[0][1], model.num_timesteps / max(train_s[0] - train_s[1], 1e-9), history
 
 
+def make():
+    """A benchmark factory: ``PPO_RESIDUAL=model.zip python -m evaluation.benchmark --method
+    examples/ppo_residual.py:make ...`` plays G-CIL with the saved residual (``--save``).
+    Loading the .zip unpickles it: this is the user's code, named on the command line."""
+    import os
+
+    from stable_baselines3 import PPO
+    path = os.environ.get("PPO_RESIDUAL")
+    if not path or not Path(path).is_file():
+        raise FileNotFoundError(f"set PPO_RESIDUAL to a model saved with --save (got {path!r})")
+    return ResidualPolicy(PPO.load(path, device="cpu"))
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python examples/ppo_residual.py", description=__doc__.splitlines()[0])
     ap.add_argument("--timesteps", type=int, default=60_000, help="PPO env steps (default: 60000)")
@@ -204,6 +217,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--valid-trials", type=int, default=30, help="validation seeds (default: 30)")
     ap.add_argument("--trials", type=int, default=50, help="test seeds, before and after (default: 50)")
     ap.add_argument("--seed", type=int, default=0, help="PPO's and the training episodes' seed (default: 0)")
+    ap.add_argument("--save", default=None, help="write the kept model here (an SB3 .zip) for make()")
     args = ap.parse_args(argv)
     if min(args.timesteps, args.workers, args.eval_every, args.valid_trials, args.trials) < 1 or args.seed < 0:
         print("error: --timesteps, --workers, --eval-every, --valid-trials and --trials must be at least 1, "
@@ -214,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
     model, best, start, sps, _ = fine_tune(args.timesteps, args.workers, args.eval_every, args.valid_trials,
                                            args.seed)
     t1 = time.perf_counter()
+    if args.save:
+        model.save(args.save)
     before = success_rate(base_policy(), TEST_SEEDS, args.trials)
     after = success_rate(ResidualPolicy(model), TEST_SEEDS, args.trials)
     print(f"PPO residual on G-CIL, {SCENE} of the reactive tier (training junction): {args.timesteps} steps with "
