@@ -51,7 +51,7 @@ TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
                                            "(and follow it on a lane), no flows, no violators"),
     "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
-                     (("easy", 100.0), ("middle", 200.0), ("hard", 300.0)), 60.0,
+                     (("easy", 40.0), ("middle", 60.0), ("hard", 80.0)), 60.0,
                      about="the nine scenes with the junction's right of way played between agents and the ego, "
                            "three in ten agents violating it, flows on every arm, pedestrians at zebra crossings (where a "
                            "junction has them), the ego on every approach (major and minor roads), 60 s a trial (a "
