@@ -2,11 +2,15 @@
 
     python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv] [--by-scene]
     python -m gcil.validate CKPT... --val-net CITY... --junction all --ego-approach all [--sample N]
+    python -m gcil.validate CKPT... --val-net NET... --tier reactive --ego-approach all
     python -m gcil.validate --summary out.csv... [--out table.md]
 
 Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
 left / right) that fits a validation junction, ``--trials`` seeds each (seeds
-``seed + 10000 + t``, the same for every checkpoint, so the comparison is paired). The
+``seed + 10000 + t``, the same for every checkpoint, so the comparison is paired), in the
+traffic of ``--tier`` (the benchmark's tiers, :data:`sumo_bridge.config.TIERS`: ``paper`` by
+default, ``reactive`` with the right of way, violators, flows and pedestrians of each
+density; the approach stays ``--ego-approach``'s). The
 test junction and ``networks/skew`` are refused: they are held out for evaluation, and
 choosing a checkpoint or a recipe on them would leak it. Prints one row per checkpoint
 (success per density and overall, collisions) and writes them to ``--csv`` as each
@@ -46,11 +50,19 @@ def check_held_out(nets: list[str]) -> None:
             raise ConfigError(f"validation net {net} not found; give .net.xml files (e.g. from networks/family.py)")
 
 
-def play(checkpoint: Path, nets: list, trials: int, seed: int) -> list[dict]:
-    """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and site): its
-    net, junction, approach, scene, density, outcome and collision kind, in play order.
-    ``nets``: nets (each its only junction from its default approach) or
-    :func:`gcil.collect.sites` tuples (a junction of a city, an approach)."""
+def tier_configs(tier: str) -> dict:
+    """density -> the :class:`~sumo_bridge.config.TrialConfig` of a benchmark tier's trials."""
+    from sumo_bridge.config import TrialConfig, check_tier
+    t = check_tier(tier)
+    return {d: TrialConfig(agent_mode=t.agent_mode, violators=t.violators, flow_vph=t.flow_for(d),
+                           pedestrians_ph=t.pedestrians_for(d), timeout_s=t.timeout_s) for d in TEST_DENSITIES}
+
+
+def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "paper") -> list[dict]:
+    """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and site) in the
+    traffic of ``tier``: its net, junction, approach, scene, density, outcome and collision
+    kind, in play order. ``nets``: nets (each its only junction from its default approach)
+    or :func:`gcil.collect.sites` tuples (a junction of a city, an approach)."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
@@ -60,7 +72,7 @@ def play(checkpoint: Path, nets: list, trials: int, seed: int) -> list[dict]:
 
     from .policy import LearnedPolicy
     policy = LearnedPolicy.from_checkpoint(checkpoint)
-    cfg = TrialConfig()
+    cfg, traffic = TrialConfig(), tier_configs(tier)
     out = []
     sites = [site if isinstance(site, tuple) else (site, None, None) for site in nets]
     with Simulation(play_net(sites[0][0], sites[0][1]), cfg) as sim:
@@ -71,10 +83,11 @@ def play(checkpoint: Path, nets: list, trials: int, seed: int) -> list[dict]:
                 preset = get_scene(name)
                 if scene_fit(preset, j, app).reason:
                     continue
+                tcfg = traffic[preset.density]
                 for t in range(trials):
-                    spec = make_trial(preset, j, seed + 10_000 + t, cfg, ego=app)
+                    spec = make_trial(preset, j, seed + 10_000 + t, tcfg, ego=app)
                     with sumo_quiet():
-                        res = run_trial(sim, spec, policy, trial_cfg=cfg, record=False)
+                        res = run_trial(sim, spec, policy, trial_cfg=tcfg, record=False)
                     out.append({"net": Path(net).name.removesuffix(".net.xml"), "junction": jid or "",
                                 "approach": app or "", "scene": name, "density": preset.density,
                                 "outcome": res.outcome, "kind": res.collision_kind or ""})
@@ -107,9 +120,9 @@ def score(results: list[dict]) -> dict:
             "val_trials": len(results)}
 
 
-def validate(checkpoint: Path, nets: list[str], trials: int, seed: int) -> dict:
+def validate(checkpoint: Path, nets: list[str], trials: int, seed: int, tier: str = "paper") -> dict:
     """Closed-loop score of ``checkpoint`` on the validation nets (see :func:`score`)."""
-    return score(play(checkpoint, nets, trials, seed))
+    return score(play(checkpoint, nets, trials, seed, tier))
 
 
 def recipe_of(checkpoint: str) -> str:
@@ -146,6 +159,7 @@ def _score_all(args) -> int:
     if not args.checkpoint or not args.val_net:
         raise ConfigError("give checkpoints and --val-net (or --summary CSV...)")
     check_held_out(args.val_net)
+    tier_configs(args.tier)  # an unknown tier: one line before any trial
     from .collect import sites
     if args.sample is not None and args.sample < 1:
         raise ConfigError("--sample must be at least 1")
@@ -164,7 +178,7 @@ def _score_all(args) -> int:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:
-            played = play(Path(c), where, args.trials, args.seed)
+            played = play(Path(c), where, args.trials, args.seed, args.tier)
             row = {"checkpoint": c, **score(played)}
             if args.by_scene:
                 print(f"{c} per scene:\n" + by_scene(played), flush=True)
@@ -190,6 +204,8 @@ def main(argv: list[str] | None = None) -> int:
                     "default: the arm nearest south")
     ap.add_argument("--trials", type=int, default=10, help="seeds per scene and site (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
+    ap.add_argument("--tier", default="paper", help="traffic tier of the trials: paper (default) or reactive "
+                    "(the benchmark's --tier)")
     ap.add_argument("--csv", help="write the rows here as they finish")
     ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "
                     "failures (by collision kind) per scene")

@@ -133,11 +133,38 @@ def test_validate_by_scene_accounts_for_every_trial(tiny_ship):
         assert failed == round(int(n) * (1 - float(ok) / 100)), (name, n, ok, fails)
 
 
+def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
+    """``--tier reactive``: the trials get the TrialConfig the benchmark gives that tier's
+    densities, and the traffic is played: the shipped G-CIL, 8 of 9 on the training
+    junction's test scenes in the paper tier, loses most Forward and Left trials to agents
+    that wait for it (4 of 9; one seed per scene, the same seeds)."""
+    import csv
+
+    from evaluation.runner import trial_config_of
+    from gcil.validate import tier_configs
+    from sumo_bridge.config import TIERS
+    t = TIERS["reactive"]
+    recorded = {"agent_mode": t.agent_mode, "violators": t.violators, "flow_vph": dict(t.flow_vph),
+                "pedestrians_ph": dict(t.pedestrians_ph), "trial_config": {"timeout_s": t.timeout_s}}
+    assert tier_configs("reactive") == {d: trial_config_of(recorded, d) for d in ("easy", "middle", "hard")}
+    ck, net = str(shipped_checkpoint("gcil")), str(REPO / "networks" / "train" / "train.net.xml")
+    rates = {}
+    for tier in ("paper", "reactive"):
+        out = tmp_path / f"{tier}.csv"
+        res = run("gcil.validate", ck, "--val-net", net, "--trials", "1", "--tier", tier, "--csv", str(out))
+        assert res.returncode == 0, res.stderr
+        row = next(csv.DictReader(out.open()))
+        rates[tier] = (float(row["val_success"]), int(row["val_trials"]))
+    assert rates["paper"][1] == rates["reactive"][1] == 9
+    assert rates["paper"][0] >= 88.0 and rates["reactive"][0] <= 67.0, rates
+
+
 @pytest.mark.parametrize("args, message", [
     (["--val-net", str(REPO / "networks" / "test" / "test.net.xml")], "held out"),
     (["--val-net", str(REPO / "networks" / "skew" / "skew.net.xml")], "held out"),
     (["--val-net", "nowhere.net.xml"], "not found"),
     (["--val-net", TEE, "--trials", "0"], "--trials"),
+    (["--val-net", TEE, "--tier", "rush-hour"], "unknown --tier"),
 ])
 def test_validate_bad_input_is_one_line(args, message):
     ck = str(shipped_checkpoint("nn-cil", "paper"))
