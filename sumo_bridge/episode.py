@@ -132,6 +132,14 @@ class Observation:
             cached = self.__dict__["_class"] = F.class_features([a.vclass for a in self.agents])
         return cached
 
+    def rule_features(self) -> np.ndarray:
+        """``u_i`` (N, 3) of every agent, :data:`sumo_bridge.features.RULE_FEATURES` (computed
+        once per observation, like :meth:`features`)."""
+        cached = self.__dict__.get("_rule")
+        if cached is None:
+            cached = self.__dict__["_rule"] = F.rule_features(self.agents, self.plans)
+        return cached
+
     def agent_inputs(self, feature_set) -> np.ndarray:
         """The agents' rows as a model with ``feature_set`` (a name or a
         :class:`~sumo_bridge.features.FeatureSet`) takes them: ``x_i`` (N, 6), or

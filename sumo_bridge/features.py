@@ -73,6 +73,30 @@ truck, motorcycle, bicycle, pedestrian; a class not listed is all zeros."""
 CLASS_OF_VCLASS = {"passenger": 0, "delivery": 1, "truck": 2, "motorcycle": 3, "bicycle": 4, "pedestrian": 5}
 
 
+RULE_FEATURES = ("yields_to_ego", "ego_yields", "accel")
+"""Per-agent rules of the road and what it is seen doing (``u_i``, 3-d): the share of the
+movements it may take from where it is on which it must give way to the ego, the share on
+which the ego must give way to it (from the junction's right of way, as the signs say;
+in the agent modes where no agent yields to the ego, 0 and 1), and its acceleration
+(m/s^2, clipped to +-:data:`RULE_ACCEL_CLIP`; negative when it brakes)."""
+RULE_ACCEL_CLIP = 10.0
+
+
+def rule_features(agents, plans: dict) -> np.ndarray:
+    """(N, 3) :data:`RULE_FEATURES` of ``agents`` (:class:`~sumo_bridge.episode.AgentState`)
+    given their plans (``Observation.plans``; an agent without one: no rule, 0 and 1) (pure)."""
+    out = np.zeros((len(agents), len(RULE_FEATURES)))
+    for i, a in enumerate(agents):
+        plan = plans.get(a.id)
+        if plan is not None and plan.right_of_way:
+            n = plan.candidates
+            out[i, 0], out[i, 1] = len(plan.gives_way) / n, len(plan.has_way) / n
+        else:
+            out[i, 1] = 1.0
+        out[i, 2] = min(max(a.accel, -RULE_ACCEL_CLIP), RULE_ACCEL_CLIP)
+    return out
+
+
 def class_features(vclasses) -> np.ndarray:
     """(N, 6) :data:`CLASS_FEATURES` of agents of these SUMO classes (pure)."""
     out = np.zeros((len(vclasses), len(CLASS_FEATURES)))
@@ -161,6 +185,7 @@ class FeatureBlock:
 ROUTE = FeatureBlock("route_features", ROUTE_FEATURES)
 CONFLICT = FeatureBlock("conflict_features", CONFLICT_FEATURES)
 CLASS = FeatureBlock("class_features", CLASS_FEATURES)
+RULE = FeatureBlock("rule_features", RULE_FEATURES)
 
 
 @dataclass(frozen=True)
@@ -311,3 +336,7 @@ register_feature_set(FeatureSet(
     "classed", (ROUTE,), (CONFLICT, CLASS),
     doc="``conflict``, each agent's row extended by its class (:data:`CLASS_FEATURES`: pedestrians "
         "among the nodes, told apart from vehicles, and vehicles from each other)."))
+register_feature_set(FeatureSet(
+    "rules", (ROUTE,), (CONFLICT, CLASS, RULE),
+    doc="``classed``, each agent's row extended by the rules of the road between it and the ego and "
+        "its acceleration (:data:`RULE_FEATURES`: who must give way, and whether it is seen braking)."))

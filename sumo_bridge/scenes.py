@@ -247,6 +247,16 @@ class AgentPlan:
     depart_time_s: float = 0.0
     """When it enters (s): 0 for the scene's agents, the arrival time for a flow's
     vehicles (``TrialConfig.flow_vph``), which the trial inserts as they come."""
+    has_way: frozenset = frozenset()
+    """In agent mode ``right-of-way``: the ``lanes`` of those of its candidate movements on
+    which the ego must yield to it (the counterpart of :attr:`gives_way`; a pedestrian's
+    walk over a zebra crossing); empty in the other modes."""
+
+    @property
+    def candidates(self) -> int:
+        """How many movements it may take from where it is (its own, ``alternatives``,
+        ``possible``): what an observer that does not know its intent allows for."""
+        return 1 + len(self.alternatives) + len(self.possible)
 
     @property
     def is_person(self) -> bool:
@@ -529,10 +539,10 @@ def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max
     way played, where it must give way to the ego."""
     alternatives = junction.alternatives(am)
     possible = tuple(x for c, m in app.movements.items() if c != command for x in (m,) + junction.alternatives(m))
+    moves = (am,) + alternatives + possible
     return AgentPlan(vid, vtype, am, pos, max_speed, _paths_conflict(ego_move, am, EGO_TYPE[2], VEHICLE_TYPES[vtype][2]),
-                     alternatives, possible, violator,
-                     _gives_way(junction, ego_move, (am,) + alternatives + possible, trial_cfg),
-                     trial_cfg.agent_mode == "right-of-way", depart_time_s)
+                     alternatives, possible, violator, _gives_way(junction, ego_move, moves, trial_cfg),
+                     trial_cfg.agent_mode == "right-of-way", depart_time_s, _has_way(junction, ego_move, moves, trial_cfg))
 
 
 def _with_traffic(agents: list, junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig,
@@ -605,8 +615,9 @@ def _pedestrians(junction: Junction, ego_move: Movement, seed: int, trial_cfg: T
             walk = crossing.walks[int(rng.integers(0, len(crossing.walks)))]
             arrival, t = max(t, 0.0), t + float(rng.exponential(mean_gap))
             conflicts = _paths_conflict(ego_move, walk, EGO_TYPE[2], PERSON_TYPE[2])
+            rules = trial_cfg.agent_mode == "right-of-way"  # walkers have the way on the zebra
             out.append(AgentPlan(f"ped{len(out)}", PERSON_TYPE[0], walk, 0.0, None, conflicts, (), (), False,
-                                 frozenset(), trial_cfg.agent_mode == "right-of-way", arrival))
+                                 frozenset(), rules, arrival, frozenset({walk.lanes}) if rules else frozenset()))
     return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
 
 
@@ -630,6 +641,13 @@ def _gives_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialCo
     if trial_cfg.agent_mode != "right-of-way":
         return frozenset()
     return frozenset(m.lanes for m in moves if junction.has_priority(ego_move, m))
+
+
+def _has_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:
+    """:attr:`AgentPlan.has_way` of an agent whose candidate movements are ``moves``."""
+    if trial_cfg.agent_mode != "right-of-way":
+        return frozenset()
+    return frozenset(m.lanes for m in moves if junction.has_priority(m, ego_move))
 
 
 def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[AgentPlan, ...]:

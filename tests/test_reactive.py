@@ -414,3 +414,48 @@ def test_the_classed_feature_set_tells_pedestrians_and_vehicle_classes_apart(sim
             seen.add(a.vclass)
         obs = loop.advance(*expert.act(obs, spec.command))
     assert {"pedestrian", "passenger", "bicycle"} <= seen
+
+
+def test_the_rules_feature_set_says_who_must_give_way_and_who_brakes(sim, major_net, zebra_net):
+    """``rules``: the ``classed`` row, then per agent the share of its possible movements on
+    which it must give way to the ego, the share on which the ego must give way to it, and
+    its acceleration. On the major road the car from the minor road must give way (1, 0),
+    and it is seen braking for the ego; in follow mode no agent yields to the ego (0, 1);
+    on the zebra the walkers have the way (0, 1) and from its minor road the ego must give
+    way to the major road's cars."""
+    from sumo_bridge import features as F
+    from sumo_bridge.config import TrialConfig
+    from sumo_bridge.episode import TrialLoop
+    from sumo_bridge.expert import ExpertPolicy
+    from sumo_bridge.junction import Junction
+    from sumo_bridge.policies import BlindPolicy
+    from sumo_bridge.scenes import get_scene, make_trial
+    rules, classed = F.feature_set("rules"), F.feature_set("classed")
+    assert rules.agent_width == classed.agent_width + len(F.RULE_FEATURES)
+    u0 = classed.agent_width  # where the rule columns start
+
+    def rows_of(net, scene, cfg, policy, seed=0, ego=None):
+        spec = make_trial(scene, Junction.from_net(net), seed, cfg, ego=ego)
+        loop = TrialLoop(sim, spec, trial_cfg=cfg)
+        obs, out = loop.observation, []
+        while obs is not None:
+            r = rules.agent_rows(obs)
+            np.testing.assert_array_equal(r[:, :u0], classed.agent_rows(obs))
+            for a, u in zip(obs.agents, r[:, u0:]):
+                assert u[2] == max(min(a.accel, F.RULE_ACCEL_CLIP), -F.RULE_ACCEL_CLIP)
+                out.append((a.id, a.vclass, *u))
+            obs = loop.advance(*policy.act(obs, spec.command))
+        return out
+
+    polite = rows_of(major_net, _crossing_scene(), TrialConfig(agent_mode="right-of-way"), BlindPolicy())
+    assert {(y, e) for _, _, y, e, _ in polite} == {(1.0, 0.0)}  # its every movement crosses the ego's way
+    assert min(acc for *_, acc in polite) < -2.0  # braking for the ego, and seen to
+    follow = rows_of(major_net, _crossing_scene(), TrialConfig(), ExpertPolicy())
+    assert {(y, e) for _, _, y, e, _ in follow} == {(0.0, 1.0)}
+    cfg = TrialConfig(agent_mode="right-of-way", pedestrians_ph=900.0, timeout_s=15.0)
+    j = Junction.from_net(zebra_net)
+    minor = next(a.edge_id for a in j.approaches if j.road_of(a) == "minor")
+    zebra = rows_of(zebra_net, get_scene("easy-forward"), cfg, ExpertPolicy(), 3, minor)
+    walkers = {(y, e) for _, vc, y, e, _ in zebra if vc == "pedestrian"}
+    assert walkers == {(0.0, 1.0)}
+    assert any(e > 0.0 and y == 0.0 for _, vc, y, e, _ in zebra if vc != "pedestrian")  # the major road's cars
