@@ -29,25 +29,31 @@ def test_bc_example_trains_through_the_env_and_runs_in_the_benchmark(tmp_path):
     assert set(t["outcome"]) <= {"success", "collision", "off_route", "timeout"}
 
 
+def _run_example(script: str, *args: str, needs: str, extra: str, timeout: int = 600) -> str:
+    """Run examples/<script> with ``args`` and return its stdout; where the library ``needs``
+    (from the ``extra``) is missing, check the example says so in one line, exit 2, and skip."""
+    import importlib.util
+
+    import pytest
+    cmd = [sys.executable, str(REPO / "examples" / script), *args]
+    if importlib.util.find_spec(needs) is None:
+        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
+        assert res.returncode == 2 and f"needs the {extra} extra" in res.stderr, res.stderr
+        pytest.skip(f"the {extra} extra is not installed here (.ci/run's gymnasium-0.29 venv has it)")
+    res = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    return res.stdout
+
+
 def test_imitation_bc_example_clones_the_expert_on_an_easy_scene():
     """examples/bc_imitation.py with the imitation library (the imitation extra, on
     gymnasium 0.29: .ci/run's second venv): 50 noisy expert episodes, 30 epochs, then at
     least 90 % on easy-right of the training junction in the benchmark's loop, where the
     untrained policy has 0 %. Without the library: one line, exit 2."""
     import re
-
-    import pytest
-    cmd = [sys.executable, str(REPO / "examples" / "bc_imitation.py"), "--trials", "10"]
-    try:
-        import imitation  # noqa: F401
-    except ImportError:
-        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
-        assert res.returncode == 2 and "needs the imitation extra" in res.stderr, res.stderr
-        pytest.skip("the imitation extra is not installed here (.ci/run's gymnasium-0.29 venv has it)")
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
-    assert res.returncode == 0, res.stderr
-    after, before = map(float, re.search(r"seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)", res.stdout).groups())
-    assert after >= 90.0 and before < 50.0, res.stdout
+    out = _run_example("bc_imitation.py", "--trials", "10", needs="imitation", extra="imitation")
+    after, before = map(float, re.search(r"seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)", out).groups())
+    assert after >= 90.0 and before < 50.0, out
 
 
 def test_imitation_dagger_example_learns_from_its_own_mistakes():
@@ -56,21 +62,11 @@ def test_imitation_dagger_example_learns_from_its_own_mistakes():
     where beta falls to 0 after 3, then at least 90 % on easy-right of the training
     junction in the benchmark's loop, the untrained policy below 50 %."""
     import re
-
-    import pytest
-    cmd = [sys.executable, str(REPO / "examples" / "dagger_imitation.py"), "--trials", "10", "--timesteps", "2000",
-           "--rounds", "3"]
-    try:
-        import imitation  # noqa: F401
-    except ImportError:
-        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
-        assert res.returncode == 2 and "needs the imitation extra" in res.stderr, res.stderr
-        pytest.skip("the imitation extra is not installed here (.ci/run's gymnasium-0.29 venv has it)")
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=600, cwd=REPO)
-    assert res.returncode == 0, res.stderr
+    out = _run_example("dagger_imitation.py", "--trials", "10", "--timesteps", "2000", "--rounds", "3",
+                       needs="imitation", extra="imitation")
     rounds, after, before = re.search(r"DAgger: (\d+) rounds.*seeds\): ([\d.]+) % \(untrained: ([\d.]+) %\)",
-                                      res.stdout).groups()
-    assert int(rounds) >= 3 and float(after) >= 90.0 and float(before) < 50.0, res.stdout
+                                      out).groups()
+    assert int(rounds) >= 3 and float(after) >= 90.0 and float(before) < 50.0, out
 
 
 def _ppo_residual():
@@ -121,24 +117,14 @@ def test_ppo_residual_example_fine_tunes_gcil_and_the_benchmark_plays_it(tmp_pat
     the test seeds it is no worse, and --save writes a model the benchmark plays through
     --method examples/ppo_residual.py:make. Without SB3: one line, exit 2."""
     import re
-
-    import pytest
     model = tmp_path / "residual.zip"
-    cmd = [sys.executable, str(REPO / "examples" / "ppo_residual.py"), "--timesteps", "20000", "--eval-every", "10000",
-           "--valid-trials", "10", "--trials", "10", "--save", str(model)]
-    try:
-        import stable_baselines3  # noqa: F401
-    except ImportError:
-        res = subprocess.run(cmd, capture_output=True, text=True, timeout=120, cwd=REPO)
-        assert res.returncode == 2 and "needs the sb3 extra" in res.stderr, res.stderr
-        pytest.skip("stable-baselines3 is not installed here")
-    res = subprocess.run(cmd, capture_output=True, text=True, timeout=900, cwd=REPO)
-    assert res.returncode == 0, res.stderr
+    out = _run_example("ppo_residual.py", "--timesteps", "20000", "--eval-every", "10000", "--valid-trials", "10",
+                       "--trials", "10", "--save", str(model), needs="stable_baselines3", extra="sb3", timeout=900)
     m = re.search(r"validation ([\d.]+) -> ([\d.]+) %; success on 10 test seeds: ([\d.]+) % before, ([\d.]+) % after",
-                  res.stdout)
+                  out)
     start, best, before, after = map(float, m.groups())
-    assert best >= start + 20.0 and after >= before, res.stdout
-    assert re.search(r"\(\d+ env steps/s while collecting\)", res.stdout)
+    assert best >= start + 20.0 and after >= before, out
+    assert re.search(r"\(\d+ env steps/s while collecting\)", out)
     os.environ["PPO_RESIDUAL"] = str(model)
     try:
         out = tmp_path / "run"
