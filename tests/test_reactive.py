@@ -181,7 +181,7 @@ def test_the_reactive_tier_is_recorded_and_a_resume_must_repeat_it(tmp_path):
     assert config["tier"] == "reactive" and config["agent_mode"] == "right-of-way"
     assert config["violators"] == 0.3 and config["flow_vph"] == {"easy": 100.0}
     assert config["trial_config"]["violators"] == 0.3 and "yield_trust_frac" in config["expert_config"]
-    assert config["trial_config"]["timeout_s"] == 60.0 and config["pedestrians_ph"] == {"easy": 100.0}
+    assert config["trial_config"]["timeout_s"] == 60.0 and config["pedestrians_ph"] == {"easy": 40.0}
     one_line_exit_2(bench(*args, "--tier", "reactive", "--violators", "0.1", "--resume"), "another configuration")
     assert bench(*args, "--tier", "reactive", "--resume").returncode == 0
 
