@@ -23,11 +23,13 @@ each worker its own).
 Observation (``Dict``), the inputs of the learned models:
 
 - ``ego`` (6,) or (16,) float32: the ego features (``d_goal, dx_goal, dy_goal, v_err, vx,
-  vy``), followed, for ``features="route"`` or ``"conflict"``, by the 10 route features;
+  vy``), followed, for every set but ``paper``, by the 10 route features;
 - ``agents`` (max_agents, 6) float32: each agent's ``d, dx, dy, v_rel, vx_rel, vy_rel`` in
   the ego frame, nearest first, zero rows for padding; agents beyond ``max_agents``
   (the farthest) are left out; (max_agents, 13) for ``features="conflict"``, each row
   followed by the agent's 7 conflict features (``sumo_bridge.features.CONFLICT_FEATURES``);
+  (max_agents, 19) for ``"classed"`` (then its class one-hot) and (max_agents, 22) for
+  ``"rules"`` (then who must give way and its acceleration, ``RULE_FEATURES``);
 - ``mask`` (max_agents,) int8: 1 for a real agent row;
 - ``adjacency`` (max_agents + 1, max_agents + 1) float32: the row-normalised graph of
   the chosen strategy over the ego (node 0) and the agent rows (padding rows zero);
@@ -51,7 +53,8 @@ the last step ``success``, ``collision`` or ``off_route``. A timeout adds nothin
 
 Constructor options: ``net`` (a .net.xml, default the test junction), ``junction`` (its
 id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
-``"random"``) or ``density`` + ``command``, ``features`` (``paper``, ``route`` or ``conflict``),
+``"random"``) or ``density`` + ``command``, ``features`` (``paper``, ``route``, ``conflict``,
+``classed`` or ``rules``: :data:`sumo_bridge.features.FEATURE_SETS`),
 ``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow``,
 ``paper`` or ``right-of-way``), ``violators`` and ``flow_vph`` (the reactive traffic: the
 share of agents that ignore the ego's right of way, vehicles per hour arriving on every
