@@ -44,7 +44,7 @@ class _Counting:
 def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list[str], approach: str | None,
             net: str | None = None) -> list[dict]:
     from sumo_bridge import TEST_NET
-    from sumo_bridge.config import TIERS, TrialConfig
+    from sumo_bridge.config import TIERS
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import get_scene, make_trial
@@ -52,10 +52,7 @@ def measure(scene: str, trials: int, seed: int, policies: list[str], tiers: list
     preset = get_scene(scene)
     net = str(net or TEST_NET)
     junction = Junction.from_net(net)
-    configs = {t: TrialConfig(agent_mode=TIERS[t].agent_mode, violators=TIERS[t].violators,
-                              flow_vph=TIERS[t].flow_for(preset.density),
-                              pedestrians_ph=TIERS[t].pedestrians_for(preset.density), timeout_s=TIERS[t].timeout_s)
-               for t in tiers}
+    configs = {t: TIERS[t].trial_config(preset.density) for t in tiers}
     built = {p: make_policy(p) for p in policies}
     per: dict[tuple, list] = {}
     with Simulation(net) as sim:

@@ -54,10 +54,8 @@ def _sb3():
 
 def trial_config():
     """The reactive tier's traffic at the scene's density (``sumo_bridge.config.TIERS``)."""
-    from sumo_bridge.config import TIERS, TrialConfig
-    tier, density = TIERS["reactive"], SCENE.split("-")[0]
-    return TrialConfig(agent_mode=tier.agent_mode, violators=tier.violators, flow_vph=tier.flow_for(density),
-                       timeout_s=tier.timeout_s)
+    from sumo_bridge.config import TIERS
+    return TIERS["reactive"].trial_config(SCENE.split("-")[0])
 
 
 def base_policy():

@@ -52,10 +52,9 @@ def check_held_out(nets: list[str]) -> None:
 
 def tier_configs(tier: str) -> dict:
     """density -> the :class:`~sumo_bridge.config.TrialConfig` of a benchmark tier's trials."""
-    from sumo_bridge.config import TrialConfig, check_tier
+    from sumo_bridge.config import check_tier
     t = check_tier(tier)
-    return {d: TrialConfig(agent_mode=t.agent_mode, violators=t.violators, flow_vph=t.flow_for(d),
-                           pedestrians_ph=t.pedestrians_for(d), timeout_s=t.timeout_s) for d in TEST_DENSITIES}
+    return {d: t.trial_config(d) for d in TEST_DENSITIES}
 
 
 def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "paper") -> list[dict]:

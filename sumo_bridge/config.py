@@ -46,6 +46,11 @@ class Tier:
     def pedestrians_for(self, density: str) -> float:
         return dict(self.pedestrians_ph).get(density, 0.0)
 
+    def trial_config(self, density: str) -> "TrialConfig":
+        """The :class:`TrialConfig` of this tier's trials at ``density`` (what the benchmark plays)."""
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_for(density),
+                           pedestrians_ph=self.pedestrians_for(density), timeout_s=self.timeout_s)
+
 
 TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "

@@ -539,10 +539,10 @@ def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max
     way played, where it must give way to the ego."""
     alternatives = junction.alternatives(am)
     possible = tuple(x for c, m in app.movements.items() if c != command for x in (m,) + junction.alternatives(m))
-    moves = (am,) + alternatives + possible
+    gives_way, has_way = _ways(junction, ego_move, (am,) + alternatives + possible, trial_cfg)
     return AgentPlan(vid, vtype, am, pos, max_speed, _paths_conflict(ego_move, am, EGO_TYPE[2], VEHICLE_TYPES[vtype][2]),
-                     alternatives, possible, violator, _gives_way(junction, ego_move, moves, trial_cfg),
-                     trial_cfg.agent_mode == "right-of-way", depart_time_s, _has_way(junction, ego_move, moves, trial_cfg))
+                     alternatives, possible, violator, gives_way, trial_cfg.agent_mode == "right-of-way", depart_time_s,
+                     has_way)
 
 
 def _with_traffic(agents: list, junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig,
@@ -636,18 +636,13 @@ def _clear_of_ego(a: AgentPlan, ego_move: Movement, ego_pos: float, ego_v: float
     return a.depart_pos_m > ego_pos and a.depart_pos_m - a.length_m - ego_pos >= _leader_room(ego_v, None)
 
 
-def _gives_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:
-    """:attr:`AgentPlan.gives_way` of an agent whose candidate movements are ``moves``."""
+def _ways(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> tuple[frozenset, frozenset]:
+    """(:attr:`AgentPlan.gives_way`, :attr:`AgentPlan.has_way`) of an agent whose candidate
+    movements are ``moves``: both empty unless the trial plays the right of way."""
     if trial_cfg.agent_mode != "right-of-way":
-        return frozenset()
-    return frozenset(m.lanes for m in moves if junction.has_priority(ego_move, m))
-
-
-def _has_way(junction: Junction, ego_move: Movement, moves, trial_cfg: TrialConfig) -> frozenset:
-    """:attr:`AgentPlan.has_way` of an agent whose candidate movements are ``moves``."""
-    if trial_cfg.agent_mode != "right-of-way":
-        return frozenset()
-    return frozenset(m.lanes for m in moves if junction.has_priority(m, ego_move))
+        return frozenset(), frozenset()
+    return (frozenset(m.lanes for m in moves if junction.has_priority(ego_move, m)),
+            frozenset(m.lanes for m in moves if junction.has_priority(m, ego_move)))
 
 
 def _separate(agents: list[AgentPlan], ego_lane: str, ego_pos: float) -> tuple[AgentPlan, ...]:

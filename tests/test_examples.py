@@ -1,6 +1,5 @@
 """The README's example end to end: behaviour cloning through the env, then the benchmark
 runs the cloned policy through --method file.py:factory."""
-import os
 import subprocess
 import sys
 
@@ -10,22 +9,23 @@ import pandas as pd
 from helpers import REPO, bench
 
 
-def test_bc_example_trains_through_the_env_and_runs_in_the_benchmark(tmp_path):
+def test_bc_example_trains_through_the_env_and_runs_in_the_benchmark(tmp_path, monkeypatch):
     weights = tmp_path / "bc.pt"
     res = subprocess.run([sys.executable, str(REPO / "examples" / "bc_expert.py"), "--episodes", "2", "--epochs", "2",
                           "--out", str(weights)], capture_output=True, text=True, timeout=300, cwd=REPO)
     assert res.returncode == 0, res.stderr
     assert weights.is_file() and "expert steps from 2 episodes" in res.stdout
-    os.environ["BC_POLICY"] = str(weights)
-    try:
-        out = tmp_path / "run"
-        res = bench("--density", "hard", "--command", "left", "--method", "examples/bc_expert.py:make",
-                    "--trials", "2", "--workers", "1", "--quiet", "--out", str(out))
-    finally:
-        del os.environ["BC_POLICY"]
+    monkeypatch.setenv("BC_POLICY", str(weights))
+    _bench_plays(tmp_path, "examples/bc_expert.py:make", "--density", "hard", "--command", "left")
+
+
+def _bench_plays(tmp_path, method: str, *args: str) -> None:
+    """The benchmark plays ``method`` (a ``file.py:factory``) in two trials of ``args``'s scene."""
+    out = tmp_path / "run"
+    res = bench(*args, "--method", method, "--trials", "2", "--workers", "1", "--quiet", "--out", str(out))
     assert res.returncode == 0, res.stderr
     t = pd.read_csv(out / "trials.csv")
-    assert len(t) == 2 and set(t["method"]) == {"examples/bc_expert.py:make"}
+    assert len(t) == 2 and set(t["method"]) == {method}
     assert set(t["outcome"]) <= {"success", "collision", "off_route", "timeout"}
 
 
@@ -111,7 +111,7 @@ def test_ppo_residual_with_a_zero_last_layer_is_gcil_trial_for_trial(sim):
     assert (pushed.outcome, pushed.steps) != (plain[0].outcome, plain[0].steps)
 
 
-def test_ppo_residual_example_fine_tunes_gcil_and_the_benchmark_plays_it(tmp_path):
+def test_ppo_residual_example_fine_tunes_gcil_and_the_benchmark_plays_it(tmp_path, monkeypatch):
     """examples/ppo_residual.py with small settings (20,000 PPO steps, two env processes):
     on validation seeds the kept policy beats the shipped G-CIL by 20 points or more, on
     the test seeds it is no worse, and --save writes a model the benchmark plays through
@@ -125,15 +125,6 @@ def test_ppo_residual_example_fine_tunes_gcil_and_the_benchmark_plays_it(tmp_pat
     start, best, before, after = map(float, m.groups())
     assert best >= start + 20.0 and after >= before, out
     assert re.search(r"\(\d+ env steps/s while collecting\)", out)
-    os.environ["PPO_RESIDUAL"] = str(model)
-    try:
-        out = tmp_path / "run"
-        res = bench("--net", "networks/train/train.net.xml", "--tier", "reactive", "--ego-approach", "S_in",
-                    "--density", "middle", "--command", "forward", "--method", "examples/ppo_residual.py:make",
-                    "--trials", "2", "--workers", "1", "--quiet", "--out", str(out))
-    finally:
-        del os.environ["PPO_RESIDUAL"]
-    assert res.returncode == 0, res.stderr
-    t = pd.read_csv(out / "trials.csv")
-    assert len(t) == 2 and set(t["method"]) == {"examples/ppo_residual.py:make"}
-    assert set(t["outcome"]) <= {"success", "collision", "off_route", "timeout"}
+    monkeypatch.setenv("PPO_RESIDUAL", str(model))
+    _bench_plays(tmp_path, "examples/ppo_residual.py:make", "--net", "networks/train/train.net.xml", "--tier",
+                 "reactive", "--ego-approach", "S_in", "--density", "middle", "--command", "forward")
