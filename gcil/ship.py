@@ -14,11 +14,16 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   to choose with), one ``python -m gcil.collect`` over the training members (their three
   training scenes and sampled traffic, a fifth of it behind a slower leader, labelled by
   the intent-blind expert) and one over every junction and approach of the training
-  cities, then per checkpoint ``python -m gcil.train`` on both datasets with the conflict
-  features (route features, and each agent's conflict features) for each of
-  :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the validation members
-  and sampled junctions of the validation cities (never the test junction,
-  ``networks/skew`` or a city to be measured) and the best one is shipped. All
+  cities, one in reactive traffic (:data:`FAMILY_REACTIVE_COLLECT`: right of way,
+  violators, flows, pedestrians) over the training members' twins with zebra crossings
+  (``networks/family.py --crossings``), then per checkpoint ``python -m gcil.train`` on the
+  three datasets with the ``rules`` features (route features; each agent's conflict
+  features, class and who must give way to whom) for each of :data:`FAMILY_SEEDS`; every
+  seed is scored by ``gcil.validate`` on the validation members and sampled junctions of
+  the validation cities in the paper tier, and on the validation members' crossing twins
+  in the reactive tier (never the test junction, ``networks/skew``, the reactive tier's
+  ``networks/zebra`` or a city to be measured); the best one (the mean of both tiers'
+  success) is shipped. All
   candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
   stopped; ``--jobs`` trainings run at a time (each on one torch thread).
@@ -68,9 +73,12 @@ FAMILY_LEADER_PROB = 0.2
 results/README.md)."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
                   "--seed", "0", "--expert-intent", FAMILY_INTENT, "--leader-prob", str(FAMILY_LEADER_PROB)]
-FAMILY_FEATURES = "conflict"
-"""The recipe's feature set: the route features and each agent's conflict features (better on
-the validation members over five seeds than the route features alone: results/README.md)."""
+FAMILY_FEATURES = "rules"
+"""The recipe's feature set: the route features, each agent's conflict features, its class,
+and who must give way to whom (the ``rules`` set: on the validation members in reactive
+traffic G-CIL rose from 56-61 % with the conflict features to 78-83 %, three seeds each,
+while the paper tier stayed at 98.7-99.8 %: docs/training.md). Before, ``conflict`` (better
+than the route features alone over five seeds: results/README.md)."""
 FAMILY_BRAKE_WEIGHT = 3.0
 """``gcil.train --brake-weight``: the throttle error counts three times where the learner goes
 more than the expert (the left turns' late, soft braking into the oncoming car gone; every
@@ -101,6 +109,20 @@ CITY_VAL_TRIALS = 2
 FAMILY_CITY_COLLECT = ["--junction", "all", "--ego-approach", "all", "--episodes", "3", "--random-scenes", "6",
                        "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "0", "--expert-intent", FAMILY_INTENT,
                        "--leader-prob", str(FAMILY_LEADER_PROB)]
+
+
+FAMILY_REACTIVE_COLLECT = ["--ego-approach", "all", "--episodes", "5", "--random-scenes", "10",
+                           "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "100", "--expert-intent", FAMILY_INTENT,
+                           "--leader-prob", str(FAMILY_LEADER_PROB), "--agent-mode", "right-of-way",
+                           "--violators", "0.3", "--flow", "150", "--pedestrians", "60"]
+"""The reactive traffic's demonstrations: the training members built with a zebra crossing over
+every arm (``networks/family.py --crossings``, the same geometry), the ego on every approach,
+agents playing the right of way with three in ten violating it, 150 vehicles per hour and arm
+arriving through each episode, 60 pedestrians per hour and crossing (the reactive tier's
+middle density)."""
+REACTIVE_VAL_TRIALS = 2
+"""Seeds per scene and approach of the reactive validation (the validation members' crossing
+twins, every approach, the reactive tier's traffic)."""
 
 
 def _relative(path: Path) -> str:
@@ -146,6 +168,13 @@ def city_data_name() -> str:
     return f"cities{len(FAMILY_CITIES)}-{hashlib.sha256(key.encode()).hexdigest()[:8]}.npz"
 
 
+def reactive_data_name() -> str:
+    """The reactive dataset's file name in ``--work``: named by its members and collection options."""
+    import hashlib
+    key = json.dumps([FAMILY_TRAIN, FAMILY_REACTIVE_COLLECT, FAMILY_FEATURES])
+    return f"family{len(FAMILY_TRAIN)}x-reactive-{hashlib.sha256(key.encode()).hexdigest()[:8]}.npz"
+
+
 def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:
     """The generated city nets of ``cities`` in ``work/cities/folder`` (built by
     ``networks/author.py city`` when missing) and the commands that build them."""
@@ -162,8 +191,8 @@ def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:
     return nets, cmds
 
 
-def _member_nets(work: Path, members) -> list[str]:
-    return [str(work / "family" / f"family-{FAMILY_SEED}-{k:03d}" / f"family-{FAMILY_SEED}-{k:03d}.net.xml")
+def _member_nets(work: Path, members, folder: str = "family") -> list[str]:
+    return [str(work / folder / f"family-{FAMILY_SEED}-{k:03d}" / f"family-{FAMILY_SEED}-{k:03d}.net.xml")
             for k in members]
 
 
@@ -231,17 +260,20 @@ def _made_by(ckpt: Path) -> str:
 def _candidate(job: tuple) -> dict:
     """Train and score one (checkpoint, seed) of the family set, reusing a finished training
     or score of the same command; runs in a worker process (its own SUMO)."""
-    cmd, val_nets, val_trials, val_sites, city_trials = job
+    cmd, val_nets, val_trials, val_sites, city_trials, reactive_sites = job
     from .validate import play, score
     ckpt = Path(cmd[cmd.index("--out") + 1])
     command = "python -m gcil.train " + " ".join(cmd)
     done = ckpt.with_name(ckpt.name + ".val.json")
     trained = _made_by(ckpt) == command
     sites_key = [list(x) for x in val_sites]
+    reactive_key = [list(x) for x in reactive_sites]
     if trained and done.exists():
         row = json.loads(done.read_text())
         if row.get("command") == command and row.get("val_trials") == val_trials and \
-                row.get("val_sites", []) == sites_key and row.get("city_trials", city_trials) == city_trials:
+                row.get("val_sites", []) == sites_key and row.get("city_trials", city_trials) == city_trials and \
+                row.get("reactive_sites", []) == reactive_key and \
+                row.get("reactive_trials", REACTIVE_VAL_TRIALS) == REACTIVE_VAL_TRIALS:
             return row
     if not trained and train.main(cmd) != 0:
         raise GcilError(f"training {ckpt} failed")
@@ -251,8 +283,13 @@ def _candidate(job: tuple) -> dict:
     val = score(played + city)
     if city:
         val["members"], val["cities"] = score(played), score(city)
+    if reactive_sites:  # the choice weighs both tiers alike: the mean of their success rates
+        val["reactive"] = score(play(ckpt, reactive_sites, REACTIVE_VAL_TRIALS, 0, "reactive"))
+        val["paper_success"] = val["val_success"]
+        val["val_success"] = round((val["paper_success"] + val["reactive"]["val_success"]) / 2, 2)
     row = {**_record(ckpt, cmd), "validation": val, "val_wall_s": round(time.perf_counter() - t0, 1),
-           "val_trials": val_trials, "val_sites": sites_key, "city_trials": city_trials, "file": _relative(ckpt)}
+           "val_trials": val_trials, "val_sites": sites_key, "city_trials": city_trials,
+           "reactive_sites": reactive_key, "reactive_trials": REACTIVE_VAL_TRIALS, "file": _relative(ckpt)}
     done.write_text(json.dumps(row, indent=2, sort_keys=True) + "\n")
     return row
 
@@ -268,18 +305,20 @@ def _runs(members) -> list[tuple[int, int]]:
     return [(first, count) for first, count in runs]
 
 
-def _family_nets(work: Path) -> tuple[list[str], list[str], str]:
-    """The training and validation members (built by ``networks/family.py`` when missing)
-    and the commands that build them."""
+def _family_nets(work: Path, crossings: bool = False) -> tuple[list[str], list[str], str]:
+    """The training and validation members (built by ``networks/family.py`` when missing;
+    with ``crossings`` their twins with zebra crossings, in ``work/family-crossings``) and
+    the commands that build them."""
     script = REPO / "networks" / "family.py"
     members = set(FAMILY_TRAIN) | set(FAMILY_VAL)
-    cmds = [["--first", str(first), "--count", str(count), "--seed", str(FAMILY_SEED), "--out", _relative(work / "family")]
-            for first, count in _runs(members)]
-    if not all(Path(n).exists() for n in _member_nets(work, members)):
+    folder = "family-crossings" if crossings else "family"
+    cmds = [["--first", str(first), "--count", str(count), "--seed", str(FAMILY_SEED), "--out", _relative(work / folder)]
+            + (["--crossings"] if crossings else []) for first, count in _runs(members)]
+    if not all(Path(n).exists() for n in _member_nets(work, members, folder)):
         for cmd in cmds:
             print("junctions: python networks/family.py " + " ".join(cmd), flush=True)
             _run([str(script), *cmd], "networks/family.py " + " ".join(cmd))
-    return (_member_nets(work, FAMILY_TRAIN), _member_nets(work, FAMILY_VAL),
+    return (_member_nets(work, FAMILY_TRAIN, folder), _member_nets(work, FAMILY_VAL, folder),
             "; ".join("python networks/family.py " + " ".join(c) for c in cmds))
 
 
@@ -287,6 +326,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
     from .collect import sites
     work = Path(args.work)
     train_nets, val_nets, fam_cmd = _family_nets(work)
+    train_x_nets, val_x_nets, fam_x_cmd = _family_nets(work, crossings=True) if FAMILY_REACTIVE_COLLECT else ([], [], "")
     city_nets, city_cmds = _cities(work, FAMILY_CITIES, "train")
     val_city_nets, val_city_cmds = _cities(work, FAMILY_VAL_CITIES, "val")
     data = Path(args.data) if args.data else work / default_data_name()
@@ -294,17 +334,21 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
     train_nets += [_relative(REPO / n) for n in FAMILY_EXTRA_NETS]
     prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL),
                          "extra_train_nets": list(FAMILY_EXTRA_NETS), "train_cities": city_cmds,
-                         "validation_cities": val_city_cmds}
+                         "validation_cities": val_city_cmds, "crossings": fam_x_cmd}
     parts = [_dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT
                       + ["--workers", str(args.jobs), "--quiet"])]
     if city_nets:
         parts.append(_dataset(city_data, ["--out", str(city_data), "--net", *city_nets] + FAMILY_CITY_COLLECT
                               + ["--workers", str(args.jobs), "--quiet"]))
+    reactive_data = work / reactive_data_name()
+    if train_x_nets:
+        parts.append(_dataset(reactive_data, ["--out", str(reactive_data), "--net", *train_x_nets]
+                              + FAMILY_REACTIVE_COLLECT + ["--workers", str(args.jobs), "--quiet"]))
     prov["dataset"] = parts[0] if len(parts) == 1 else {
         "command": "; ".join(p["command"] for p in parts), "sha256": [p["sha256"] for p in parts],
         "steps": sum(p["steps"] for p in parts), "collect_wall_s": round(sum(p["collect_wall_s"] or 0.0 for p in parts), 1),
         "parts": parts}
-    datas = [data, city_data] if city_nets else [data]
+    datas = [data] + ([city_data] if city_nets else []) + ([reactive_data] if train_x_nets else [])
     val_sites = sites(val_city_nets, ["all"], "all", CITY_VAL_SAMPLE, 0) if val_city_nets else []
     prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
                           + f" --trials {args.val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
@@ -314,9 +358,15 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
                                         f"--trials {CITY_VAL_TRIALS} --seed 0")
         prov["validation"]["choice"] = ("highest val_success over the members' and the cities' trials together; "
                                         "ties: lower seed")
+    reactive_sites = sites(val_x_nets, None, "all") if val_x_nets else []
+    if reactive_sites:
+        prov["validation"]["reactive"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_x_nets)
+                                          + f" --tier reactive --ego-approach all --trials {REACTIVE_VAL_TRIALS} --seed 0")
+        prov["validation"]["choice"] = ("highest val_success: the mean of the paper tier's success (the members' and "
+                                        "the cities' trials together) and the reactive tier's; ties: lower seed")
     keys = [(n, s) for n in names for s in FAMILY_SEEDS]
-    jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS)
-            for n, s in keys]
+    jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS,
+             reactive_sites) for n, s in keys]
     print(f"training and scoring {len(jobs)} candidates ({args.jobs} at a time)", flush=True)
     with ProcessPoolExecutor(args.jobs, mp_context=get_context("spawn")) as pool:
         rows = list(pool.map(_candidate, jobs))

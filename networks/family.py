@@ -22,6 +22,11 @@ be played (:func:`sumo_bridge.scenes.scene_fit`); otherwise the next draw of the
 generator is taken. Each member is written by ``networks/author.py``'s own builder
 (plain XML, the net, ``params.json``). The test junction and ``networks/skew`` are never
 members: they stay the held-out evaluation.
+
+``--crossings`` builds the same draws with sidewalks and a zebra crossing over every arm
+(``networks/author.py new --crossings``), for pedestrian traffic; a draw whose crossing
+version is not accepted gives way to the next draw, so such a member may differ from its
+plain twin (the builder says so in ``params.json``, which records every parameter).
 """
 from __future__ import annotations
 
@@ -71,8 +76,9 @@ def accepted(net: Path) -> str:
     return "" if cmds else "no movement from the ego's approach"
 
 
-def member(seed: int, k: int, out: Path, made_by: str) -> Path:
-    """Build family member ``k``: the first accepted draw of its generator."""
+def member(seed: int, k: int, out: Path, made_by: str, crossings: bool = False) -> Path:
+    """Build family member ``k``: the first accepted draw of its generator; with
+    ``crossings``, the same draws with a zebra crossing over every arm."""
     rng = np.random.default_rng([seed, k])
     name = f"family-{seed}-{k:03d}"
     for _ in range(MAX_DRAWS):
@@ -80,6 +86,8 @@ def member(seed: int, k: int, out: Path, made_by: str) -> Path:
             p = validate(draw(rng))
         except ConfigError:
             continue
+        if crossings:
+            p["crossings"] = True
         net = make(name, p, out / name, made_by)
         if not accepted(net):
             return net
@@ -94,6 +102,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="family seed (default: 0)")
     ap.add_argument("--first", type=int, default=0, help="index of the first member (default: 0)")
     ap.add_argument("--out", default=str(HERE / "family"), help="folder of the family (default: networks/family)")
+    ap.add_argument("--crossings", action="store_true",
+                    help="sidewalks and a zebra crossing over every arm (author.py new --crossings), same draws")
     args = ap.parse_args(argv)
     if args.count < 1 or args.seed < 0 or args.first < 0:
         raise ConfigError("--count must be at least 1, --seed and --first non-negative")
@@ -107,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     check_writable(out)
     made_by = "python networks/family.py " + " ".join(argv)
     for k in range(args.first, args.first + args.count):
-        print(member(args.seed, k, out, made_by))
+        print(member(args.seed, k, out, made_by, args.crossings))
     return 0
 
 

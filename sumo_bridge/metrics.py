@@ -78,6 +78,22 @@ def summarise(rows: Iterable[dict], keys: tuple[str, ...] = GROUP_KEYS) -> list[
 
 
 # -- training seeds ------------------------------------------------------------------
+def paired_difference(a: list[float], b: list[float], z: float = Z95) -> tuple[float, float, float]:
+    """Mean of ``a[i] - b[i]`` over paired items (the same trial seeds played by two
+    methods; each item a success rate in [0, 1], e.g. one trial's outcome averaged over a
+    model's training seeds) and its normal-approximation 95 % interval, all in percentage
+    points. One pair: the interval is the difference itself widened to [-100, 100]."""
+    if len(a) != len(b) or not a:
+        raise ValueError(f"need two equally long, non-empty lists, got {len(a)} and {len(b)}")
+    d = [x - y for x, y in zip(a, b)]
+    m = sum(d) / len(d)
+    if len(d) < 2:
+        return (100.0 * m, -100.0, 100.0)
+    sd = math.sqrt(sum((x - m) ** 2 for x in d) / (len(d) - 1))
+    half = z * sd / math.sqrt(len(d))
+    return (100.0 * m, 100.0 * (m - half), 100.0 * (m + half))
+
+
 def split_seed(name: str) -> tuple[str, int] | None:
     """``(recipe, seed)`` of a name ``<recipe>-s<seed>`` (a checkpoint's stem or a results
     folder, as ``gcil.ship`` and the recipe scripts name them); None for any other name."""

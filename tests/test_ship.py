@@ -54,6 +54,9 @@ def tiny_ship(tmp_path_factory):
                                                 "--episodes", "1", "--seed", "0"])
     patch.setattr(ship, "CITY_VAL_SAMPLE", 1)
     patch.setattr(ship, "CITY_VAL_TRIALS", 1)
+    patch.setattr(ship, "FAMILY_REACTIVE_COLLECT", ["--episodes", "1", "--seed", "0", "--agent-mode", "right-of-way",
+                                                    "--flow", "100", "--pedestrians", "60"])
+    patch.setattr(ship, "REACTIVE_VAL_TRIALS", 1)
     args = ["--set", "family", "--work", str(root / "work"), "--out", str(root / "out"), "--only", "nn-cil",
             "--iterations", "20", "--val-trials", "1", "--jobs", "2"]
     assert ship.main(args) == 0
@@ -76,15 +79,27 @@ def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_sh
     assert "family-0-000" in prov["dataset"]["command"] and "family-0-001" not in prov["dataset"]["command"]
     # the city demonstrations beside the members', recorded part by part; a validation city chooses too
     assert [Path(x["command"].split("--out ")[1].split()[0]).name for x in prov["dataset"]["parts"]] == \
-        [ship.default_data_name(), ship.city_data_name()]
+        [ship.default_data_name(), ship.city_data_name(), ship.reactive_data_name()]
+    # the reactive demonstrations play on the training member's twin with zebra crossings; its
+    # validation twin scores every candidate in the reactive tier too, and the choice weighs both tiers
+    reactive = prov["dataset"]["parts"][2]["command"]
+    assert "family-crossings/family-0-000" in reactive and "--agent-mode right-of-way" in reactive
+    assert "--pedestrians 60" in reactive and "family-0-001" not in reactive
+    assert "family-crossings/family-0-001" in prov["validation"]["reactive"] and "--tier reactive" in \
+        prov["validation"]["reactive"]
+    twin = root / "work" / "family-crossings" / "family-0-000" / "family-0-000.net.xml"
+    assert 'function="crossing"' in twin.read_text() and 'function="crossing"' not in (root / "work" / "family" / "family-0-000" /
+                                                                     "family-0-000.net.xml").read_text()
     assert "city-rand-s3" in prov["dataset"]["command"] and prov["dataset"]["sha256"] == \
         [x["sha256"] for x in prov["dataset"]["parts"]] == p["dataset_sha256"]
     assert "city-rand-s4" in prov["validation"]["cities"]
     for c in p["candidates"]:
         v = c["validation"]
         assert v["val_trials"] == v["members"]["val_trials"] + v["cities"]["val_trials"] and v["cities"]["val_trials"]
+        assert v["reactive"]["val_trials"] > 0 and v["val_success"] == \
+            round((v["paper_success"] + v["reactive"]["val_success"]) / 2, 2)
     assert prov["dataset"]["collect_wall_s"] > 0 and p["cost_s"] >= sum(c["train_wall_s"] for c in p["candidates"])
-    assert "--features conflict" in p["command"] and p["torch_threads"] == 1
+    assert f"--features {ship.FAMILY_FEATURES}" in p["command"] and p["torch_threads"] == 1
 
 
 def test_ship_family_reuses_finished_candidates_and_retrains_a_changed_recipe(tiny_ship):
