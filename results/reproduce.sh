@@ -77,7 +77,27 @@ for spec in "test reactive" "skew reactive_skew" "zebra reactive_zebra"; do
 done
 $PY -m evaluation.tierbench --net networks/zebra/zebra.net.xml --trials 20 --policy expert gcil blind \
     > results/reactive_zebra/tierbench.txt
- benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
+# every model, each of its three training seeds, in the reactive tier at 200 trials per scene (50 per approach) on
+# the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
+# --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set family --jobs 2` makes them)
+W=${SHIP_WORK:-data/ship-family}
+if [ -f "$W/gcil-unweighted-s2.pt" ]; then
+  fresh reactive_seeds; mkdir -p results/reactive_seeds
+  for m in gcil nn-cil set-cil attn-cil gcil-fully-connected gcil-star gcil-unweighted; do
+    case $m in gcil-*) kind=gcil ;; *) kind=$m ;; esac
+    for s in 0 1 2; do
+      $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method $kind \
+         --checkpoint "$W/$m-s$s.pt" --no-traces --out "results/reactive_seeds/$m-s$s" > /dev/null
+    done
+  done
+  $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method expert blind --no-traces \
+     --out results/reactive_seeds/rules > /dev/null
+  $PY evaluation/versus.py results/reactive_seeds/*-s? results/reactive_seeds/rules \
+      --csv results/reactive_seeds/versus.csv --out results/reactive_seeds/versus.md
+else
+  echo "results/reactive_seeds kept: no gcil.ship candidates in $W" >&2
+fi
+for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
   $PY evaluation/plots.py "results/$d" > /dev/null

@@ -193,3 +193,14 @@ def test_no_code_or_doc_points_outside_the_repository():
     bad = [f"{p.relative_to(REPO)}: {w}" for p in files for w in ("SPEC", "SUMO_NOTES", "STYLE.md", "../shared")
            if w in p.read_text()]
     assert not bad, bad
+
+
+def test_every_shell_script_parses():
+    """``bash -n`` on every script the project ships (results/reproduce.sh, .ci/run): a broken
+    line there is found here, not after an hour of regenerating results."""
+    import subprocess
+    scripts = [p for p in (REPO / "results").rglob("*.sh")] + [REPO / ".ci" / "run"]
+    assert scripts
+    for s in scripts:
+        res = subprocess.run(["bash", "-n", str(s)], capture_output=True, text=True, timeout=30)
+        assert res.returncode == 0, f"{s.relative_to(REPO)}: {res.stderr.strip()}"
