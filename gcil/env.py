@@ -155,18 +155,29 @@ OBSERVATIONS = ("dict", "flat")
 
 def feature_scales(features: str) -> tuple[np.ndarray, np.ndarray]:
     """(ego row scale, agent row scale) of ``features``: those a shipped G-CIL checkpoint
-    of that feature set was trained with (the per-column scales the models divide by; read
-    as data, ``weights_only``); a one-line error where no shipped set has one."""
+    was trained with (the per-column scales the models divide by; read as data,
+    ``weights_only``), of that feature set or else of one that extends it (its ego and
+    agent blocks begin with this set's, so its rows begin with this set's columns: the
+    ``conflict`` scales are the first columns of a ``rules`` checkpoint's); a one-line
+    error where no shipped set has either."""
     from .checkpoint import load
     from .shipped import CHECKPOINT_SETS, shipped_checkpoint
-    fs, known = feature_set(features), []
+    fs, known, wider = feature_set(features), [], None
     for name in CHECKPOINT_SETS:
         model, _ = load(shipped_checkpoint("gcil", name))
-        if model.features.name == fs.name:
-            return model.ego_scale.numpy().astype(np.float32), model.agent_scale.numpy().astype(np.float32)
-        known.append(repr(model.features.name))
-    raise ConfigError(f"no shipped checkpoint was trained on feature set {fs.name!r}, so observation='flat' has no "
-                      f"scales for it; use observation='dict', or features {' or '.join(known)}")
+        ego, agent = model.ego_scale.numpy().astype(np.float32), model.agent_scale.numpy().astype(np.float32)
+        have = model.features
+        if have.name == fs.name:
+            return ego, agent
+        if wider is None and have.ego_blocks[:len(fs.ego_blocks)] == fs.ego_blocks \
+                and have.agent_blocks[:len(fs.agent_blocks)] == fs.agent_blocks:
+            wider = ego[:fs.ego_width], agent[:fs.agent_width]
+        known.append(repr(have.name))
+    if wider is not None:
+        return wider
+    raise ConfigError(f"no shipped checkpoint was trained on feature set {fs.name!r} or one extending it, so "
+                      f"observation='flat' has no scales for it; use observation='dict', or features "
+                      f"{' or '.join(known)}")
 
 
 def flatten_observation(d: dict, ego_scale: np.ndarray, agent_scale: np.ndarray) -> np.ndarray:

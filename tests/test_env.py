@@ -346,8 +346,15 @@ def test_the_flat_observation_is_the_dict_one_scaled_and_passes_the_checkers():
     normed.close()
     with pytest.raises(ConfigError, match="unknown observation 'vector'"):
         E.JunctionEnv(observation="vector")
-    with pytest.raises(ConfigError, match="no shipped checkpoint was trained on feature set 'route'"):
-        E.JunctionEnv(observation="flat", features="route")
+    # a set no shipped checkpoint has takes the first columns of one that extends it
+    from gcil.checkpoint import load
+    from gcil.shipped import shipped_checkpoint
+    full_ego, full_agent = E.feature_scales(load(shipped_checkpoint("gcil"))[0].features.name)
+    part_ego, part_agent = E.feature_scales("route")
+    fs = E.feature_set("route")
+    assert len(part_agent) == fs.agent_width < len(full_agent) and len(part_ego) == fs.ego_width
+    np.testing.assert_array_equal(part_agent, full_agent[:fs.agent_width])
+    np.testing.assert_array_equal(part_ego, full_ego[:fs.ego_width])
 
 
 def test_stable_baselines3_trains_on_the_flat_env_and_its_model_plays_in_the_benchmark_loop():
@@ -379,3 +386,10 @@ def test_stable_baselines3_trains_on_the_flat_env_and_its_model_plays_in_the_ben
     env.close()
     venv.close()
     assert (ref.outcome, ref.steps) == (info["outcome"], steps)
+
+
+def test_flat_scales_of_a_set_no_shipped_checkpoint_covers_are_refused_in_one_line(monkeypatch):
+    from gcil import shipped
+    monkeypatch.setattr(shipped, "CHECKPOINT_SETS", {"paper": shipped.CHECKPOINT_SETS["paper"]})
+    with pytest.raises(ConfigError, match="no shipped checkpoint was trained on feature set 'route' or one extending"):
+        E.JunctionEnv(observation="flat", features="route")
