@@ -60,7 +60,7 @@ def test_projecting_all_points_at_once_equals_one_by_one():
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
 def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
     """Both sets: the paper's G-CIL (fused gcil_act), the family's with a node encoder,
-    sum aggregation and the conflict features (gcil_act_encoded), NN-CIL and Set-CIL."""
+    sum aggregation and the recipe's agent features (gcil_act_encoded), NN-CIL and Set-CIL."""
     from gcil._fast import NO_EXTRA, observe
     pol = make_policy(kind, checkpoint_set=checkpoint_set)
     route_on, conflict_on = bool(pol.features.ego_blocks), bool(pol.features.agent_blocks)
@@ -73,7 +73,7 @@ def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
                         rng.uniform(-0.2, 0.2), rng.uniform(-40, 40), rng.uniform(-40, 40), 8.0])
         agents = np.column_stack([rng.uniform(-40, 40, (n, 2)), rng.uniform(-math.pi, math.pi, n), rng.uniform(0, 12, n)])
         route = rng.uniform(-20, 20, 10) if route_on else np.zeros(0)
-        extra = rng.uniform(-20, 20, (n, 7)) if conflict_on else NO_EXTRA
+        extra = rng.uniform(-20, 20, (n, pol.features.agent_extra_width)) if conflict_on else NO_EXTRA
         xe, xa, pos = observe(ego, agents)
         np.testing.assert_allclose(xe, F.ego_features(*ego[:5], tuple(ego[5:7]), ego[7]), rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(xa, F.agent_features(*ego[:5], agents), rtol=1e-12, atol=1e-12)
