@@ -368,7 +368,9 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
     jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS,
              reactive_sites) for n, s in keys]
     print(f"training and scoring {len(jobs)} candidates ({args.jobs} at a time)", flush=True)
-    with ProcessPoolExecutor(args.jobs, mp_context=get_context("spawn")) as pool:
+    # one process per candidate: a worker kept for the next training keeps the last one's memory (two such
+    # workers, about 13 GB each with the reactive data's 22 agent slots, were killed on a 24 GB machine)
+    with ProcessPoolExecutor(args.jobs, mp_context=get_context("spawn"), max_tasks_per_child=1) as pool:
         rows = list(pool.map(_candidate, jobs))
     for n in names:
         cands = [r for (name, _), r in zip(keys, rows) if name == n]
