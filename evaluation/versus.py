@@ -21,7 +21,8 @@ from the first folder that played them. Folders are grouped by their tier and ju
   excludes 0.
 
 Below each section's table, per density: the best model and the models whose pooled
-intervals overlap the best one's (not told apart at these trial counts). ``--csv`` writes
+intervals overlap the best one's (not told apart at these trial counts). ``--by-approach`` makes one section per ego
+approach (in the reactive tier the major and the minor road are different tasks). ``--csv`` writes
 the rows as data. Error trials (could not be played) are left out, as everywhere.
 """
 from __future__ import annotations
@@ -38,7 +39,7 @@ from sumo_bridge.errors import ConfigError
 from sumo_bridge.metrics import paired_difference, split_seed, spread, summarise_group
 from sumo_bridge.vocabulary import DENSITIES
 
-CSV_FIELDS = ("tier", "net", "density", "model", "seeds", "seed_rates", "n", "success_rate", "success_lo",
+CSV_FIELDS = ("tier", "net", "approach", "density", "model", "seeds", "seed_rates", "n", "success_rate", "success_lo",
               "success_hi", "collision_rate", "nav_time_mean_s", "reference", "diff", "diff_lo", "diff_hi",
               "apart", "paired_significant")
 
@@ -49,8 +50,9 @@ def model_label(row: dict) -> str:
     return row["method"] if g in ("", "n-close") else f"{row['method']}[{g}]"
 
 
-def gather(folders: list[str]) -> dict:
-    """(tier, net) -> model -> {seed: [trial rows]} of the folders (see the module docstring)."""
+def gather(folders: list[str], by_approach: bool = False) -> dict:
+    """(tier, net) -> model -> {seed: [trial rows]} of the folders (see the module docstring);
+    with ``by_approach`` one section per ego approach, (tier, net, approach)."""
     out: dict = {}
     for f in folders:
         run = R.open_run(f)
@@ -59,12 +61,12 @@ def gather(folders: list[str]) -> dict:
         seed = f"s{named[1]}" if named else Path(f).resolve().name
         rule_based = {m["method"] for m in cfg.get("methods", []) if not m.get("checkpoint")}
         where = (cfg.get("tier", "paper"), Path(cfg.get("net", "?")).name.removesuffix(".net.xml"))
-        section = out.setdefault(where, {})
         mine: dict = {}
         for r in run.trials:
-            mine.setdefault(model_label(r), []).append(r)
-        for model, rows in mine.items():
-            seeds = section.setdefault(model, {})
+            mine.setdefault((r.get("approach", "") if by_approach else None, model_label(r)), []).append(r)
+        for (approach, model), rows in mine.items():
+            key = where + (approach,) if by_approach else where
+            seeds = out.setdefault(key, {}).setdefault(model, {})
             if rows[0]["method"] in rule_based:
                 if not seeds:
                     seeds["-"] = rows
@@ -133,10 +135,11 @@ def _fmt(x: float, digits: int = 1) -> str:
 
 def markdown(sections: dict, reference: str) -> tuple[str, list[dict]]:
     out, data = [], []
-    for (tier, net), section in sections.items():
+    for key, section in sections.items():
+        tier, net = key[:2]
         dens = [d for d in DENSITIES if any(r["density"] == d for seeds in section.values() for rs in seeds.values()
                                             for r in rs)]
-        out += [f"## {tier} tier, {net}", "",
+        out += [f"## {tier} tier, {net}" + (f", approach {key[2]}" if len(key) > 2 else ""), "",
                 f"| density | model | seeds | per seed | pooled [95 % CI] | collision | nav time (s) | "
                 f"vs {reference} (paired) | |", "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
         verdicts = []
@@ -149,7 +152,7 @@ def markdown(sections: dict, reference: str) -> tuple[str, list[dict]]:
                            f"{spread(r['seed_rates']) if r['seeds'] > 1 else '-'} | "
                            f"{_fmt(r['success_rate'])} [{_fmt(r['success_lo'], 0)}-{_fmt(r['success_hi'], 0)}] | "
                            f"{_fmt(r['collision_rate'])} | {_fmt(r['nav_time_mean_s'])} | {vs} | {marks} |")
-                data.append({"tier": tier, "net": net, **r, "seed_rates": " ".join(f"{x:.2f}" for x in r["seed_rates"])})
+                data.append({"tier": tier, "net": net, "approach": key[2] if len(key) > 2 else "", **r, "seed_rates": " ".join(f"{x:.2f}" for x in r["seed_rates"])})
             scored = [r for r in rows if not math.isnan(r["success_rate"])]
             if scored:
                 best = max(scored, key=lambda r: r["success_rate"])
@@ -172,10 +175,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("dirs", nargs="+", help="benchmark folders; <recipe>-s<seed> for one training seed each")
     ap.add_argument("--reference", default="gcil", help="the model every other is compared with (default: gcil; "
                     "a graph variant as gcil[star])")
+    ap.add_argument("--by-approach", action="store_true", help="one section per ego approach (major and minor "
+                    "roads apart in the reactive tier)")
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     ap.add_argument("--csv", help="also write the rows to this CSV file")
     args = ap.parse_args(argv)
-    sections = gather(args.dirs)
+    sections = gather(args.dirs, args.by_approach)
     if not any(args.reference in s for s in sections.values()):
         known = sorted({m for s in sections.values() for m in s})
         raise ConfigError(f"--reference {args.reference!r} played in none of the folders; known: {', '.join(known)}")

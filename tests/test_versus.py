@@ -17,8 +17,10 @@ from sumo_bridge.metrics import paired_difference
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _folder(path: Path, outcomes: dict[str, list[str]], tier: str = "reactive", net: str = "networks/test/test.net.xml"):
-    """A benchmark folder: per method, one easy-forward trial per outcome (trial index = position)."""
+def _folder(path: Path, outcomes: dict[str, list[str]], tier: str = "reactive", net: str = "networks/test/test.net.xml",
+            approaches: tuple[str, ...] = ("W_in",)):
+    """A benchmark folder: per method, one easy-forward trial per outcome (trial index =
+    position; the ego's approach cycles through ``approaches``)."""
     path.mkdir(parents=True)
     methods = [{"method": m, "graph": "n-close" if m == "gcil" else "", "checkpoint": "" if m == "expert" else f"{m}.pt"}
                for m in outcomes]
@@ -29,7 +31,7 @@ def _folder(path: Path, outcomes: dict[str, list[str]], tier: str = "reactive", 
         for spec in methods:
             for t, o in enumerate(outcomes[spec["method"]]):
                 w.writerow({"method": spec["method"], "graph": spec["graph"], "density": "easy", "command": "forward",
-                            "trial": t, "junction": "C", "approach": "W_in", "seed": 100 + t, "outcome": o,
+                            "trial": t, "junction": "C", "approach": approaches[t % len(approaches)], "seed": 100 + t, "outcome": o,
                             "nav_time_s": 10.0 if o == "success" else "", "steps": 100, "net": "test", "scene": "easy-forward",
                             "collision_with": "", "collision_vclass": "", "collision_kind": "", "sumo_collision_step": "",
                             "clamped_steps": 0, "error": "", "wall_s": 0.1})
@@ -83,3 +85,15 @@ def test_two_folders_of_one_seed_and_an_unknown_reference_are_refused_in_one_lin
                           str(tmp_path / "cmp.csv")], capture_output=True, text=True, cwd=REPO, timeout=60)
     assert res.returncode == 0 and "## reactive tier, test" in out.read_text()
     assert next(csv.DictReader(open(tmp_path / "cmp.csv")))["success_rate"] == "100.0"
+
+
+def test_by_approach_gives_each_road_its_own_section(tmp_path):
+    f = _folder(tmp_path / "run-s0", {"gcil": ["success", "timeout"] * 10, "expert": ["success"] * 20},
+                approaches=("W_in", "S_in"))
+    sections = V.gather([str(f)], by_approach=True)
+    assert list(sections) == [("reactive", "test", "W_in"), ("reactive", "test", "S_in")]
+    major = {r["model"]: r for r in V.compare(sections[("reactive", "test", "W_in")], "easy", "gcil")}
+    minor = {r["model"]: r for r in V.compare(sections[("reactive", "test", "S_in")], "easy", "gcil")}
+    assert major["gcil"]["success_rate"] == 100.0 and minor["gcil"]["success_rate"] == 0.0
+    assert major["gcil"]["n"] == minor["gcil"]["n"] == minor["expert"]["n"] == 10
+    assert "## reactive tier, test, approach S_in" in V.markdown(sections, "gcil")[0]
