@@ -112,6 +112,7 @@ def compare(section: dict, density: str, reference: str) -> list[dict]:
                      "seed_rates": [x for x in per_seed if not math.isnan(x)], "n": g["n"],
                      "success_rate": g["success_rate"], "success_lo": g["success_lo"], "success_hi": g["success_hi"],
                      "collision_rate": g["collision_rate"], "nav_time_mean_s": g["nav_time_mean_s"]})
+    rows.sort(key=lambda r: (r["model"] != reference, r["seeds"] == 0, r["model"]))  # reference, learned, rule-based
     ref = next((r for r in rows if r["model"] == reference), None)
     ref_keys = _per_key(section[reference], density) if ref else {}
     for r in rows:
