@@ -322,8 +322,30 @@ def _family_nets(work: Path, crossings: bool = False) -> tuple[list[str], list[s
             "; ".join("python networks/family.py " + " ".join(c) for c in cmds))
 
 
-def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
+def _validation(prov: dict, val_trials: int, val_nets: list[str], val_city_nets: list[str],
+                val_x_nets: list[str]) -> tuple[list, list]:
+    """The validation sites of the cities and of the reactive tier (the members' crossing
+    twins, every approach); records every validation command and the choice in ``prov``."""
     from .collect import sites
+    val_sites = sites(val_city_nets, ["all"], "all", CITY_VAL_SAMPLE, 0) if val_city_nets else []
+    prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
+                          + f" --trials {val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
+    if val_sites:
+        prov["validation"]["cities"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_city_nets)
+                                        + f" --junction all --sample {CITY_VAL_SAMPLE} --ego-approach all "
+                                        f"--trials {CITY_VAL_TRIALS} --seed 0")
+        prov["validation"]["choice"] = ("highest val_success over the members' and the cities' trials together; "
+                                        "ties: lower seed")
+    reactive_sites = sites(val_x_nets, None, "all") if val_x_nets else []
+    if reactive_sites:
+        prov["validation"]["reactive"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_x_nets)
+                                          + f" --tier reactive --ego-approach all --trials {REACTIVE_VAL_TRIALS} --seed 0")
+        prov["validation"]["choice"] = ("highest val_success: the mean of the paper tier's success (the members' and "
+                                        "the cities' trials together) and the reactive tier's; ties: lower seed")
+    return val_sites, reactive_sites
+
+
+def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
     work = Path(args.work)
     train_nets, val_nets, fam_cmd = _family_nets(work)
     train_x_nets, val_x_nets, fam_x_cmd = _family_nets(work, crossings=True) if FAMILY_REACTIVE_COLLECT else ([], [], "")
@@ -349,21 +371,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
         "steps": sum(p["steps"] for p in parts), "collect_wall_s": round(sum(p["collect_wall_s"] or 0.0 for p in parts), 1),
         "parts": parts}
     datas = [data] + ([city_data] if city_nets else []) + ([reactive_data] if train_x_nets else [])
-    val_sites = sites(val_city_nets, ["all"], "all", CITY_VAL_SAMPLE, 0) if val_city_nets else []
-    prov["validation"] = {"command": "python -m gcil.validate CKPT --val-net " + " ".join(val_nets)
-                          + f" --trials {args.val_trials} --seed 0", "choice": "highest val_success; ties: lower seed"}
-    if val_sites:
-        prov["validation"]["cities"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_city_nets)
-                                        + f" --junction all --sample {CITY_VAL_SAMPLE} --ego-approach all "
-                                        f"--trials {CITY_VAL_TRIALS} --seed 0")
-        prov["validation"]["choice"] = ("highest val_success over the members' and the cities' trials together; "
-                                        "ties: lower seed")
-    reactive_sites = sites(val_x_nets, None, "all") if val_x_nets else []
-    if reactive_sites:
-        prov["validation"]["reactive"] = ("python -m gcil.validate CKPT --val-net " + " ".join(val_x_nets)
-                                          + f" --tier reactive --ego-approach all --trials {REACTIVE_VAL_TRIALS} --seed 0")
-        prov["validation"]["choice"] = ("highest val_success: the mean of the paper tier's success (the members' and "
-                                        "the cities' trials together) and the reactive tier's; ties: lower seed")
+    val_sites, reactive_sites = _validation(prov, args.val_trials, val_nets, val_city_nets, val_x_nets)
     keys = [(n, s) for n in names for s in FAMILY_SEEDS]
     jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS,
              reactive_sites) for n, s in keys]
