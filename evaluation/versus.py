@@ -51,9 +51,11 @@ def model_label(row: dict) -> str:
 
 
 def gather(folders: list[str], by_approach: bool = False) -> dict:
-    """(tier, net) -> model -> {seed: [trial rows]} of the folders (see the module docstring);
-    with ``by_approach`` one section per ego approach, (tier, net, approach)."""
+    """(sections, unfinished): (tier, net) -> model -> {seed: [trial rows]} of the folders
+    (see the module docstring; with ``by_approach`` one section per ego approach, (tier,
+    net, approach)), and the names of the folders whose run did not complete."""
     out: dict = {}
+    unfinished: list[str] = []
     for f in folders:
         run = R.open_run(f)
         cfg = run.config
@@ -75,9 +77,11 @@ def gather(folders: list[str], by_approach: bool = False) -> dict:
                 raise ConfigError(f"two folders give {model} seed {seed} in the {where[0]} tier on {where[1]} ({f} "
                                   "is the second); give one folder per training seed, named <recipe>-s<seed>")
             seeds[seed] = rows
+        if not run.finished:
+            unfinished.append(Path(f).name)
     if not any(out.values()):
         raise ConfigError("no trials in those folders; give finished benchmark folders")
-    return out
+    return out, unfinished
 
 
 def _success(rows: list[dict]) -> dict:
@@ -134,8 +138,10 @@ def _fmt(x: float, digits: int = 1) -> str:
     return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
 
-def markdown(sections: dict, reference: str) -> tuple[str, list[dict]]:
+def markdown(sections: dict, reference: str, unfinished: list[str] = ()) -> tuple[str, list[dict]]:
     out, data = [], []
+    if unfinished:
+        out += [f"Unfinished runs (their rates cover the trials played so far): {', '.join(unfinished)}.", ""]
     for key, section in sections.items():
         tier, net = key[:2]
         dens = [d for d in DENSITIES if any(r["density"] == d for seeds in section.values() for rs in seeds.values()
@@ -181,11 +187,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     ap.add_argument("--csv", help="also write the rows to this CSV file")
     args = ap.parse_args(argv)
-    sections = gather(args.dirs, args.by_approach)
+    sections, unfinished = gather(args.dirs, args.by_approach)
     if not any(args.reference in s for s in sections.values()):
         known = sorted({m for s in sections.values() for m in s})
         raise ConfigError(f"--reference {args.reference!r} played in none of the folders; known: {', '.join(known)}")
-    text, data = markdown(sections, args.reference)
+    text, data = markdown(sections, args.reference, unfinished)
     text = f"<!-- made by: python evaluation/versus.py {' '.join(argv)} -->\n\n" + text
     try:
         if args.csv:

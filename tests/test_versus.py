@@ -18,13 +18,14 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 def _folder(path: Path, outcomes: dict[str, list[str]], tier: str = "reactive", net: str = "networks/test/test.net.xml",
-            approaches: tuple[str, ...] = ("W_in",)):
+            approaches: tuple[str, ...] = ("W_in",), finished: bool = True):
     """A benchmark folder: per method, one easy-forward trial per outcome (trial index =
     position; the ego's approach cycles through ``approaches``)."""
     path.mkdir(parents=True)
     methods = [{"method": m, "graph": "n-close" if m == "gcil" else "", "checkpoint": "" if m == "expert" else f"{m}.pt"}
                for m in outcomes]
-    (path / "run.json").write_text(json.dumps({"config": {"tier": tier, "net": net, "methods": methods}}))
+    (path / "run.json").write_text(json.dumps({"config": {"tier": tier, "net": net, "methods": methods},
+                                               "finished": finished}))
     with open(path / "trials.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=TRIAL_FIELDS)
         w.writeheader()
@@ -54,8 +55,8 @@ def test_seeds_pool_pair_and_mark_models_apart(tmp_path):
     s1 = _folder(tmp_path / "run-s1", {"gcil": ["success"] * 50 + ["timeout"] * 10,
                                        "nn-cil": ["collision"] * 30 + ["success"] * 29 + ["error"],
                                        "expert": ["collision"] * n})  # a rule-based driver counts once
-    sections = V.gather([str(s0), str(s1)])
-    assert list(sections) == [("reactive", "test")]
+    sections, unfinished = V.gather([str(s0), str(s1)])
+    assert list(sections) == [("reactive", "test")] and unfinished == []
     rows = {r["model"]: r for r in V.compare(sections[("reactive", "test")], "easy", "gcil")}
     g, nn, ex = rows["gcil"], rows["nn-cil"], rows["expert"]
     assert g["seeds"] == 2 and g["seed_rates"] == pytest.approx([100.0, 50 / 60 * 100])
@@ -90,10 +91,19 @@ def test_two_folders_of_one_seed_and_an_unknown_reference_are_refused_in_one_lin
 def test_by_approach_gives_each_road_its_own_section(tmp_path):
     f = _folder(tmp_path / "run-s0", {"gcil": ["success", "timeout"] * 10, "expert": ["success"] * 20},
                 approaches=("W_in", "S_in"))
-    sections = V.gather([str(f)], by_approach=True)
+    sections, _ = V.gather([str(f)], by_approach=True)
     assert list(sections) == [("reactive", "test", "W_in"), ("reactive", "test", "S_in")]
     major = {r["model"]: r for r in V.compare(sections[("reactive", "test", "W_in")], "easy", "gcil")}
     minor = {r["model"]: r for r in V.compare(sections[("reactive", "test", "S_in")], "easy", "gcil")}
     assert major["gcil"]["success_rate"] == 100.0 and minor["gcil"]["success_rate"] == 0.0
     assert major["gcil"]["n"] == minor["gcil"]["n"] == minor["expert"]["n"] == 10
     assert "## reactive tier, test, approach S_in" in V.markdown(sections, "gcil")[0]
+
+
+def test_an_unfinished_run_is_named_above_the_tables(tmp_path):
+    done = _folder(tmp_path / "a-s0", {"gcil": ["success"] * 4})
+    part = _folder(tmp_path / "a-s1", {"gcil": ["success"]}, finished=False)
+    sections, unfinished = V.gather([str(done), str(part)])
+    assert unfinished == ["a-s1"]
+    text = V.markdown(sections, "gcil", unfinished)[0]
+    assert text.startswith("Unfinished runs (their rates cover the trials played so far): a-s1.")
