@@ -94,6 +94,8 @@ if [ -f "$W/gcil-unweighted-s2.pt" ]; then
      --out results/reactive_seeds/rules > /dev/null
   $PY evaluation/versus.py results/reactive_seeds/*-s? results/reactive_seeds/rules \
       --csv results/reactive_seeds/versus.csv --out results/reactive_seeds/versus.md
+  $PY evaluation/versus.py results/reactive_seeds/*-s? results/reactive_seeds/rules --by-approach \
+      --out results/reactive_seeds/versus_by_approach.md
 else
   echo "results/reactive_seeds kept: no gcil.ship candidates in $W" >&2
 fi
