@@ -159,7 +159,8 @@ def markdown(sections: dict, reference: str, unfinished: list[str] = ()) -> tupl
                            f"{spread(r['seed_rates']) if r['seeds'] > 1 else '-'} | "
                            f"{_fmt(r['success_rate'])} [{_fmt(r['success_lo'], 0)}-{_fmt(r['success_hi'], 0)}] | "
                            f"{_fmt(r['collision_rate'])} | {_fmt(r['nav_time_mean_s'])} | {vs} | {marks} |")
-                data.append({"tier": tier, "net": net, "approach": key[2] if len(key) > 2 else "", **r, "seed_rates": " ".join(f"{x:.2f}" for x in r["seed_rates"])})
+                data.append({"tier": tier, "net": net, "approach": key[2] if len(key) > 2 else "", **r,
+                             "seed_rates": " ".join(f"{x:.2f}" for x in r["seed_rates"])})
             scored = [r for r in rows if not math.isnan(r["success_rate"])]
             if scored:
                 best = max(scored, key=lambda r: r["success_rate"])

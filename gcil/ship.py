@@ -163,16 +163,18 @@ def default_data_name() -> str:
 def city_data_name() -> str:
     """The city dataset's file name in ``--work``: named by the cities and their collection
     options, so a changed recipe never reuses another's demonstrations."""
+    return _keyed(f"cities{len(FAMILY_CITIES)}", [FAMILY_CITIES, FAMILY_CITY_COLLECT, FAMILY_FEATURES])
+
+
+def _keyed(stem: str, key) -> str:
+    """``<stem>-<first 8 hex of the SHA-256 of key as JSON>.npz``."""
     import hashlib
-    key = json.dumps([FAMILY_CITIES, FAMILY_CITY_COLLECT, FAMILY_FEATURES])
-    return f"cities{len(FAMILY_CITIES)}-{hashlib.sha256(key.encode()).hexdigest()[:8]}.npz"
+    return f"{stem}-{hashlib.sha256(json.dumps(key).encode()).hexdigest()[:8]}.npz"
 
 
 def reactive_data_name() -> str:
     """The reactive dataset's file name in ``--work``: named by its members and collection options."""
-    import hashlib
-    key = json.dumps([FAMILY_TRAIN, FAMILY_REACTIVE_COLLECT, FAMILY_FEATURES])
-    return f"family{len(FAMILY_TRAIN)}x-reactive-{hashlib.sha256(key.encode()).hexdigest()[:8]}.npz"
+    return _keyed(f"family{len(FAMILY_TRAIN)}x-reactive", [FAMILY_TRAIN, FAMILY_REACTIVE_COLLECT, FAMILY_FEATURES])
 
 
 def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:
