@@ -372,28 +372,48 @@ def _relative_net(net: str) -> str:
         return str(Path(net).resolve())
 
 
-def _checked(args) -> Path:
-    """The output path, once every option is valid (each bad one: a one-line error)."""
-    from sumo_bridge.config import TrialConfig, check_agent_mode
+def add_traffic_options(ap: argparse.ArgumentParser) -> None:
+    """The episodes' traffic: how agents treat the ego, violators, flows and pedestrians
+    (read back by :func:`traffic_config`)."""
+    ap.add_argument("--agent-mode", default="follow",
+                    help="follow (default: agents follow the ego on a lane), paper (they ignore it everywhere) or "
+                         "right-of-way (they treat it as any vehicle: the benchmark's reactive tier)")
+    ap.add_argument("--violators", type=float, default=0.0,
+                    help="with --agent-mode right-of-way: the probability that an agent ignores the ego's right of "
+                         "way (default: 0)")
+    ap.add_argument("--flow", type=float, default=0.0,
+                    help="vehicles per hour arriving on every arm through each episode (default: 0, the scene's "
+                         "agents only)")
+    ap.add_argument("--pedestrians", type=float, default=0.0,
+                    help="pedestrians per hour at every zebra crossing (default: 0)")
 
-    from .parallel import check_executor
-    check_executor(args.executor, args.workers, args.address)
-    from sumo_bridge.expert import ExpertConfig
-    ExpertConfig(intent=args.expert_intent)  # an unknown intent: one line before anything runs
-    from sumo_bridge.scenes import get_scene
+
+def traffic_config(args):
+    """The :class:`~sumo_bridge.config.TrialConfig` of :func:`add_traffic_options`' options;
+    a bad one: a one-line error naming it."""
+    from sumo_bridge.config import MAX_FLOW_VPH, TrialConfig, check_agent_mode
     check_agent_mode(args.agent_mode)
     if not 0.0 <= args.violators <= 1.0:
         raise GcilError(f"--violators must be a probability in [0, 1], got {args.violators:g}")
     if args.violators and args.agent_mode != "right-of-way":
         raise GcilError("--violators needs --agent-mode right-of-way (in the other modes every agent ignores the "
                         "ego at the junction)")
-    from sumo_bridge.config import MAX_FLOW_VPH
     if not 0.0 <= args.flow <= MAX_FLOW_VPH:
         raise GcilError(f"--flow must be 0-{MAX_FLOW_VPH:.0f} vehicles per hour and arm, got {args.flow:g}")
     if not 0.0 <= args.pedestrians <= MAX_FLOW_VPH:
         raise GcilError(f"--pedestrians must be 0-{MAX_FLOW_VPH:.0f} per hour and crossing, got {args.pedestrians:g}")
-    TrialConfig(agent_mode=args.agent_mode, violators=args.violators, flow_vph=args.flow,
-                pedestrians_ph=args.pedestrians)
+    return TrialConfig(agent_mode=args.agent_mode, violators=args.violators, flow_vph=args.flow,
+                       pedestrians_ph=args.pedestrians)
+
+
+def _checked(args) -> Path:
+    """The output path, once every option is valid (each bad one: a one-line error)."""
+    from .parallel import check_executor
+    check_executor(args.executor, args.workers, args.address)
+    from sumo_bridge.expert import ExpertConfig
+    ExpertConfig(intent=args.expert_intent)  # an unknown intent: one line before anything runs
+    from sumo_bridge.scenes import get_scene
+    traffic_config(args)
     if args.episodes < 1:
         raise GcilError("--episodes must be at least 1")
     if args.seed < 0:
@@ -441,17 +461,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-prob", type=float, default=0.0,
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
-    ap.add_argument("--agent-mode", default="follow",
-                    help="follow (default: agents follow the ego on a lane), paper (they ignore it everywhere) or "
-                         "right-of-way (they treat it as any vehicle: the benchmark's reactive tier)")
-    ap.add_argument("--violators", type=float, default=0.0,
-                    help="with --agent-mode right-of-way: the probability that an agent ignores the ego's right of "
-                         "way (default: 0)")
-    ap.add_argument("--flow", type=float, default=0.0,
-                    help="vehicles per hour arriving on every arm through each episode (default: 0, the scene's "
-                         "agents only)")
-    ap.add_argument("--pedestrians", type=float, default=0.0,
-                    help="pedestrians per hour at every zebra crossing (default: 0)")
+    add_traffic_options(ap)
     ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
                     "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
     add_parallel_options(ap, "episodes", 1)

@@ -1,27 +1,36 @@
 """DAgger: roll out the learner, let the expert label every state it visits, aggregate, retrain.
 
-    python -m gcil.dagger --data data/family.npz --net NET... --val-net NET... --out runs/dagger
+    python -m gcil.dagger --data data/family.npz... --net NET... --val-net NET... --out runs/dagger
                           [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
                           [--episodes 10] [--random-scenes 30] [--leader-prob 0] [--train-iterations 6000]
                           [--val-trials 10] [--seed 0] [--resume] [--workers 2] [--executor ray]
                           [--init CKPT] [--eval-every N]
+                          [--ego-approach all] [--agent-mode right-of-way --violators 0.3 --flow 150
+                           --pedestrians 60] [--val-tier reactive] [--val-ego-approach all]
 
-Iteration 0 trains on ``--data`` (expert demonstrations), or is ``--init CKPT``, a
-checkpoint ``gcil.train`` made from that very file with this model recipe (checked: the
-dataset's SHA-256, the model kind, feature set, graph and recipe options), so DAgger can
-continue a shipped recipe's training instead of repeating it. Iteration ``i >= 1`` drives
+Iteration 0 trains on ``--data`` (expert demonstrations; several files are trained on as
+one, in the order given, as ``gcil.train`` does), or is ``--init CKPT``, a checkpoint
+``gcil.train`` made from those very files with this model recipe (checked: the datasets'
+SHA-256, the model kind, feature set, graph and recipe options), so DAgger can continue a
+shipped recipe's training instead of repeating it. Iteration ``i >= 1`` drives
 every training episode with the mixture ``pi_i``: at each step the expert with
 probability ``beta ** i``, else the policy of iteration ``i - 1``; every visited state is
 labelled with the expert's action there (the expert acts on the current observation
 only, so it can label any state). The episodes play ``--scenes`` (default: the three
 training scenes) ``--episodes`` times and ``--random-scenes`` sampled scenes on every
 ``--net`` (``--leader-prob`` of them with a slower leader in front of the ego, as in
-``gcil.collect``), with trial seeds that differ per iteration. The new states join the
+``gcil.collect``), with trial seeds that differ per iteration. The rollouts' traffic and
+places take ``gcil.collect``'s options: ``--agent-mode right-of-way --violators P --flow
+VPH --pedestrians PH`` (the benchmark's reactive traffic: agents that yield to the ego,
+some that do not, vehicles and people that keep coming) and ``--ego-approach all`` (every
+approach of every junction is the ego's). The new states join the
 aggregate and the model is retrained on all of it from scratch (same seed).
 
 After every iteration the checkpoint is scored in closed loop on ``--val-net`` (the test
-scenes that fit each validation junction, ``--val-trials`` seeds each); those
-junctions must not be the test junction or ``networks/skew`` (held out, refused).
+scenes that fit each validation junction, ``--val-trials`` seeds each) in the traffic
+of ``--val-tier`` (``paper``, the default, or ``reactive``: the benchmark's tiers), from
+every approach with ``--val-ego-approach all``; those junctions must not be the test
+junction or ``networks/skew`` (held out, refused).
 Written in ``--out``: ``data-<i>.npz`` (the aggregate), ``iter-<i>.pt`` (with its
 training curve), ``dagger.csv`` (a row per iteration, appended as it finishes),
 ``dagger.png`` and ``best.pt`` (the iteration with the best validation success).
@@ -93,15 +102,15 @@ class MixtureFactory:
 
 def _rollouts(args, prev_ckpt: Path, beta: float, i: int) -> dict:
     """Arrays of iteration ``i``'s on-policy episodes, labelled by the expert."""
-    from sumo_bridge.config import EgoConfig, TrialConfig
+    from sumo_bridge.config import EgoConfig
     from sumo_bridge.scenes import get_scene
 
-    from .collect import _episodes, record
-    ego_cfg, trial_cfg = EgoConfig(), TrialConfig()
+    from .collect import _episodes, record, sites, traffic_config
+    ego_cfg, trial_cfg = EgoConfig(), traffic_config(args)
     presets = [get_scene(s) for s in args.scenes]
     # trial seeds of iteration i: disjoint blocks, so every iteration meets new traffic
-    plan = list(_episodes(args.net, presets, args.episodes, args.seed + 100_000 * i, args.random_scenes,
-                          args.leader_prob))
+    plan = list(_episodes(sites(args.net, None, args.ego_approach), presets, args.episodes,
+                          args.seed + 100_000 * i, args.random_scenes, args.leader_prob))
     from sumo_bridge.expert import ExpertConfig
     mixture = MixtureFactory(str(prev_ckpt), beta, args.seed, i, ego_cfg, ExpertConfig(intent=args.expert_intent))
     data, _ = record(plan, mixture, ego_cfg, trial_cfg, progress=not args.quiet, desc=f"dagger {i}",
@@ -148,10 +157,10 @@ def check_init(args) -> None:
         if given[k] != v:
             raise ConfigError(f"--init {args.init} has {k} {given[k]!r}, this run trains {v!r}; give the "
                               "checkpoint of this recipe or drop --init")
-    meta = ck["meta"]
-    if meta.get("dataset", {}).get("sha256") != D.file_hash(args.data):
-        raise ConfigError(f"--init {args.init} was not trained on --data {args.data} (another SHA-256); give the "
-                          "demonstrations it was trained on")
+    hashes = [D.file_hash(p) for p in args.data]
+    if ck["meta"].get("dataset", {}).get("sha256") != (hashes[0] if len(hashes) == 1 else hashes):
+        raise ConfigError(f"--init {args.init} was not trained on --data {' '.join(args.data)} (other SHA-256s or "
+                          "order); give the demonstrations it was trained on, in its order")
 
 
 def _train(args, data_path: Path, ckpt: Path) -> float:
@@ -172,6 +181,9 @@ def _done_rows(path: Path) -> list[dict]:
         return [r for r in csv.DictReader(fh) if r.get("wall_s")]
 
 
+OPTIONS_BEFORE_TRAFFIC = {"agent_mode": "follow", "violators": 0.0, "flow": 0.0, "pedestrians": 0.0,
+                          "ego_approach": None, "val_tier": "paper", "val_ego_approach": None}
+
 RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out", "workers", "executor", "address")
 """Options a resumed DAgger run may change: more iterations, progress display, the
 folder itself (a run may be moved or copied and continued) and where the rollouts run
@@ -188,6 +200,10 @@ def _check_same_run(out: Path, args) -> None:
                           "start it in another --out") from None
     before.setdefault("expert_intent", "known")  # runs from before the option labelled with the known intent
     before.setdefault("leader_prob", 0.0)  # and sampled no leaders
+    if isinstance(before.get("data"), str):  # one demonstrations file, before --data took several
+        before["data"] = [before["data"]]
+    for k, v in OPTIONS_BEFORE_TRAFFIC.items():  # and their traffic and validation were the defaults
+        before.setdefault(k, v)
     now = {k: v for k, v in vars(args).items() if k != "resume"}
     diff = [k for k in sorted(set(before) | set(now)) if k not in RESUMABLE_CHANGES and before.get(k) != now.get(k)]
     if diff:
@@ -216,17 +232,18 @@ def run(args, argv: list[str]) -> list[dict]:
         for i in range(len(rows), args.iterations + 1):
             t0 = time.perf_counter()
             beta = args.beta ** i
-            base = D.load(args.data if i == 0 else out / f"data-{i - 1}.npz")
+            base = D.load_many(args.data) if i == 0 else D.load(out / f"data-{i - 1}.npz")
             fresh = {} if i == 0 else _rollouts(args, out / f"iter-{i - 1}.pt", beta, i)
             arrays = base.arrays if i == 0 else D.concat([base.arrays, fresh])
-            meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i}
+            meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i,
+                    **({"rollouts": _rollout_record(args)} if i else {})}
             D.save(out / f"data-{i}.npz", arrays, meta)
             if i == 0 and args.init:
                 shutil.copyfile(args.init, out / "iter-0.pt")  # checked by check_args (not hashed again)
                 loss = float(read_checkpoint(args.init)["meta"]["metrics"]["best"]["val_loss"])
             else:
                 loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
-            val = validate(out / f"iter-{i}.pt", args.val_net, args.val_trials, args.seed)
+            val = validate(out / f"iter-{i}.pt", _val_sites(args), args.val_trials, args.seed, args.val_tier)
             row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
                    "new_steps": len(fresh.get("command", [])), **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
                    "train_val_loss": round(loss, 5), "wall_s": round(time.perf_counter() - t0, 1)}
@@ -238,6 +255,19 @@ def run(args, argv: list[str]) -> list[dict]:
     shutil.copyfile(out / f"iter-{best['iteration']}.pt", out / "best.pt")
     _plot(rows, out / "dagger.png")
     return rows
+
+
+def _rollout_record(args) -> dict:
+    """What the rollouts played in, for the aggregate's meta: their traffic and ego approach."""
+    from dataclasses import asdict
+
+    from .collect import traffic_config
+    return {"trial_config": asdict(traffic_config(args)), "ego_approach": args.ego_approach}
+
+
+def _val_sites(args) -> list:
+    from .collect import sites
+    return sites(args.val_net, None, args.val_ego_approach)
 
 
 def _plot(rows: list[dict], path: Path) -> None:
@@ -270,7 +300,8 @@ def _model_options(ap: argparse.ArgumentParser) -> None:
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     ap = argparse.ArgumentParser(prog="python -m gcil.dagger", description=__doc__.splitlines()[0])
-    ap.add_argument("--data", required=True, help="initial expert demonstrations (gcil.collect)")
+    ap.add_argument("--data", nargs="+", required=True,
+                    help="initial expert demonstrations (gcil.collect; several: trained on as one)")
     ap.add_argument("--net", nargs="+", required=True, help="training junctions for the rollouts")
     ap.add_argument("--val-net", nargs="+", required=True, help="validation junctions (never the test junction or skew)")
     ap.add_argument("--out", required=True, help="run folder")
@@ -291,6 +322,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--resume", action="store_true", help="continue the run in --out")
     ap.add_argument("--expert-intent", default="known", help="the labeller: known (default) or any "
                     "(see gcil.collect --expert-intent)")
+    from .collect import add_traffic_options
+    add_traffic_options(ap)
+    ap.add_argument("--ego-approach", default=None, help="the rollouts' ego approach on every --net: an edge, or all "
+                    "(every approach; default: each junction's default approach)")
+    ap.add_argument("--val-tier", default="paper", help="the validation trials' traffic: paper (default) or reactive "
+                    "(the benchmark's tiers)")
+    ap.add_argument("--val-ego-approach", default=None, help="the validation's ego approach on every --val-net: an "
+                    "edge, or all")
     add_parallel_options(ap, "rollouts", 1)
     ap.add_argument("--quiet", action="store_true", help="no progress bars")
     args = ap.parse_args(argv)
@@ -326,6 +365,12 @@ def check_args(args) -> None:
         raise ConfigError(f"--resume: {out} holds no DAgger run to continue; drop --resume to start one there")
     refuse_output_over_input(args.out, {"--data": args.data, "--init": args.init, "--net": args.net,
                                         "--val-net": args.val_net})
+    from sumo_bridge.config import TIERS
+
+    from .collect import sites, traffic_config
+    traffic_config(args)
+    if args.val_tier not in TIERS:  # named as this command's option
+        raise ConfigError(f"unknown --val-tier {args.val_tier!r}; known: {', '.join(TIERS)}")
     from .parallel import check_executor
     check_executor(args.executor, args.workers, args.address)
     from sumo_bridge.expert import ExpertConfig
@@ -334,7 +379,10 @@ def check_args(args) -> None:
         get_scene(s)
     for net in args.net + args.val_net:
         Junction.from_net(net)
-    D.load(args.data)
+    sites(args.net, None, args.ego_approach)  # an approach a junction lacks: one line
+    sites(args.val_net, None, args.val_ego_approach)
+    for path in args.data:
+        D.load(path)
     if args.brake_weight is not None:
         from .train import TrainConfig
         TrainConfig(brake_weight=args.brake_weight)  # refused here as gcil.train would

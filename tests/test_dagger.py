@@ -28,7 +28,8 @@ def demos(tmp_path_factory):
 
 
 def dagger(demos, out, *extra):
-    return run("gcil.dagger", "--data", str(demos), "--net", TRAIN, "--val-net", TEE, "--out", str(out),
+    data = [str(d) for d in demos] if isinstance(demos, list) else [str(demos)]
+    return run("gcil.dagger", "--data", *data, "--net", TRAIN, "--val-net", TEE, "--out", str(out),
                "--episodes", "1", "--random-scenes", "1", "--train-iterations", "30", "--val-trials", "1",
                "--beta", "0.5", "--quiet", *extra)
 
@@ -63,6 +64,44 @@ def test_one_iteration_adds_expert_labelled_on_policy_states_and_resumes(demos, 
     with open(out / "dagger.csv", newline="") as fh:
         assert [r["iteration"] for r in csv.DictReader(fh)] == ["0", "1", "2"]
     assert D.load(out / "data-2.npz").num_steps > d1.num_steps
+
+
+def test_rollouts_and_validation_in_reactive_traffic_from_every_approach(demos, tmp_path):
+    """Several demonstration files are trained on as one; the rollouts play the reactive
+    traffic from every approach (recorded in the aggregate); the validation is
+    gcil.validate's in the reactive tier from every approach, trial for trial."""
+    out = tmp_path / "reactive"
+    res = dagger([demos, demos], out, "--iterations", "1", "--agent-mode", "right-of-way", "--violators", "0.5",
+                 "--flow", "600", "--ego-approach", "all", "--val-tier", "reactive", "--val-ego-approach", "all")
+    assert res.returncode == 0, res.stderr
+    n = D.load(demos).num_steps
+    d0, d1 = D.load(out / "data-0.npz"), D.load(out / "data-1.npz")
+    assert d0.num_steps == 2 * n and "rollouts" not in d0.meta
+    assert d1.meta["rollouts"]["ego_approach"] == "all"
+    assert {k: d1.meta["rollouts"]["trial_config"][k] for k in ("agent_mode", "violators", "flow_vph")} == \
+        {"agent_mode": "right-of-way", "violators": 0.5, "flow_vph": 600.0}
+    # the rollouts start on every arm of the training junction (centred at the origin), not only the south one
+    episode, xy = d1["episode"][d0.num_steps:], d1["ego_positions"][d0.num_steps:]
+    start = xy[np.r_[0, np.flatnonzero(np.diff(episode)) + 1]]
+    arms = {int(np.round(np.degrees(np.arctan2(y, x)) / 90)) % 4 for x, y in start}
+    assert arms == {0, 1, 2, 3}, start
+    with open(out / "dagger.csv", newline="") as fh:
+        row = list(csv.DictReader(fh))[1]
+    counts = {}
+    for approach in (["--ego-approach", "all"], []):
+        res = run("gcil.validate", str(out / "iter-1.pt"), "--val-net", TEE, "--tier", "reactive", "--trials", "1",
+                  "--seed", "0", "--csv", str(tmp_path / "v.csv"), *approach)
+        assert res.returncode == 0, res.stderr
+        with open(tmp_path / "v.csv", newline="") as fh:
+            v = next(csv.DictReader(fh))
+        counts[bool(approach)] = int(v["val_trials"])
+        if approach:
+            assert (v["val_success"], v["val_trials"]) == (row["val_success"], row["val_trials"])
+    assert counts[True] > counts[False]
+    res = dagger(demos, tmp_path / "x", "--violators", "0.5")
+    assert res.returncode == 2 and "--agent-mode right-of-way" in res.stderr and not (tmp_path / "x").exists()
+    res = dagger(demos, tmp_path / "x", "--val-tier", "dense")
+    assert res.returncode == 2 and "unknown --val-tier 'dense'" in res.stderr
 
 
 def test_the_held_out_junctions_are_refused(demos, tmp_path):
@@ -164,6 +203,8 @@ def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tm
     res = run("gcil.dagger", "--data", str(other), "--net", TRAIN, "--val-net", TEE, "--out", str(tmp_path / "o"),
               "--init", str(init), "--quiet")
     assert res.returncode == 2 and "not trained on --data" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    res = dagger([demos, demos], tmp_path / "two", "--init", str(init))  # its file, but not alone
+    assert res.returncode == 2 and "not trained on --data" in res.stderr and not (tmp_path / "two").exists()
     res = dagger(demos, tmp_path / "e", "--eval-every", "0")
     assert res.returncode == 2 and "--eval-every" in res.stderr
     res = dagger(demos, tmp_path / "b", "--brake-weight", "0.5")
