@@ -156,12 +156,23 @@ def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "pap
     return out
 
 
+def batch_of(data: dict, idx: torch.Tensor, trim: bool = True) -> tuple:
+    """(x_ego, agents, mask, adj or None) of the steps ``idx`` of :func:`prepare`'s tensors.
+    ``trim``: only as many agent slots as the batch's most crowded step fills (agents are
+    left-aligned and every model ignores the empty slots, so the outputs are the padded
+    batch's; a batch of 9-agent states from a dataset padded to 22 costs 9 slots)."""
+    mask = data["mask"][idx]
+    k = max(1, int(mask.sum(1).max())) if trim and len(idx) else mask.shape[1]
+    adj = data["adj"][idx, :k + 1, :k + 1] if "adj" in data else None
+    return data["x_ego"][idx], data["agents"][idx, :k], mask[:, :k], adj
+
+
 def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse",
-          brake_weight: float = 1.0) -> tuple[torch.Tensor, torch.Tensor]:
+          brake_weight: float = 1.0, trim: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
     """(mean loss, per-sample loss) on the command branch (``loss``: see :data:`LOSSES`;
-    ``brake_weight``: see :class:`TrainConfig`)."""
-    out = model(data["x_ego"][idx], data["agents"][idx], data["mask"][idx],
-                data["adj"][idx] if "adj" in data else None)
+    ``brake_weight``: see :class:`TrainConfig`; ``trim``: :func:`batch_of`'s)."""
+    x_ego, agents, mask, adj = batch_of(data, idx, trim)
+    out = model(x_ego, agents, mask, adj)
     pred = out[torch.arange(len(idx)), data["command"][idx]]
     err = pred - data["action"][idx]
     per = err.abs() if loss == "l1" else err ** 2

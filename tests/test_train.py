@@ -203,3 +203,51 @@ def test_several_datasets_train_as_one_with_each_recorded(small_data, tmp_path):
     meta = C.load(out)[1]["meta"]["dataset"]
     assert meta["path"] == [str(small_data), str(other)] and meta["sha256"] == [D.file_hash(small_data)] * 2
     assert meta["steps"] == ds.num_steps and meta["episodes"] == ds.num_episodes
+
+
+@pytest.mark.parametrize("kind, graph, hp", [("gcil", "n-close", {}), ("gcil", "fully-connected", {}),
+                                             ("gcil", "star", {"aggregation": "sum", "node_encoder": [8]}),
+                                             ("nn-cil", None, {}), ("nn-cil", None, {"nearest": 6}),
+                                             ("set-cil", None, {}), ("attn-cil", None, {})])
+def test_a_batch_trimmed_to_its_fullest_step_gives_the_padded_batchs_outputs(kind, graph, hp):
+    """The training's minibatches keep only the slots their most crowded step fills: every
+    model gives the same outputs as on the batch padded to the dataset's widest step (22
+    slots here, batches of at most 4 agents, as reactive data pads quiet states)."""
+    import torch
+
+    from gcil.batching import pad_steps, with_adjacency
+    from gcil.kinds import get_kind
+    from gcil.models import make_model
+    from gcil.train import batch_of
+    rng = np.random.default_rng(0)
+    counts = np.r_[rng.integers(0, 5, 40), 22]  # the last step: the dataset's widest
+    offsets = np.r_[0, np.cumsum(counts)]
+    b = pad_steps(rng.normal(0, 3, (41, 6)), rng.normal(0, 3, (offsets[-1], 6)), offsets,
+                  rng.normal(0, 5, (41, 2)), rng.normal(0, 15, (offsets[-1], 2)))
+    if get_kind(kind).graph:
+        b = with_adjacency(b, graph, 10.0, hp.get("aggregation", "mean") == "mean")
+    data = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
+    torch.manual_seed(0)
+    model = make_model(kind, "paper", **hp).eval()
+    idx = torch.arange(40)
+    trimmed, padded = batch_of(data, idx), batch_of(data, idx, trim=False)
+    assert trimmed[1].shape[1] == counts[:40].max() < padded[1].shape[1] == 22
+    with torch.inference_mode():
+        torch.testing.assert_close(model(*trimmed), model(*padded), rtol=1e-5, atol=1e-6)
+    assert batch_of(data, torch.arange(41))[1].shape[1] == 22
+
+
+def test_trainbench_times_both_batch_shapes_on_the_trainings_batches(small_data):
+    """gcil.trainbench: the batches it times are gcil.train's (512 steps), trimmed to at
+    most the dataset's widest step; a missing file is one line, exit 2."""
+    import json
+    res = subprocess.run([sys.executable, "-m", "gcil.trainbench", "--data", str(small_data), "--steps", "20",
+                          "--json"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    assert out["batch_size"] == 512 and out["kept_slots_max"] <= out["slots"]
+    assert out["padded_ms"] > 0 and out["trimmed_ms"] > 0
+    assert out["padded_over_trimmed"] == pytest.approx(out["padded_ms"] / out["trimmed_ms"])
+    res = subprocess.run([sys.executable, "-m", "gcil.trainbench", "--data", "nowhere.npz"], capture_output=True,
+                         text=True, timeout=60)
+    assert res.returncode == 2 and "nowhere.npz not found" in res.stderr and len(res.stderr.strip().splitlines()) == 1
