@@ -98,8 +98,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--checkpoint", nargs="+", default=None,
                     help="checkpoint files replacing the shipped ones of their model kind (and graph)")
     ap.add_argument("--checkpoint-set", default=None,
-                    help="shipped checkpoints to use: family (route features, trained on a junction family) or paper "
-                         f"(the paper's recipe: the faithful reproduction); default: {DEFAULT_SET}")
+                    help="shipped checkpoints to use: family (route features, trained on a junction family), paper "
+                         "(the paper's recipe: the faithful reproduction) or reactive (the family recipe with "
+                         f"reactive-traffic demonstrations: for --tier reactive); default: {DEFAULT_SET}")
     add_parallel_options(ap, "trials", None)
     ap.add_argument("--out", help="results folder (default: results/benchmark-<density>-seed<S> in the current folder)")
     ap.add_argument("--resume", action="store_true", help="continue the interrupted run in --out")

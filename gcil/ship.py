@@ -1,6 +1,7 @@
 """Reproduce a shipped checkpoint set: junctions, expert data, training, choice, provenance.
 
     python -m gcil.ship --set family [--work data/ship-family] [--jobs 2] [--only gcil nn-cil]
+    python -m gcil.ship --set reactive [--work data/ship-reactive] [--jobs 2]
     python -m gcil.ship --set paper [--data data/expert-noisy.npz] [--only gcil]
 
 Runs exactly the commands listed in ``<out>/PROVENANCE.json`` (which it rewrites; ``out``
@@ -14,16 +15,19 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   to choose with), one ``python -m gcil.collect`` over the training members (their three
   training scenes and sampled traffic, a fifth of it behind a slower leader, labelled by
   the intent-blind expert) and one over every junction and approach of the training
-  cities, one in reactive traffic (:data:`FAMILY_REACTIVE_COLLECT`: right of way,
-  violators, flows, pedestrians) over the training members' twins with zebra crossings
-  (``networks/family.py --crossings``), then per checkpoint ``python -m gcil.train`` on the
-  three datasets with the ``rules`` features (route features; each agent's conflict
-  features, class and who must give way to whom) for each of :data:`FAMILY_SEEDS`; every
-  seed is scored by ``gcil.validate`` on the validation members and sampled junctions of
-  the validation cities in the paper tier, and on the validation members' crossing twins
-  in the reactive tier (never the test junction, ``networks/skew``, the reactive tier's
-  ``networks/zebra`` or a city to be measured); the best one (the mean of both tiers'
-  success) is shipped. All
+  cities, then per checkpoint ``python -m gcil.train`` on both datasets with the conflict
+  features (route features, and each agent's conflict features) for each of
+  :data:`FAMILY_SEEDS`; every seed is scored by ``gcil.validate`` on the validation members
+  and sampled junctions of the validation cities (never the test junction,
+  ``networks/skew`` or a city to be measured) and the best one is shipped.
+- ``reactive``: the family recipe with a third dataset in reactive traffic
+  (:data:`REACTIVE_COLLECT`: right of way, violators, flows, pedestrians) over the
+  training members' twins with zebra crossings (``networks/family.py --crossings``), the
+  ``rules`` features (:data:`REACTIVE_FEATURES`), and every seed also scored in the
+  reactive tier on the validation members' crossing twins (never the reactive tier's
+  ``networks/zebra``); the best one by the mean of both tiers' success is shipped.
+
+  For both, all
   candidates, their scores and the wall time of every stage are recorded.
   Finished trainings and scores stay in ``--work``, so a killed run continues where it
   stopped; ``--jobs`` trainings run at a time (each on one torch thread).
@@ -73,18 +77,22 @@ FAMILY_LEADER_PROB = 0.2
 results/README.md)."""
 FAMILY_COLLECT = ["--episodes", "30", "--random-scenes", "60", "--noise-prob", "0.3", "--noise-max", "0.3",
                   "--seed", "0", "--expert-intent", FAMILY_INTENT, "--leader-prob", str(FAMILY_LEADER_PROB)]
-FAMILY_FEATURES = "rules"
-"""The recipe's feature set: the route features, each agent's conflict features, its class,
-and who must give way to whom (the ``rules`` set: on the validation members in reactive
-traffic G-CIL rose from 56-61 % with the conflict features to 78-83 %, three seeds each,
-while the paper tier stayed at 98.7-99.8 %: docs/training.md). Before, ``conflict`` (better
-than the route features alone over five seeds: results/README.md)."""
+FAMILY_FEATURES = "conflict"
+"""The family recipe's feature set: the route features and each agent's conflict features
+(better on the validation members over five seeds than the route features alone:
+results/README.md)."""
+REACTIVE_FEATURES = "rules"
+"""The reactive recipe's feature set: the route features, each agent's conflict features, its
+class, and who must give way to whom (the ``rules`` set: on the validation members in
+reactive traffic G-CIL rose from 56-61 % with the conflict features to 78-83 %, three seeds
+each, while the paper tier stayed at 98.7-99.8 %: docs/training.md)."""
 FAMILY_BRAKE_WEIGHT = 3.0
 """``gcil.train --brake-weight``: the throttle error counts three times where the learner goes
 more than the expert (the left turns' late, soft braking into the oncoming car gone; every
 seed better on the validation members than with the plain loss: results/README.md)."""
-FAMILY_TRAIN_ARGS = ["--features", FAMILY_FEATURES, "--iterations", "12000", "--eval-every", "500", "--threads", "1",
+FAMILY_TRAIN_ARGS = ["--iterations", "12000", "--eval-every", "500", "--threads", "1",
                      "--brake-weight", repr(FAMILY_BRAKE_WEIGHT)]
+"""The family-style recipes' training options beside ``--features`` (:func:`recipe_of_set`)."""
 FAMILY_MODEL_ARGS = {k.name: list(k.family_args) for k in KINDS.values()}
 """Per model kind: the recipe's model options, each kind's ``family_args`` (``gcil.kinds``).
 G-CIL: a per-node encoder, sum aggregation, a 25 m graph scale. NN-CIL: six slots, each
@@ -111,10 +119,10 @@ FAMILY_CITY_COLLECT = ["--junction", "all", "--ego-approach", "all", "--episodes
                        "--leader-prob", str(FAMILY_LEADER_PROB)]
 
 
-FAMILY_REACTIVE_COLLECT = ["--ego-approach", "all", "--episodes", "5", "--random-scenes", "10",
-                           "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "100", "--expert-intent", FAMILY_INTENT,
-                           "--leader-prob", str(FAMILY_LEADER_PROB), "--agent-mode", "right-of-way",
-                           "--violators", "0.3", "--flow", "150", "--pedestrians", "60"]
+REACTIVE_COLLECT = ["--ego-approach", "all", "--episodes", "5", "--random-scenes", "10",
+                    "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "100", "--expert-intent", FAMILY_INTENT,
+                    "--leader-prob", str(FAMILY_LEADER_PROB), "--agent-mode", "right-of-way",
+                    "--violators", "0.3", "--flow", "150", "--pedestrians", "60"]
 """The reactive traffic's demonstrations: the training members built with a zebra crossing over
 every arm (``networks/family.py --crossings``, the same geometry), the ego on every approach,
 agents playing the right of way with three in ten violating it, 150 vehicles per hour and arm
@@ -125,6 +133,12 @@ REACTIVE_VAL_TRIALS = 2
 twins, every approach, the reactive tier's traffic)."""
 
 
+def recipe_of_set(checkpoint_set: str) -> tuple[str, bool]:
+    """(feature set, whether the reactive traffic's demonstrations and validation join) of a
+    family-style checkpoint set."""
+    return (REACTIVE_FEATURES, True) if checkpoint_set == "reactive" else (FAMILY_FEATURES, False)
+
+
 def _relative(path: Path) -> str:
     """``path`` relative to the working directory when inside it, so recorded commands stay portable."""
     try:
@@ -133,17 +147,19 @@ def _relative(path: Path) -> str:
         return str(path)
 
 
-def train_args(name: str, data, out: Path, iterations: int | None, seed: int | None = None) -> list[str]:
+def train_args(name: str, data, out: Path, iterations: int | None, seed: int | None = None,
+               features: str = FAMILY_FEATURES) -> list[str]:
     """The ``gcil.train`` command of checkpoint ``name``: the paper recipe when ``seed`` is
-    None, else the family recipe with that seed; ``data``: a dataset or several."""
+    None, else the family-style recipe with that seed and ``features``; ``data``: a dataset
+    or several."""
     kind, graph = SHIPPED[name]
     data = [data] if isinstance(data, (str, Path)) else list(data)
     args = ["--data", *map(str, data), "--model", kind] + (["--graph", graph] if graph else [])
     if seed is None:
         args += ["--out", str(out / f"{name}.pt")] + PAPER_TRAIN
     else:
-        args += ["--out", str(out / f"{name}-s{seed}.pt")] + FAMILY_TRAIN_ARGS + FAMILY_MODEL_ARGS[kind] \
-            + ["--seed", str(seed)]
+        args += ["--out", str(out / f"{name}-s{seed}.pt"), "--features", features] + FAMILY_TRAIN_ARGS \
+            + FAMILY_MODEL_ARGS[kind] + ["--seed", str(seed)]
     if iterations is not None:
         args[args.index("--iterations") + 1] = str(iterations)
     return args + ["--quiet"]
@@ -152,18 +168,18 @@ def train_args(name: str, data, out: Path, iterations: int | None, seed: int | N
 REPO = Path(__file__).resolve().parent.parent
 
 
-def default_data_name() -> str:
+def default_data_name(features: str = FAMILY_FEATURES) -> str:
     """The family dataset's file name in ``--work``: named by its training junction count,
     labeller, feature set and leader share, so a changed recipe never reuses another's
     demonstrations (nor a dataset collected before its features were recorded)."""
     lead = f"-lead{round(100 * FAMILY_LEADER_PROB)}" if FAMILY_LEADER_PROB else ""
-    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{FAMILY_FEATURES}{lead}.npz"
+    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{features}{lead}.npz"
 
 
-def city_data_name() -> str:
+def city_data_name(features: str = FAMILY_FEATURES) -> str:
     """The city dataset's file name in ``--work``: named by the cities and their collection
     options, so a changed recipe never reuses another's demonstrations."""
-    return _keyed(f"cities{len(FAMILY_CITIES)}", [FAMILY_CITIES, FAMILY_CITY_COLLECT, FAMILY_FEATURES])
+    return _keyed(f"cities{len(FAMILY_CITIES)}", [FAMILY_CITIES, FAMILY_CITY_COLLECT, features])
 
 
 def _keyed(stem: str, key) -> str:
@@ -172,9 +188,9 @@ def _keyed(stem: str, key) -> str:
     return f"{stem}-{hashlib.sha256(json.dumps(key).encode()).hexdigest()[:8]}.npz"
 
 
-def reactive_data_name() -> str:
+def reactive_data_name(features: str = REACTIVE_FEATURES) -> str:
     """The reactive dataset's file name in ``--work``: named by its members and collection options."""
-    return _keyed(f"family{len(FAMILY_TRAIN)}x-reactive", [FAMILY_TRAIN, FAMILY_REACTIVE_COLLECT, FAMILY_FEATURES])
+    return _keyed(f"family{len(FAMILY_TRAIN)}x-reactive", [FAMILY_TRAIN, REACTIVE_COLLECT, features])
 
 
 def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:
@@ -349,25 +365,26 @@ def _validation(prov: dict, val_trials: int, val_nets: list[str], val_city_nets:
 
 def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> None:
     work = Path(args.work)
+    features, reactive = recipe_of_set(args.set)
     train_nets, val_nets, fam_cmd = _family_nets(work)
-    train_x_nets, val_x_nets, fam_x_cmd = _family_nets(work, crossings=True) if FAMILY_REACTIVE_COLLECT else ([], [], "")
+    train_x_nets, val_x_nets, fam_x_cmd = _family_nets(work, crossings=True) if reactive else ([], [], "")
     city_nets, city_cmds = _cities(work, FAMILY_CITIES, "train")
     val_city_nets, val_city_cmds = _cities(work, FAMILY_VAL_CITIES, "val")
-    data = Path(args.data) if args.data else work / default_data_name()
-    city_data = work / city_data_name()
+    data = Path(args.data) if args.data else work / default_data_name(features)
+    city_data = work / city_data_name(features)
     train_nets += [_relative(REPO / n) for n in FAMILY_EXTRA_NETS]
     prov["junctions"] = {"command": fam_cmd, "train_members": list(FAMILY_TRAIN), "validation_members": list(FAMILY_VAL),
                          "extra_train_nets": list(FAMILY_EXTRA_NETS), "train_cities": city_cmds,
-                         "validation_cities": val_city_cmds, "crossings": fam_x_cmd}
+                         "validation_cities": val_city_cmds, **({"crossings": fam_x_cmd} if reactive else {})}
     parts = [_dataset(data, ["--out", str(data), "--net", *train_nets] + FAMILY_COLLECT
                       + ["--workers", str(args.jobs), "--quiet"])]
     if city_nets:
         parts.append(_dataset(city_data, ["--out", str(city_data), "--net", *city_nets] + FAMILY_CITY_COLLECT
                               + ["--workers", str(args.jobs), "--quiet"]))
-    reactive_data = work / reactive_data_name()
+    reactive_data = work / reactive_data_name(features)
     if train_x_nets:
         parts.append(_dataset(reactive_data, ["--out", str(reactive_data), "--net", *train_x_nets]
-                              + FAMILY_REACTIVE_COLLECT + ["--workers", str(args.jobs), "--quiet"]))
+                              + REACTIVE_COLLECT + ["--workers", str(args.jobs), "--quiet"]))
     prov["dataset"] = parts[0] if len(parts) == 1 else {
         "command": "; ".join(p["command"] for p in parts), "sha256": [p["sha256"] for p in parts],
         "steps": sum(p["steps"] for p in parts), "collect_wall_s": round(sum(p["collect_wall_s"] or 0.0 for p in parts), 1),
@@ -375,7 +392,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
     datas = [data] + ([city_data] if city_nets else []) + ([reactive_data] if train_x_nets else [])
     val_sites, reactive_sites = _validation(prov, args.val_trials, val_nets, val_city_nets, val_x_nets)
     keys = [(n, s) for n in names for s in FAMILY_SEEDS]
-    jobs = [(train_args(n, datas, work, args.iterations, s), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS,
+    jobs = [(train_args(n, datas, work, args.iterations, s, features), val_nets, args.val_trials, val_sites, CITY_VAL_TRIALS,
              reactive_sites) for n, s in keys]
     print(f"training and scoring {len(jobs)} candidates ({args.jobs} at a time)", flush=True)
     # one process per candidate: a worker kept for the next training keeps the last one's memory (two such
@@ -387,7 +404,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
         best = max(cands, key=lambda r: (r["validation"]["val_success"], -r["seed"]))
         _copy_checkpoint(Path(best["file"]), out / f"{n}.pt")
         cost = sum(r["train_wall_s"] + r["val_wall_s"] for r in cands)
-        share = (prov["dataset"]["collect_wall_s"] or 0.0) / len(shipped_names("family"))
+        share = (prov["dataset"]["collect_wall_s"] or 0.0) / len(shipped_names(args.set))
         prov["checkpoints"][n] = {**{k: v for k, v in best.items() if k != "file"},
                                   "chosen_seed": best["seed"], "candidates": cands,
                                   "cost_s": round(cost + share, 1)}
@@ -409,15 +426,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", help="checkpoint folder (default: gcil/checkpoints/<set>)")
     ap.add_argument("--data", help="dataset; collected with the set's recipe when missing "
                     f"(default: paper data/expert-noisy.npz, family <work>/{default_data_name()})")
-    ap.add_argument("--work", default="data/ship-family", help="family: junctions, dataset, candidates "
-                    "(default: data/ship-family)")
-    ap.add_argument("--jobs", type=int, default=1, help="family: trainings at a time (default: 1)")
+    ap.add_argument("--work", default=None, help="family, reactive: junctions, datasets, candidates "
+                    "(default: data/ship-<set>)")
+    ap.add_argument("--jobs", type=int, default=1, help="family, reactive: trainings at a time (default: 1)")
     ap.add_argument("--val-trials", type=int, default=VAL_TRIALS,
-                    help=f"family: seeds per validation scene and junction (default: {VAL_TRIALS})")
+                    help=f"family, reactive: seeds per validation scene and junction (default: {VAL_TRIALS})")
     ap.add_argument("--only", nargs="+", help=f"train these only (known: {', '.join(SHIPPED)})")
     ap.add_argument("--iterations", type=int, help="override the recipe's iterations (quick trials only)")
     args = ap.parse_args(argv)
     check_set(args.set)
+    args.work = args.work or f"data/ship-{args.set}"
     out = Path(args.out) if args.out else Path(_relative(set_dir(args.set)))
     refuse_output_over_input(out, {"--data": args.data})
     if out.exists() and not out.is_dir():

@@ -1,6 +1,6 @@
 """The shipped checkpoints: names, what they hold, where they are.
 
-Two sets of the same six models (G-CIL with the paper's n-close graph, NN-CIL, Set-CIL
+Sets of the same models (G-CIL with the paper's n-close graph, NN-CIL, Set-CIL
 and G-CIL with the three ablation graphs), each in its folder under ``gcil/checkpoints/``
 with a ``PROVENANCE.json`` (every command that made it):
 
@@ -11,6 +11,10 @@ with a ``PROVENANCE.json`` (every command that made it):
   members of the family.
 - ``paper``: the paper's recipe, the paper's ego features, demonstrations on the
   training junction only. The faithful reproduction (``--checkpoint-set paper``).
+- ``reactive``: the family recipe with demonstrations in reactive traffic beside (agents
+  that play the right of way, some that break it, flows, pedestrians at zebra crossings),
+  the ``rules`` features, and the seed chosen on both tiers' validation
+  (``--checkpoint-set reactive``; the drivers to use in the reactive tier).
 
 ``python -m gcil.ship --set NAME`` (:mod:`gcil.ship`) reproduces every file of a set.
 """
@@ -25,6 +29,8 @@ CHECKPOINT_DIR = Path(__file__).resolve().parent / "checkpoints"
 CHECKPOINT_SETS: dict[str, str] = {
     "family": "route features, a junction family and sampled traffic; seed chosen on validation junctions",
     "paper": "the paper's recipe: paper features, the training junction and its three scenes",
+    "reactive": "the family recipe with reactive-traffic demonstrations and the rules features; seed chosen on "
+                "both tiers",
 }
 """set name -> what it is."""
 

@@ -1,4 +1,6 @@
 """Models, inference paths and checkpoints (pure torch/numpy, no SUMO)."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -189,34 +191,46 @@ def test_checkpoint_errors_are_one_line(tmp_path):
         C.load(tmp_path / "other.pt")
 
 
-@pytest.mark.parametrize("checkpoint_set", ["family", "paper"])
+@pytest.mark.parametrize("checkpoint_set", ["family", "paper", "reactive"])
 def test_shipped_checkpoints_load_and_match_their_provenance(checkpoint_set):
+    """Every shipped checkpoint is its provenance's; in the family-style sets every candidate's
+    training command is the one gcil.ship's recipe for that set writes today."""
     import json
 
+    from gcil import ship
     from gcil.shipped import set_dir, shipped_checkpoint, shipped_names
     prov = json.loads((set_dir(checkpoint_set) / "PROVENANCE.json").read_text())
-    assert set(prov["checkpoints"]) == set(shipped_names(checkpoint_set))
+    assert set(prov["checkpoints"]) == set(shipped_names(checkpoint_set)) and prov["set"] == checkpoint_set
+    family = checkpoint_set != "paper"
+    features, reactive = ship.recipe_of_set(checkpoint_set) if family else ("paper", False)
     for name, (kind, graph) in shipped_names(checkpoint_set).items():
         model, blob = C.load(shipped_checkpoint(name, checkpoint_set), kind)
         assert blob["graph"] == graph
-        assert model.feature_set == ("conflict" if checkpoint_set == "family" else "paper")
+        assert model.feature_set == features
         p = prov["checkpoints"][name]
         assert p["dataset_sha256"] == blob["meta"]["dataset"]["sha256"] == prov["dataset"]["sha256"]
         assert p["command"] == blob["meta"]["made_by"]
         assert blob["meta"]["metrics"]["best"]["val_loss"] == p["best_val_loss"]
-        # the family set's demonstrations hold sampled scenes with a slower leader; the paper's none
-        assert ("--leader-prob" in prov["dataset"]["command"]) == (checkpoint_set == "family")
+        # the family sets' demonstrations hold sampled scenes with a slower leader; the paper's none
+        assert ("--leader-prob" in prov["dataset"]["command"]) == family
+        # only the reactive set's hold the reactive traffic, and only it was chosen on that tier too
+        assert ("--agent-mode right-of-way" in prov["dataset"]["command"]) == reactive
+        assert ("reactive" in prov.get("validation", {})) == reactive
         # the family recipe's NN-CIL: six slots, each encoded; the paper's: three plain slots
         if kind == "nn-cil":
-            family = checkpoint_set == "family"
             assert model.hparams["nearest"] == (6 if family else 3)
             assert list(model.hparams.get("node_encoder", [])) == ([64, 64] if family else [])
         # the family recipe weighs the throttle error where the learner goes more (3); the paper's does not
-        assert blob["meta"]["train_config"].get("brake_weight", 1.0) == (3.0 if checkpoint_set == "family" else 1.0)
-        if checkpoint_set == "family":  # the shipped seed is the best of its candidates on validation
+        assert blob["meta"]["train_config"].get("brake_weight", 1.0) == (3.0 if family else 1.0)
+        if family:  # the shipped seed is the best of its candidates on validation
             scores = [c["validation"]["val_success"] for c in p["candidates"]]
             assert len(scores) == 3 and p["validation"]["val_success"] == max(scores)
             assert p["seed"] == p["chosen_seed"] == p["candidates"][scores.index(max(scores))]["seed"]
+            data = blob["meta"]["dataset"]["path"]
+            for c in p["candidates"]:
+                work = Path(c["file"]).parent
+                assert c["command"] == "python -m gcil.train " + " ".join(
+                    ship.train_args(name, data, work, None, c["seed"], features))
 
 
 def test_route_models_take_the_route_features_and_paper_models_do_not():

@@ -22,14 +22,14 @@ def run(*args):
 
 
 def test_the_default_set_is_family_and_paper_is_one_option_away():
-    assert DEFAULT_SET == "family" and set(CHECKPOINT_SETS) == {"family", "paper"}
+    assert DEFAULT_SET == "family" and set(CHECKPOINT_SETS) == {"family", "paper", "reactive"}
     default = M.resolve(["gcil", "nn-cil"])
     paper = M.resolve(["gcil", "nn-cil"], checkpoint_set="paper")
     assert [Path(s.checkpoint) for s in default] == [shipped_checkpoint("gcil"), shipped_checkpoint("nn-cil")]
     assert [Path(s.checkpoint).parent for s in paper] == [set_dir("paper")] * 2
     ablation = M.resolve(["gcil"], graphs=("star", "unweighted"), checkpoint_set="paper")
     assert [Path(s.checkpoint).name for s in ablation] == ["gcil-star.pt", "gcil-unweighted.pt"]
-    with pytest.raises(ConfigError, match="unknown checkpoint set 'best'; known: family, paper"):
+    with pytest.raises(ConfigError, match="unknown checkpoint set 'best'; known: family, paper, reactive"):
         M.resolve(["gcil"], checkpoint_set="best")
 
 
@@ -42,7 +42,8 @@ def test_benchmark_refuses_an_unknown_set_in_one_line(tmp_path):
 
 @pytest.fixture(scope="module")
 def tiny_ship(tmp_path_factory):
-    """gcil.ship --set family with a two-member family, a tiny dataset and short trainings."""
+    """gcil.ship --set reactive (the family recipe and the reactive traffic's data and
+    validation) with a two-member family, a tiny dataset and short trainings."""
     root = tmp_path_factory.mktemp("ship")
     patch = pytest.MonkeyPatch()
     patch.setattr(ship, "FAMILY_TRAIN", (0,))
@@ -54,10 +55,10 @@ def tiny_ship(tmp_path_factory):
                                                 "--episodes", "1", "--seed", "0"])
     patch.setattr(ship, "CITY_VAL_SAMPLE", 1)
     patch.setattr(ship, "CITY_VAL_TRIALS", 1)
-    patch.setattr(ship, "FAMILY_REACTIVE_COLLECT", ["--episodes", "1", "--seed", "0", "--agent-mode", "right-of-way",
+    patch.setattr(ship, "REACTIVE_COLLECT", ["--episodes", "1", "--seed", "0", "--agent-mode", "right-of-way",
                                                     "--flow", "100", "--pedestrians", "60"])
     patch.setattr(ship, "REACTIVE_VAL_TRIALS", 1)
-    args = ["--set", "family", "--work", str(root / "work"), "--out", str(root / "out"), "--only", "nn-cil",
+    args = ["--set", "reactive", "--work", str(root / "work"), "--out", str(root / "out"), "--only", "nn-cil",
             "--iterations", "20", "--val-trials", "1", "--jobs", "2"]
     assert ship.main(args) == 0
     yield root, args
@@ -79,7 +80,7 @@ def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_sh
     assert "family-0-000" in prov["dataset"]["command"] and "family-0-001" not in prov["dataset"]["command"]
     # the city demonstrations beside the members', recorded part by part; a validation city chooses too
     assert [Path(x["command"].split("--out ")[1].split()[0]).name for x in prov["dataset"]["parts"]] == \
-        [ship.default_data_name(), ship.city_data_name(), ship.reactive_data_name()]
+        [ship.default_data_name("rules"), ship.city_data_name("rules"), ship.reactive_data_name("rules")]
     # the reactive demonstrations play on the training member's twin with zebra crossings; its
     # validation twin scores every candidate in the reactive tier too, and the choice weighs both tiers
     reactive = prov["dataset"]["parts"][2]["command"]
@@ -99,7 +100,7 @@ def test_ship_family_trains_three_seeds_and_ships_the_best_on_validation(tiny_sh
         assert v["reactive"]["val_trials"] > 0 and v["val_success"] == \
             round((v["paper_success"] + v["reactive"]["val_success"]) / 2, 2)
     assert prov["dataset"]["collect_wall_s"] > 0 and p["cost_s"] >= sum(c["train_wall_s"] for c in p["candidates"])
-    assert f"--features {ship.FAMILY_FEATURES}" in p["command"] and p["torch_threads"] == 1
+    assert f"--features {ship.REACTIVE_FEATURES}" in p["command"] and p["torch_threads"] == 1
 
 
 def test_ship_family_reuses_finished_candidates_and_retrains_a_changed_recipe(tiny_ship):
@@ -151,8 +152,8 @@ def test_validate_by_scene_accounts_for_every_trial(tiny_ship):
 def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
     """``--tier reactive``: the trials get the TrialConfig the benchmark gives that tier's
     densities, and the traffic is played: the shipped G-CIL, 8 of 9 on the training
-    junction's test scenes in the paper tier, loses most Forward and Left trials to agents
-    that wait for it (4 of 9; one seed per scene, the same seeds)."""
+    junction's test scenes in the paper tier, loses trials to the reactive traffic on the
+    same seeds (7 of 9 with the reactive recipe; 4 of 9 with the recipe before it)."""
     import csv
 
     from evaluation.runner import trial_config_of
@@ -171,7 +172,7 @@ def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
         row = next(csv.DictReader(out.open()))
         rates[tier] = (float(row["val_success"]), int(row["val_trials"]))
     assert rates["paper"][1] == rates["reactive"][1] == 9
-    assert rates["paper"][0] >= 88.0 and rates["reactive"][0] <= 67.0, rates
+    assert rates["paper"][0] >= 88.0 and rates["reactive"][0] < rates["paper"][0], rates
 
 
 @pytest.mark.parametrize("args, message", [

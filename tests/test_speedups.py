@@ -56,7 +56,7 @@ def test_projecting_all_points_at_once_equals_one_by_one():
             assert m.path.project_all(np.zeros((0, 4))) == []
 
 
-@pytest.mark.parametrize("checkpoint_set", ["family", "paper"])
+@pytest.mark.parametrize("checkpoint_set", ["family", "paper", "reactive"])
 @pytest.mark.parametrize("kind", ["gcil", "nn-cil", "set-cil"])
 def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
     """Both sets: the paper's G-CIL (fused gcil_act), the family's with a node encoder,
@@ -64,9 +64,9 @@ def test_fused_step_equals_features_then_forward(kind, checkpoint_set):
     from gcil._fast import NO_EXTRA, observe
     pol = make_policy(kind, checkpoint_set=checkpoint_set)
     route_on, conflict_on = bool(pol.features.ego_blocks), bool(pol.features.agent_blocks)
-    assert route_on == conflict_on == (checkpoint_set == "family")
+    assert route_on == conflict_on == (checkpoint_set != "paper")
     if kind == "gcil":
-        assert (pol._fast.perception.encoded is not None and not pol._fast.perception.fused) == (checkpoint_set == "family")
+        assert (pol._fast.perception.encoded is not None and not pol._fast.perception.fused) == (checkpoint_set != "paper")
     rng = np.random.default_rng(2)
     for n in (0, 1, 5, 9):
         ego = np.array([rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-math.pi, math.pi), rng.uniform(0, 9),

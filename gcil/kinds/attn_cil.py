@@ -170,5 +170,5 @@ class AttnCILCompiled:
         return attn_perception(node_rows(xe, xa), *self.weights, self.heads)
 
 
-KIND = register(ModelKind("attn-cil", AttnCIL, AttnCILNumpy, AttnCILCompiled, sets=("family",),
+KIND = register(ModelKind("attn-cil", AttnCIL, AttnCILNumpy, AttnCILCompiled, sets=("family", "reactive"),
                           doc="ego attention (2 heads) over [x_ego, x_i] nodes, averaged with the ego's embedding"))

@@ -40,7 +40,7 @@ class ModelKind:
     """The recipe options of ``gcil.train`` it accepts (hyper-parameter names, e.g. ``node_encoder``)."""
     family_args: tuple[str, ...] = ()
     """Its ``gcil.train`` model options in the ``family`` checkpoint set's recipe (``gcil.ship``)."""
-    sets: tuple[str, ...] = ("family", "paper")
+    sets: tuple[str, ...] = ("family", "paper", "reactive")
     """The shipped checkpoint sets (``gcil/checkpoints/<set>/``) that hold a checkpoint of it."""
     doc: str = field(default="", compare=False)
 
