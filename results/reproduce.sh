@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates every reference folder under results/ from the shipped checkpoints
-# (gcil/checkpoints/family, the default, and gcil/checkpoints/paper, the paper's recipe;
-# both reproduced by `python -m gcil.ship --set family|paper`). Run from the repository
+# (gcil/checkpoints/family, the default, gcil/checkpoints/paper, the paper's recipe, and
+# gcil/checkpoints/reactive, trained for reactive traffic; each reproduced by
+# `python -m gcil.ship --set family|paper|reactive`). Run from the repository
 # root with the project installed; about 25 minutes on 2 cores.
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
@@ -77,6 +78,25 @@ for spec in "test reactive" "skew reactive_skew" "zebra reactive_zebra"; do
 done
 $PY -m evaluation.tierbench --net networks/zebra/zebra.net.xml --trials 20 --policy expert gcil blind \
     > results/reactive_zebra/tierbench.txt
+# the reactive set (gcil/checkpoints/reactive: the family recipe with reactive-traffic demonstrations, `python -m
+# gcil.ship --set reactive`) in both tiers, beside the family set's folders above
+R="--checkpoint-set reactive"; RM="--method gcil nn-cil set-cil attn-cil expert blind"
+mkdir -p results/reactive_set
+fresh reactive_set/benchmark;    $B --density all $RM $R --no-traces --out results/reactive_set/benchmark
+fresh reactive_set/skew;         $B --density all --net networks/skew/skew.net.xml $RM $R --no-traces \
+                                    --out results/reactive_set/skew
+fresh reactive_set/train_scenes; $B --density train $RM $R --no-traces --out results/reactive_set/train_scenes
+for spec in "test reactive" "skew reactive_skew" "zebra reactive_zebra"; do
+  set -- $spec
+  fresh "reactive_set/$2"; mkdir -p "results/reactive_set/$2"
+  $B --tier reactive --density all --trials 25 --net "networks/$1/$1.net.xml" $RM $R --no-traces \
+     --out "results/reactive_set/$2" > "results/reactive_set/$2/report.txt"
+done
+$PY evaluation/tables.py results/benchmark results/benchmark_attn results/reactive_set/benchmark results/skew \
+    results/skew_attn results/reactive_set/skew results/train_scenes results/train_scenes_attn \
+    results/reactive_set/train_scenes results/reactive results/reactive_set/reactive results/reactive_skew \
+    results/reactive_set/reactive_skew results/reactive_zebra results/reactive_set/reactive_zebra \
+    --method gcil nn-cil set-cil attn-cil expert blind --out results/reactive_set/sets.md
 # every model, each of its three training seeds, in the reactive tier at 200 trials per scene (50 per approach) on
 # the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
 # --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set family --jobs 2` makes them)
