@@ -25,9 +25,23 @@ from sumo_bridge.vocabulary import COMMANDS, DENSITIES
 SCENES = [(d, c) for d in DENSITIES for c in COMMANDS]
 
 
-def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
+def folder_labels(folders: list) -> list[str]:
+    """Each folder's name, or as many of its last path parts as tell it from the other
+    folders of the same name (``benchmark`` beside ``reactive_set/benchmark``)."""
+    parts = [Path(f).resolve().parts for f in folders]
+    out = []
+    for p in parts:
+        k = 1
+        while k < len(p) and any(q != p and q[-k:] == p[-k:] for q in parts):
+            k += 1
+        out.append("/".join(p[-k:]))
+    return out
+
+
+def folder_rows(folder: Path, methods: list[str] | None, label: str | None = None) -> list[dict]:
     """One dict per method of a finished benchmark folder (G-CIL once per graph strategy,
-    labelled ``gcil[<graph>]`` unless it is the paper's n-close)."""
+    labelled ``gcil[<graph>]`` unless it is the paper's n-close); ``label``: the folder's
+    name in the table (default: its name)."""
     run = R.open_run(folder)
     config, trials = run.config, run.trials
     out = []
@@ -41,7 +55,7 @@ def folder_rows(folder: Path, methods: list[str] | None) -> list[dict]:
             rates = summarise_group(cell, [math.nan] * len(cell)) if cell else {"n": 0}
             if rates["n"]:
                 cells[(d, c)] = rates["success_rate"]
-        out.append({"folder": folder.resolve().name, "finished": run.finished, "net": config.get("net", "?"),
+        out.append({"folder": label or folder.resolve().name, "finished": run.finished, "net": config.get("net", "?"),
                     "mode": config.get("agent_mode", config.get("trial_config", {}).get("agent_mode", "paper")),
                     "method": m if g in ("", "n-close") else f"{m}[{g}]", "cells": cells, "n": len(rows) // max(len(cells), 1),
                     "errors": sum(r["outcome"] == "error" for r in rows),
@@ -99,7 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--method", nargs="+", help="only these methods (default: every method in the folders)")
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     args = ap.parse_args(argv)
-    rows = [row for d in args.dirs for row in folder_rows(Path(d), args.method)]
+    rows = [row for d, label in zip(args.dirs, folder_labels(args.dirs))
+            for row in folder_rows(Path(d), args.method, label)]
     if not rows:
         raise ConfigError("no trials of the requested methods in those folders")
     text = f"<!-- made by: python evaluation/tables.py {' '.join(argv)} -->\n\n" + markdown(rows)

@@ -37,3 +37,13 @@ def test_read_trials_drops_a_torn_last_line(tmp_path):
         fh.write("expert,,hard,left,1,77,succ")
     rows = R.read_trials(path)
     assert len(rows) == 1 and rows[0]["outcome"] == "success" and rows[0]["nav_time_s"] == "12.5"
+
+
+def test_tables_tell_folders_of_the_same_name_apart():
+    """evaluation/tables.py labels a folder by its name, or by as many trailing path parts
+    as tell it from another folder of that name."""
+    from evaluation.tables import folder_labels
+    assert folder_labels(["results/benchmark", "results/reactive_set/benchmark", "results/skew"]) == \
+        ["results/benchmark", "reactive_set/benchmark", "skew"]
+    assert folder_labels(["a/x/run", "b/x/run"]) == ["a/x/run", "b/x/run"]
+    assert folder_labels(["results/skew", "results/skew_attn"]) == ["skew", "skew_attn"]
