@@ -22,8 +22,10 @@ from the first folder that played them. Folders are grouped by their tier and ju
 
 Below each section's table, per density: the best model and the models whose pooled
 intervals overlap the best one's (not told apart at these trial counts). ``--by-approach`` makes one section per ego
-approach (in the reactive tier the major and the minor road are different tasks). ``--csv`` writes
-the rows as data. Error trials (could not be played) are left out, as everywhere.
+approach (in the reactive tier the major and the minor road are different tasks).
+``--by-recipe`` names each learned model by its folders' recipe (``gcil-dagger-s0`` is
+``gcil-dagger``) instead of its method, so two recipes of one model kind stand side by side
+(``--reference`` is then a recipe name). ``--csv`` writes the rows as data. Error trials (could not be played) are left out, as everywhere.
 """
 from __future__ import annotations
 
@@ -50,10 +52,11 @@ def model_label(row: dict) -> str:
     return row["method"] if g in ("", "n-close") else f"{row['method']}[{g}]"
 
 
-def gather(folders: list[str], by_approach: bool = False) -> dict:
+def gather(folders: list[str], by_approach: bool = False, by_recipe: bool = False) -> dict:
     """(sections, unfinished): (tier, net) -> model -> {seed: [trial rows]} of the folders
     (see the module docstring; with ``by_approach`` one section per ego approach, (tier,
-    net, approach)), and the names of the folders whose run did not complete."""
+    net, approach); with ``by_recipe`` a learned model is named by its folder's recipe),
+    and the names of the folders whose run did not complete."""
     out: dict = {}
     unfinished: list[str] = []
     for f in folders:
@@ -68,6 +71,10 @@ def gather(folders: list[str], by_approach: bool = False) -> dict:
             mine.setdefault((r.get("approach", "") if by_approach else None, model_label(r)), []).append(r)
         for (approach, model), rows in mine.items():
             key = where + (approach,) if by_approach else where
+            if by_recipe and rows[0]["method"] not in rule_based:  # the folder's recipe; several models: each
+                recipe = named[0] if named else Path(f).resolve().name
+                learned = {m for (_, m), rs in mine.items() if rs[0]["method"] not in rule_based}
+                model = recipe if len(learned) == 1 else f"{recipe}/{model}"
             seeds = out.setdefault(key, {}).setdefault(model, {})
             if rows[0]["method"] in rule_based:
                 if not seeds:
@@ -185,10 +192,12 @@ def main(argv: list[str] | None = None) -> int:
                     "a graph variant as gcil[star])")
     ap.add_argument("--by-approach", action="store_true", help="one section per ego approach (major and minor "
                     "roads apart in the reactive tier)")
+    ap.add_argument("--by-recipe", action="store_true", help="name learned models by their folders' recipe "
+                    "(<recipe>-s<seed>), not their method: two recipes of one model kind side by side")
     ap.add_argument("--out", help="write the Markdown here instead of printing it")
     ap.add_argument("--csv", help="also write the rows to this CSV file")
     args = ap.parse_args(argv)
-    sections, unfinished = gather(args.dirs, args.by_approach)
+    sections, unfinished = gather(args.dirs, args.by_approach, args.by_recipe)
     if not any(args.reference in s for s in sections.values()):
         known = sorted({m for s in sections.values() for m in s})
         raise ConfigError(f"--reference {args.reference!r} played in none of the folders; known: {', '.join(known)}")

@@ -107,3 +107,23 @@ def test_an_unfinished_run_is_named_above_the_tables(tmp_path):
     assert unfinished == ["a-s1"]
     text = V.markdown(sections, "gcil", unfinished)[0]
     assert text.startswith("Unfinished runs (their rates cover the trials played so far): a-s1.")
+
+
+def test_by_recipe_puts_two_recipes_of_one_model_kind_side_by_side(tmp_path):
+    """--by-recipe: gcil-s0 and gcil-dagger-s0 are two models (by method they clash: one
+    line, exit 2); a folder holding several learned models names each recipe/model."""
+    base = _folder(tmp_path / "gcil-s0", {"gcil": ["success"] * 10 + ["timeout"] * 10, "expert": ["success"] * 20})
+    dag = _folder(tmp_path / "gcil-dagger-s0", {"gcil": ["success"] * 18 + ["timeout"] * 2})
+    both = _folder(tmp_path / "mix-s1", {"gcil": ["success"] * 20, "nn-cil": ["timeout"] * 20})
+    with pytest.raises(ConfigError, match="two folders give gcil seed s0"):
+        V.gather([str(base), str(dag)])
+    sections, _ = V.gather([str(base), str(dag), str(both)], by_recipe=True)
+    section = sections[("reactive", "test")]
+    assert set(section) == {"gcil", "gcil-dagger", "expert", "mix/gcil", "mix/nn-cil"}
+    rows = {r["model"]: r for r in V.compare(section, "easy", "gcil")}
+    assert rows["gcil-dagger"]["success_rate"] == pytest.approx(90.0) and rows["gcil"]["success_rate"] == 50.0
+    assert rows["gcil-dagger"]["diff"] == pytest.approx(40.0) and rows["gcil-dagger"]["paired_significant"]
+    res = subprocess.run([sys.executable, "evaluation/versus.py", str(base), str(dag), "--by-recipe", "--reference",
+                          "gcil-dagger"], capture_output=True, text=True, cwd=REPO, timeout=60)
+    assert res.returncode == 0, res.stderr
+    assert "gcil-dagger" in res.stdout

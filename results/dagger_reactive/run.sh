@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# DAgger in reactive traffic from the reactive set's G-CIL candidates (gcil.ship --set reactive's seed 0 and 1
+# candidates, in SHIP_WORK), then each run's best iteration (chosen by DAgger on the validation members'
+# crossing twins, reactive tier, every approach) on the test junction in both tiers. Project commands only;
+# about 55 minutes per seed for DAgger (two iterations on one torch thread) and 4 for its benchmarks.
+# Usage: results/dagger_reactive/run.sh SEED [dagger|bench]
+set -euo pipefail
+PY=${PY:-python}
+S=$1
+W=${SHIP_WORK:-data/ship-family}
+D=${DAGGER_WORK:-data/dagger-reactive}
+OUT=results/dagger_reactive
+if [ "${2:-dagger}" = dagger ]; then
+  TRAIN_X=$(ls $W/family-crossings/family-0-0{00,01,02,03,04,05,06,07,08,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35}/*.net.xml)
+  VAL_X=$(ls $W/family-crossings/family-0-0{09,10,11,36,37,38,39,40,41}/*.net.xml)
+  $PY -m gcil.dagger --data $W/family33-any-rules-lead20.npz $W/cities5-fed86e7c.npz $W/family33x-reactive-5521489b.npz \
+    --init $W/gcil-s$S.pt --model gcil --graph n-close --features rules --node-encoder 64 64 --aggregation sum \
+    --alpha-m 25 --brake-weight 3.0 --threads 1 --train-iterations 12000 --eval-every 500 --seed $S \
+    --net $TRAIN_X --val-net $VAL_X \
+    --agent-mode right-of-way --violators 0.3 --flow 150 --pedestrians 60 --ego-approach all --expert-intent any \
+    --leader-prob 0.2 --episodes 1 --random-scenes 3 --iterations 2 --beta 0.5 \
+    --val-tier reactive --val-ego-approach all --val-trials 2 --out $D/gcil-s$S --quiet
+fi
+B="$PY evaluation/benchmark.py --quiet"
+rm -rf "$OUT/reactive/gcil-dagger-s$S" "$OUT/paper/gcil-dagger-s$S"
+mkdir -p "$OUT/reactive" "$OUT/paper"
+$B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method gcil \
+   --checkpoint "$D/gcil-s$S/best.pt" --no-traces --out "$OUT/reactive/gcil-dagger-s$S" > /dev/null
+$B --density all --method gcil --checkpoint "$D/gcil-s$S/best.pt" --no-traces --out "$OUT/paper/gcil-dagger-s$S" \
+   > /dev/null
+cp "$D/gcil-s$S/dagger.csv" "$OUT/dagger-s$S.csv"
