@@ -27,10 +27,10 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   reactive tier on the validation members' crossing twins (never the reactive tier's
   ``networks/zebra``); the best one by the mean of both tiers' success is shipped.
 
-  For both, all
-  candidates, their scores and the wall time of every stage are recorded.
-  Finished trainings and scores stay in ``--work``, so a killed run continues where it
-  stopped; ``--jobs`` trainings run at a time (each on one torch thread).
+  For both, all candidates, their scores and the wall time of every stage are recorded.
+  Finished trainings and scores stay in ``--work`` (default ``data/ship-<set>``), so a
+  killed run continues where it stopped; ``--jobs`` trainings run at a time (each on one
+  torch thread).
 
 Collection and training are deterministic on one machine, so a rerun gives the same
 dataset hash; the weights match to the last bit only under the same torch build and
