@@ -99,7 +99,7 @@ $PY evaluation/tables.py results/benchmark results/benchmark_attn results/reacti
     --method gcil nn-cil set-cil attn-cil expert blind --out results/reactive_set/sets.md
 # every model, each of its three training seeds, in the reactive tier at 200 trials per scene (50 per approach) on
 # the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
-# --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set family --jobs 2` makes them)
+# --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set reactive --work data/ship-family --jobs 2` makes them)
 W=${SHIP_WORK:-data/ship-family}
 if [ -f "$W/gcil-unweighted-s2.pt" ]; then
   fresh reactive_seeds; mkdir -p results/reactive_seeds
