@@ -3,7 +3,7 @@
 # (gcil/checkpoints/family, the default, gcil/checkpoints/paper, the paper's recipe, and
 # gcil/checkpoints/reactive, trained for reactive traffic; each reproduced by
 # `python -m gcil.ship --set family|paper|reactive`). Run from the repository
-# root with the project installed; about 25 minutes on 2 cores.
+# root with the project installed; about 40 minutes on 2 cores.
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
 # agents ignore the ego everywhere, as in the paper). Checkpoints: the default set
