@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # DAgger in reactive traffic from the reactive set's G-CIL candidates (gcil.ship --set reactive's seed 0 and 1
 # candidates, in SHIP_WORK), then each run's best iteration (chosen by DAgger on the validation members'
-# crossing twins, reactive tier, every approach) on the test junction in both tiers. Project commands only;
+# crossing twins, reactive tier, every approach) on the test junction in both tiers, on skew and the training scenes. Project commands only;
 # about 55 minutes per seed for DAgger (two iterations on one torch thread) and 4 for its benchmarks.
 # Usage: results/dagger_reactive/run.sh SEED [dagger|bench]
 set -euo pipefail
@@ -22,10 +22,11 @@ if [ "${2:-dagger}" = dagger ]; then
     --val-tier reactive --val-ego-approach all --val-trials 2 --out $D/gcil-s$S --quiet
 fi
 B="$PY evaluation/benchmark.py --quiet"
-rm -rf "$OUT/reactive/gcil-dagger-s$S" "$OUT/paper/gcil-dagger-s$S"
-mkdir -p "$OUT/reactive" "$OUT/paper"
-$B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method gcil \
-   --checkpoint "$D/gcil-s$S/best.pt" --no-traces --out "$OUT/reactive/gcil-dagger-s$S" > /dev/null
-$B --density all --method gcil --checkpoint "$D/gcil-s$S/best.pt" --no-traces --out "$OUT/paper/gcil-dagger-s$S" \
+C="--method gcil --checkpoint $D/gcil-s$S/best.pt --no-traces"
+for d in reactive paper skew train_scenes; do rm -rf "$OUT/$d/gcil-dagger-s$S"; mkdir -p "$OUT/$d"; done
+$B --tier reactive --density all --trials 50 --net networks/test/test.net.xml $C --out "$OUT/reactive/gcil-dagger-s$S" \
    > /dev/null
+$B --density all $C --out "$OUT/paper/gcil-dagger-s$S" > /dev/null
+$B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/gcil-dagger-s$S" > /dev/null
+$B --density train $C --out "$OUT/train_scenes/gcil-dagger-s$S" > /dev/null
 cp "$D/gcil-s$S/dagger.csv" "$OUT/dagger-s$S.csv"
