@@ -2,14 +2,21 @@
 # DAgger in reactive traffic from the reactive set's G-CIL candidates (gcil.ship --set reactive's seed 0 and 1
 # candidates, in SHIP_WORK), then each run's best iteration (chosen by DAgger on the validation members'
 # crossing twins, reactive tier, every approach) on the test junction in both tiers, on skew and the training scenes. Project commands only;
-# about 55 minutes per seed for DAgger (two iterations on one torch thread) and 4 for its benchmarks.
-# Usage: results/dagger_reactive/run.sh SEED [dagger|bench]
+# about 30-55 minutes per seed for DAgger (two iterations on one torch thread) and 2-4 for its benchmarks.
+# Usage: results/dagger_reactive/run.sh SEED [dagger|bench]; then results/dagger_reactive/run.sh - versus
 set -euo pipefail
 PY=${PY:-python}
 S=$1
 W=${SHIP_WORK:-data/ship-family}
 D=${DAGGER_WORK:-data/dagger-reactive}
 OUT=results/dagger_reactive
+if [ "${2:-dagger}" = versus ]; then  # every seed played, beside the candidates' three seeds, Set-CIL's and the rules
+  $PY evaluation/versus.py results/reactive_seeds/gcil-s? $OUT/reactive/gcil-dagger-s? results/reactive_seeds/set-cil-s? \
+      results/reactive_seeds/rules --by-recipe --out $OUT/versus.md
+  $PY evaluation/versus.py results/reactive_seeds/gcil-s? $OUT/reactive/gcil-dagger-s? results/reactive_seeds/rules \
+      --by-recipe --by-approach --out $OUT/versus_by_approach.md
+  exit 0
+fi
 if [ "${2:-dagger}" = dagger ]; then
   TRAIN_X=$(ls $W/family-crossings/family-0-0{00,01,02,03,04,05,06,07,08,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35}/*.net.xml)
   VAL_X=$(ls $W/family-crossings/family-0-0{09,10,11,36,37,38,39,40,41}/*.net.xml)
