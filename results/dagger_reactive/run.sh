@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DAgger in reactive traffic from the reactive set's G-CIL candidates (gcil.ship --set reactive's seed 0 and 1
+# DAgger in reactive traffic from the reactive set's G-CIL candidates (gcil.ship --set reactive's seed 0-2
 # candidates, in SHIP_WORK), then each run's best iteration (chosen by DAgger on the validation members'
 # crossing twins, reactive tier, every approach) on the test junction in both tiers, on skew and the training scenes. Project commands only;
 # about 30-55 minutes per seed for DAgger (two iterations on one torch thread) and 2-4 for its benchmarks.
