@@ -198,6 +198,14 @@ def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse", brake_weig
     return res
 
 
+def balanced_batch(buffers: list, it: int, batch_size: int, gen: torch.Generator) -> torch.Tensor:
+    """Iteration ``it``'s minibatch: ``batch_size`` step indices drawn with replacement from
+    each command's buffer in equal shares (the remainder rotating over the commands)."""
+    base, extra = divmod(batch_size, len(buffers))
+    return torch.cat([buf[torch.randint(len(buf), (base + (1 if (c - it) % len(buffers) < extra else 0),),
+                                        generator=gen)] for c, buf in enumerate(buffers)])
+
+
 CURVE_FIELDS = ("iteration", "train_loss", "val_loss", "val_forward", "val_left", "val_right", "lr", "wall_s")
 
 
@@ -221,16 +229,11 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
     judged = model if avg is None else avg.module  # the weights validated and kept
     t0 = time.perf_counter()
     running, seen = 0.0, 0
-    base, extra = divmod(cfg.batch_size, len(COMMANDS))
     bar = tqdm(range(1, cfg.iterations + 1), unit="it", disable=not progress, desc=f"train {kind}")
     try:
         model.train()
         for it in bar:
-            parts = []
-            for c, buf in enumerate(buffers):
-                n = base + (1 if (c - it) % len(COMMANDS) < extra else 0)
-                parts.append(buf[torch.randint(len(buf), (n,), generator=gen)])
-            loss, _ = _loss(model, data, torch.cat(parts), cfg.loss, cfg.brake_weight)
+            loss, _ = _loss(model, data, balanced_batch(buffers, it, cfg.batch_size, gen), cfg.loss, cfg.brake_weight)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()

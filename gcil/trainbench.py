@@ -19,7 +19,6 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
 import torch
 
 from sumo_bridge.cli import guarded
@@ -28,23 +27,19 @@ from sumo_bridge.vocabulary import COMMANDS
 
 from . import dataset as D
 from .models import make_model
-from .train import TrainConfig, _loss, add_model_options, agent_inputs, check_features, prepare, recipe_hparams
+from .train import (TrainConfig, _loss, add_model_options, agent_inputs, balanced_batch, check_features, prepare,
+                    recipe_hparams)
 
 
-def time_steps(model, data: dict, batches: list, trim: bool, blocks: int) -> list[float]:
-    """Per block, the mean wall time (ms) of an optimiser step over its share of ``batches``."""
-    opt = torch.optim.Adam(model.parameters(), lr=1e-4)
-    per = max(1, len(batches) // blocks)
-    out = []
-    for b in range(blocks):
-        t0 = time.perf_counter()
-        for idx in batches[b * per:(b + 1) * per]:
-            loss, _ = _loss(model, data, idx, trim=trim)
-            opt.zero_grad(set_to_none=True)
-            loss.backward()
-            opt.step()
-        out.append((time.perf_counter() - t0) / per * 1e3)
-    return out
+def time_steps(model, opt, data: dict, batches: list, trim: bool) -> float:
+    """The mean wall time (ms) of an optimiser step over ``batches``."""
+    t0 = time.perf_counter()
+    for idx in batches:
+        loss, _ = _loss(model, data, idx, trim=trim)
+        opt.zero_grad(set_to_none=True)
+        loss.backward()
+        opt.step()
+    return (time.perf_counter() - t0) / len(batches) * 1e3
 
 
 @guarded
@@ -77,18 +72,16 @@ def main(argv: list[str] | None = None) -> int:
     buffers = [torch.nonzero(cmd == c).flatten() for c in range(len(COMMANDS))]
     if not all(len(b) for b in buffers):
         raise GcilError(f"--data holds no steps of some command ({', '.join(COMMANDS)}); gcil.train needs all three")
-    base, extra = divmod(TrainConfig().batch_size, len(COMMANDS))  # gcil.train's balanced minibatches
-    batches = [torch.cat([b[torch.randint(len(b), (base + (1 if (c - it) % len(COMMANDS) < extra else 0),),
-                                          generator=gen)] for c, b in enumerate(buffers)])
-               for it in range(1, args.steps + 21)]
-    time_steps(model, data, batches[:20], True, 1)  # warm-up
+    batches = [balanced_batch(buffers, it, TrainConfig().batch_size, gen) for it in range(1, args.steps + 21)]
+    opt = torch.optim.Adam(model.parameters(), lr=1e-4)
+    time_steps(model, opt, data, batches[:20], True)  # warm-up
     blocks, timed = 10, batches[20:]
     padded, trimmed = [], []
     per = len(timed) // blocks
     for b in range(blocks):  # interleaved: both modes meet the same load
         part = timed[b * per:(b + 1) * per]
-        padded += time_steps(model, data, part, False, 1)
-        trimmed += time_steps(model, data, part, True, 1)
+        padded.append(time_steps(model, opt, data, part, False))
+        trimmed.append(time_steps(model, opt, data, part, True))
     kept = [int(data["mask"][idx].sum(1).max()) for idx in timed]
     res = {"data": args.data, "model": args.model, "graph": graph, "features": args.features,
            "steps": ds.num_steps, "slots": int(data["mask"].shape[1]), "batch_size": TrainConfig().batch_size,
