@@ -107,9 +107,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--ablation", action="store_true",
                     help="graph ablation: hard / forward, 35 trials, G-CIL with each of the four strategies")
     ap.add_argument("--tier", default="paper",
-                    help="traffic tier: paper (default: the paper's scenes, agents ignore the ego at the junction) "
-                         "or reactive (the junction's right of way played with the ego, violators, flows on every "
-                         "arm, the ego on every approach); the options below and --ego-approach replace a tier's values")
+                    help="traffic tier: paper (default: the paper's scenes, agents ignore the ego at the junction), "
+                         "reactive (the junction's right of way played with the ego, violators, flows on every "
+                         "arm, the ego on every approach) or contested (reactive, and in every trial one more car "
+                         "timed to meet the ego); the options below and --ego-approach replace a tier's values")
     ap.add_argument("--agent-mode", default=None, help="how agents treat the ego: follow (the paper tier's; they "
                     "ignore it at the junction but follow it on a lane), paper (they ignore it everywhere) or "
                     "right-of-way (they treat it as any vehicle; the reactive tier's)")
@@ -122,6 +123,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ap.add_argument("--pedestrians", type=float, default=None,
                     help="pedestrians per hour at every zebra crossing of the junction (every density; the reactive "
                          "tier: 100 / 200 / 300; junctions without crossings have none)")
+    ap.add_argument("--contest", action=argparse.BooleanOptionalAction, default=None,
+                    help="one more car in every trial, timed to meet the ego where their paths cross or join (it has "
+                         "the way, or it violates the ego's): --contest adds it, --no-contest leaves it out (the "
+                         "contested tier's: on)")
     ap.add_argument("--no-traces", action="store_true",
                     help="write no traces.csv.gz (tables only; plots.py needs the traces)")
     ap.add_argument("--trial-wall-s", type=float, default=DEFAULT_TRIAL_WALL_S,
@@ -196,6 +201,8 @@ class RunPlan:
     """``--ego-approach`` as given (None: the arm nearest south)."""
     sample: int | None = None
     """``--sample`` as given."""
+    contest: bool = False
+    """``TrialConfig.contest``: one car in every trial timed to meet the ego (the tier's, or ``--contest``)."""
 
     @property
     def several(self) -> bool:
@@ -207,7 +214,8 @@ class RunPlan:
     def trial_config(self):
         """The trial configuration without flows (they differ per density: ``flows``)."""
         from sumo_bridge.config import TrialConfig
-        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, timeout_s=self.timeout_s)
+        return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, timeout_s=self.timeout_s,
+                           contest=self.contest)
 
 
 def _scenes_of(args) -> tuple[list[str], list[str], list[str], int, tuple[str, ...] | None]:
@@ -327,7 +335,8 @@ def plan(args) -> RunPlan:
                    sites[0].junction, out, bool(args.ablation), agent_mode, tier, violators, flows, pedestrians,
                    TIERS[tier].timeout_s, not args.no_traces,
                    args.executor, args.address, float(args.trial_wall_s), tuple(sites),
-                   tuple(args.junction) if args.junction else None, args.ego_approach, args.sample)
+                   tuple(args.junction) if args.junction else None, args.ego_approach, args.sample,
+                   contest=TIERS[tier].contest if args.contest is None else args.contest)
 
 
 def _traffic(args, densities: list[str]) -> tuple[str, str, float, tuple, tuple]:
@@ -422,7 +431,7 @@ def jobs_for(p: RunPlan) -> list:
     return [Job(spec, d, c, i, trial_seed(p.seed, d, c, i), str(p.net), p.net_label, site.junction,
                 traces=p.traces and (c == "left" or i == 0), agent_mode=p.agent_mode, wall_limit_s=p.trial_wall_s,
                 approach=site.approach, violators=p.violators, flow_vph=dict(p.flows).get(d, 0.0),
-                pedestrians_ph=dict(p.pedestrians).get(d, 0.0), timeout_s=p.timeout_s)
+                pedestrians_ph=dict(p.pedestrians).get(d, 0.0), timeout_s=p.timeout_s, contest=p.contest)
             for spec in p.specs for site in p.sites for d, c in site.cells for i in range(p.trials)]
 
 

@@ -46,12 +46,14 @@ class Job:
     """``TrialConfig.pedestrians_ph``: pedestrians per hour at every crossing."""
     timeout_s: float = 40.0
     """``TrialConfig.timeout_s``."""
+    contest: bool = False
+    """``TrialConfig.contest``."""
 
     @property
     def trial_config(self):
         from sumo_bridge.config import TrialConfig
         return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_vph,
-                           pedestrians_ph=self.pedestrians_ph, timeout_s=self.timeout_s)
+                           pedestrians_ph=self.pedestrians_ph, timeout_s=self.timeout_s, contest=self.contest)
 
     @property
     def key(self) -> tuple:
@@ -118,7 +120,8 @@ def trial_config_of(config: dict, density: str):
     return TrialConfig(agent_mode=config.get("agent_mode", "follow"), violators=float(config.get("violators", 0.0)),
                        flow_vph=float((config.get("flow_vph") or {}).get(density, 0.0)),
                        pedestrians_ph=float((config.get("pedestrians_ph") or {}).get(density, 0.0)),
-                       timeout_s=float(config.get("trial_config", {}).get("timeout_s", 40.0)))
+                       timeout_s=float(config.get("trial_config", {}).get("timeout_s", 40.0)),
+                       contest=bool(config.get("trial_config", {}).get("contest", False)))
 
 
 def benchmark_trial(net: str, junction_id: str | None, agent_mode, scene: str, seed: int,

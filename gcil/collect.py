@@ -324,7 +324,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
             address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0,
             junctions: list[str] | None = None, ego_approach: str | None = None, sample: int | None = None,
-            violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0) -> dict:
+            violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0, contest: bool = False) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -334,7 +334,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
 
     presets = [get_scene(s) for s in scenes]
     ego_cfg, expert_cfg = EgoConfig(), ExpertConfig(intent=expert_intent)
-    trial_cfg = TrialConfig(agent_mode=agent_mode, violators=violators, flow_vph=flow_vph, pedestrians_ph=pedestrians_ph)
+    trial_cfg = TrialConfig(agent_mode=agent_mode, violators=violators, flow_vph=flow_vph, pedestrians_ph=pedestrians_ph,
+                            contest=contest)
     where = sites(nets or [None], junctions, ego_approach, sample, seed)
     plan = list(_episodes(where, presets, episodes, seed, random_scenes if nets else 0, leader_prob))
     if not plan:
@@ -386,6 +387,9 @@ def add_traffic_options(ap: argparse.ArgumentParser) -> None:
                          "agents only)")
     ap.add_argument("--pedestrians", type=float, default=0.0,
                     help="pedestrians per hour at every zebra crossing (default: 0)")
+    ap.add_argument("--contest", action="store_true",
+                    help="one more car in every episode, timed to meet the ego where their paths cross or join (the "
+                         "benchmark's contested tier)")
 
 
 def traffic_config(args):
@@ -403,7 +407,7 @@ def traffic_config(args):
     if not 0.0 <= args.pedestrians <= MAX_FLOW_VPH:
         raise GcilError(f"--pedestrians must be 0-{MAX_FLOW_VPH:.0f} per hour and crossing, got {args.pedestrians:g}")
     return TrialConfig(agent_mode=args.agent_mode, violators=args.violators, flow_vph=args.flow,
-                       pedestrians_ph=args.pedestrians)
+                       pedestrians_ph=args.pedestrians, contest=bool(args.contest))
 
 
 def _checked(args) -> Path:
@@ -474,7 +478,8 @@ def main(argv: list[str] | None = None) -> int:
                           random_scenes=args.random_scenes, workers=args.workers, executor=args.executor,
                           address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob,
                           junctions=args.junction, ego_approach=args.ego_approach, sample=args.sample,
-                          violators=args.violators, flow_vph=args.flow, pedestrians_ph=args.pedestrians)
+                          violators=args.violators, flow_vph=args.flow, pedestrians_ph=args.pedestrians,
+                          contest=args.contest)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

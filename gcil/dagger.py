@@ -28,7 +28,7 @@ aggregate and the model is retrained on all of it from scratch (same seed).
 
 After every iteration the checkpoint is scored in closed loop on ``--val-net`` (the test
 scenes that fit each validation junction, ``--val-trials`` seeds each) in the traffic
-of ``--val-tier`` (``paper``, the default, or ``reactive``: the benchmark's tiers), from
+of ``--val-tier`` (``paper``, the default, ``reactive`` or ``contested``: the benchmark's tiers), from
 every approach with ``--val-ego-approach all``; those junctions must not be the test
 junction or ``networks/skew`` (held out, refused).
 Written in ``--out``: ``data-<i>.npz`` (the aggregate), ``iter-<i>.pt`` (with its
@@ -181,7 +181,7 @@ def _done_rows(path: Path) -> list[dict]:
         return [r for r in csv.DictReader(fh) if r.get("wall_s")]
 
 
-OPTIONS_BEFORE_TRAFFIC = {"agent_mode": "follow", "violators": 0.0, "flow": 0.0, "pedestrians": 0.0,
+OPTIONS_BEFORE_TRAFFIC = {"agent_mode": "follow", "violators": 0.0, "flow": 0.0, "pedestrians": 0.0, "contest": False,
                           "ego_approach": None, "val_tier": "paper", "val_ego_approach": None}
 
 RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out", "workers", "executor", "address")
@@ -326,8 +326,8 @@ def main(argv: list[str] | None = None) -> int:
     add_traffic_options(ap)
     ap.add_argument("--ego-approach", default=None, help="the rollouts' ego approach on every --net: an edge, or all "
                     "(every approach; default: each junction's default approach)")
-    ap.add_argument("--val-tier", default="paper", help="the validation trials' traffic: paper (default) or reactive "
-                    "(the benchmark's tiers)")
+    ap.add_argument("--val-tier", default="paper", help="the validation trials' traffic: paper (default), reactive "
+                    "or contested (the benchmark's tiers)")
     ap.add_argument("--val-ego-approach", default=None, help="the validation's ego approach on every --val-net: an "
                     "edge, or all")
     add_parallel_options(ap, "rollouts", 1)

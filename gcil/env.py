@@ -58,7 +58,8 @@ id when the net has several), ``scene`` (a scene name such as ``hard-left``, or
 ``graph`` (the adjacency's strategy), ``max_agents``, ``agent_mode`` (``follow``,
 ``paper`` or ``right-of-way``), ``violators`` and ``flow_vph`` (the reactive traffic: the
 share of agents that ignore the ego's right of way, vehicles per hour arriving on every
-arm; ``pedestrians_ph``, pedestrians per hour at each zebra crossing;
+arm; ``pedestrians_ph``, pedestrians per hour at each zebra crossing; ``contest``, one
+more car in every episode timed to meet the ego, the contested tier's;
 :class:`~sumo_bridge.config.TrialConfig`), ``expert`` (compute
 ``info["expert_action"]``; on by default, for behaviour cloning and DAgger; it costs about
 a sixth of the step rate (``python -m evaluation.envbench``), so RL that does not read it
@@ -261,7 +262,7 @@ class JunctionEnv(gym.Env):
                  reward: RewardConfig = RewardConfig(), render_mode: str | None = None,
                  backend: str = "libsumo", timeout_s: float = 40.0, ego_approach: str | None = None,
                  violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0,
-                 observation: str = "dict") -> None:
+                 observation: str = "dict", contest: bool = False) -> None:
         from sumo_bridge.junction import Junction
         from sumo_bridge.localnet import play_net
         from sumo_bridge.scenes import get_scene
@@ -287,7 +288,7 @@ class JunctionEnv(gym.Env):
             raise ConfigError(f"unknown SUMO backend {backend!r}; known: libsumo, traci")
         self.max_agents, self.reward_cfg, self.render_mode, self.backend = max_agents, reward, render_mode, backend
         self.trial_cfg = TrialConfig(agent_mode=check_agent_mode(agent_mode), timeout_s=timeout_s, violators=violators,
-                                     flow_vph=flow_vph, pedestrians_ph=pedestrians_ph)
+                                     flow_vph=flow_vph, pedestrians_ph=pedestrians_ph, contest=contest)
         self.ego_cfg = EgoConfig()
         self._expert = None
         if expert:

@@ -203,8 +203,8 @@ def main(argv: list[str] | None = None) -> int:
                     "default: the arm nearest south")
     ap.add_argument("--trials", type=int, default=10, help="seeds per scene and site (default: 10)")
     ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
-    ap.add_argument("--tier", default="paper", help="traffic tier of the trials: paper (default) or reactive "
-                    "(the benchmark's --tier)")
+    ap.add_argument("--tier", default="paper", help="traffic tier of the trials: paper (default), reactive or "
+                    "contested (the benchmark's --tier)")
     ap.add_argument("--csv", help="write the rows here as they finish")
     ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "
                     "failures (by collision kind) per scene")

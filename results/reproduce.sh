@@ -3,7 +3,7 @@
 # (gcil/checkpoints/family, the default, gcil/checkpoints/paper, the paper's recipe, and
 # gcil/checkpoints/reactive, trained for reactive traffic; each reproduced by
 # `python -m gcil.ship --set family|paper|reactive`). Run from the repository
-# root with the project installed; about 40 minutes on 2 cores.
+# root with the project installed; about 70 minutes on 2 cores.
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
 # agents ignore the ego everywhere, as in the paper). Checkpoints: the default set
@@ -97,6 +97,25 @@ $PY evaluation/tables.py results/benchmark results/benchmark_attn results/reacti
     results/reactive_set/train_scenes results/reactive results/reactive_set/reactive results/reactive_skew \
     results/reactive_set/reactive_skew results/reactive_zebra results/reactive_set/reactive_zebra \
     --method gcil nn-cil set-cil attn-cil expert blind --out results/reactive_set/sets.md
+# the contested tier (the reactive tier and one car in every trial timed to meet the ego; docs/benchmark.md,
+# Traffic tiers): 100 trials per scene (25 per approach), the default set (before any retraining for it) and the
+# reactive set side by side; the per-step cost of the three tiers on zebra
+mkdir -p results/contested_tier
+for spec in "test contested" "skew contested_skew" "zebra contested_zebra"; do
+  set -- $spec
+  fresh "contested_tier/$2"; mkdir -p "results/contested_tier/$2"
+  $B --tier contested --density all --trials 25 --net "networks/$1/$1.net.xml" $RM --no-traces \
+     --out "results/contested_tier/$2" > "results/contested_tier/$2/report.txt"
+  fresh "contested_tier/reactive_set/$2"; mkdir -p "results/contested_tier/reactive_set/$2"
+  $B --tier contested --density all --trials 25 --net "networks/$1/$1.net.xml" $RM $R --no-traces \
+     --out "results/contested_tier/reactive_set/$2" > "results/contested_tier/reactive_set/$2/report.txt"
+done
+$PY -m evaluation.tierbench --net networks/zebra/zebra.net.xml --trials 20 --policy expert gcil blind \
+    --tier paper reactive contested > results/contested_tier/tierbench.txt
+$PY evaluation/tables.py results/reactive results/contested_tier/contested results/contested_tier/reactive_set/contested \
+    results/reactive_skew results/contested_tier/contested_skew results/contested_tier/reactive_set/contested_skew \
+    results/reactive_zebra results/contested_tier/contested_zebra results/contested_tier/reactive_set/contested_zebra \
+    --method gcil nn-cil set-cil attn-cil expert blind --out results/contested_tier/tiers.md
 # every model, each of its three training seeds, in the reactive tier at 200 trials per scene (50 per approach) on
 # the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
 # --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set reactive --work data/ship-family --jobs 2` makes them)

@@ -39,6 +39,8 @@ class Tier:
     timeout_s: float = 40.0
     """``TrialConfig.timeout_s`` of the tier's trials."""
     about: str = ""
+    contest: bool = False
+    """``TrialConfig.contest``: one car in every trial timed to meet the ego."""
 
     def flow_for(self, density: str) -> float:
         return dict(self.flow_vph).get(density, 0.0)
@@ -49,7 +51,8 @@ class Tier:
     def trial_config(self, density: str) -> "TrialConfig":
         """The :class:`TrialConfig` of this tier's trials at ``density`` (what the benchmark plays)."""
         return TrialConfig(agent_mode=self.agent_mode, violators=self.violators, flow_vph=self.flow_for(density),
-                           pedestrians_ph=self.pedestrians_for(density), timeout_s=self.timeout_s)
+                           pedestrians_ph=self.pedestrians_for(density), timeout_s=self.timeout_s,
+                           contest=self.contest)
 
 
 TIERS = {
@@ -62,6 +65,12 @@ TIERS = {
                            "junction has them), the ego on every approach (major and minor roads), 60 s a trial (a "
                            "left turn from the minor road waits for gaps in both flows: at 40 s the expert timed out "
                            "in 23 of 80 such hard trials on networks/zebra, at 60 s in 3)"),
+    "contested": Tier("contested", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
+                      (("easy", 40.0), ("middle", 60.0), ("hard", 80.0)), 60.0, contest=True,
+                      about="the reactive tier with one more car in every trial timed to meet the ego where their "
+                            "paths cross or join (within 0.6 s of when a driver keeping its speed would get there): "
+                            "where it has the way the ego must let it pass, where the ego has the way it violates "
+                            "it, so a driver that does not look fails most trials from every approach"),
 }
 """The benchmark's traffic tiers; ``paper`` is the default."""
 
@@ -168,10 +177,20 @@ class TrialConfig:
     other's, in either direction; they have the way on the junction's zebra crossings
     (``author.py new --crossings``). 0 (default), or a junction without crossings: none."""
 
+    contest: bool = False
+    """One more car in every trial, timed to meet the ego: on a movement whose path crosses
+    or joins the ego's, it reaches their conflict zone within a fraction of a second of
+    when a driver that keeps its preferred speed would (:func:`sumo_bridge.scenes._contest`).
+    Where it has the way the ego must let it pass; where the ego has the way it is a
+    violator, so a driver that does not look fails most trials whoever has the way. False
+    (default): the scene's agents, flows and pedestrians only."""
+
     def __post_init__(self) -> None:
         _check_positive(self, *(f.name for f in fields(self)
                                 if f.name not in ("lateral_resolution_m", "agent_mode", "violators", "flow_vph",
-                                                  "pedestrians_ph")))
+                                                  "pedestrians_ph", "contest")))
+        if not isinstance(self.contest, bool):
+            raise ConfigError(f"TrialConfig.contest must be True or False, got {self.contest!r}")
         if isinstance(self.pedestrians_ph, bool) or not isinstance(self.pedestrians_ph, (int, float)) \
                 or not 0.0 <= self.pedestrians_ph <= MAX_FLOW_VPH:
             raise ConfigError(f"TrialConfig.pedestrians_ph must be 0-{MAX_FLOW_VPH:.0f} pedestrians per hour and "

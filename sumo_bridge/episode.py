@@ -640,6 +640,8 @@ class TrialLoop:
                 continue
             rid, lane, pos = self._place(a.movement, a.depart_pos_m)
             api.vehicle.add(a.vehicle_id, rid, typeID=a.vtype, departLane=lane, departPos=pos, departSpeed="max")
+            if a.max_speed_mps is not None:
+                api.vehicle.setMaxSpeed(a.vehicle_id, a.max_speed_mps)
             _treat_ego(api, a, mode)
 
     def result(self, loop_wall_s: float = 0.0) -> TrialResult:

@@ -547,14 +547,21 @@ def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max
 
 def _with_traffic(agents: list, junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig,
                   ego_pos: float, ego_v: float) -> list:
-    """The scene's agents with the flows' vehicles and the pedestrians of ``trial_cfg``: the
-    flows' vehicles already on their arms start with the scene (kept apart from it on a
-    lane like its own agents), the rest, and the pedestrians, come later."""
+    """The scene's agents with the flows' vehicles, the contest's (:func:`_contest`) and the
+    pedestrians of ``trial_cfg``: those already on their arms start with the scene (kept
+    apart from it on a lane like its own agents), the rest, and the pedestrians, come
+    later."""
     later = []
     if trial_cfg.flow_vph > 0.0:
         flows = _flows(junction, move, seed, trial_cfg)
         agents = agents + [a for a in flows if a.depart_time_s <= 0.0 and _clear_of_ego(a, move, ego_pos, ego_v)]
         later = [a for a in flows if a.depart_time_s > 0.0]
+    contest = _contest(junction, move, seed, trial_cfg, ego_pos, ego_v, agents) if trial_cfg.contest else None
+    if contest is not None:
+        if contest.depart_time_s > 0.0:
+            later.append(contest)
+        else:
+            agents = agents + [contest]
     if trial_cfg.pedestrians_ph > 0.0 and junction.crossings:
         later += _pedestrians(junction, move, seed, trial_cfg)  # those that start with the trial have time 0
     # in order of arrival, flows and pedestrians merged: the trial loop inserts the next one due
@@ -599,6 +606,115 @@ def _flows(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialCo
             out.append(_plan(f"flow{len(out)}", vtype, app, command, am, pos, None, junction, ego_move, trial_cfg,
                              violator, max(arrival, 0.0)))
     return sorted(out, key=lambda a: (a.depart_time_s, a.vehicle_id))
+
+
+CONTEST_STREAM = 4
+"""Second word of the seed sequence that draws a trial's contest (``TrialConfig.contest``)."""
+CONTEST_JITTER_S = 0.6
+"""The contest's vehicle is timed to reach the middle of its conflict zone with the ego
+this much before or after the blind ego would (uniform; s)."""
+CONTEST_SPEED_MPS = (6.0, 9.0)
+"""Range of the contest vehicle's speed (m/s); capped at :data:`CONTEST_LANE_SPEED_FRAC`
+of the slowest lane of its movement (turns included), so it can keep it."""
+CONTEST_LANE_SPEED_FRAC = 0.8
+CONTEST_MEET_M = 2.5
+"""Where the two paths join (a merge: one long zone) the contest aims this far into it (m)."""
+CONTEST_LINE_M = 6.0
+"""The contest vehicle starts at least this far before its stop line (m)."""
+CONTEST_TYPE = "car"
+
+
+def blind_arrival_s(s_from_m: float, s_to_m: float, v0_mps: float, dt_s: float = 0.1) -> float:
+    """When the blind driver (:class:`~sumo_bridge.policies.BlindPolicy`: the preferred speed
+    under the proportional speed controller, whatever is around) starting at ``v0_mps``
+    brings its centre from arc length ``s_from_m`` to ``s_to_m`` (s): the kinematic model
+    stepped along a straight line with the blind driver's throttle."""
+    from .config import EgoConfig
+    from .kinematics import EgoState, step
+    from .pursuit import PursuitConfig, speed_throttle
+    ego, gain = EgoConfig(), PursuitConfig()
+    state, t = EgoState(s_from_m, 0.0, 0.0, v0_mps), 0.0
+    while state.x < s_to_m and t < 120.0:
+        state, t = step(state, 0.0, speed_throttle(state.speed, ego.preferred_speed_mps, gain), ego, dt_s), t + dt_s
+    return t
+
+
+_FOES: dict[tuple, tuple] = {}
+
+
+def contest_foes(junction: Junction, move: Movement) -> tuple:
+    """``(yields, approach, movement, zone)`` of every movement from another arm that a car
+    may take and whose path meets the ego's on ``move`` at the junction or past it:
+    ``yields`` counts the movements of the third arms it gives way to by the junction's
+    right of way (the ego's arm not counted; a major road's straight-on, or an opposite
+    left turn across a major-road ego, has none, so the scene's other traffic does not
+    hold it up); ``zone`` is the first conflict zone
+    (:func:`sumo_bridge.expert.conflict_zones`, the expert's clearance), ``(e0, e1, a0,
+    a1)`` arc lengths on the two paths."""
+    key = (junction.net_file, junction.junction_id, move.lanes)
+    foes = _FOES.get(key)
+    if foes is None:
+        from .expert import ExpertConfig, conflict_zones
+        width, margin, out = VEHICLE_TYPES[CONTEST_TYPE][2], ExpertConfig().zone_margin_m, []
+        for app in junction.approaches:
+            if app.edge_id == move.from_edge:
+                continue
+            for command in app.commands:
+                am = app.movements[command]
+                if not junction.allows(am, VEHICLE_TYPES[CONTEST_TYPE][0]):
+                    continue
+                zones = [(z.e0, z.e1, z.a0, z.a1) for z in conflict_zones(move, am, EGO_TYPE[2], width, margin)
+                         if z.e0 >= move.entry_s_m - 2.0 and z.a0 >= am.entry_s_m - 2.0]
+                if zones:
+                    third = (o for o in junction.approaches if o.edge_id not in (move.from_edge, app.edge_id))
+                    yields = sum(1 for o in third for m in o.movements.values() if junction.gives_way(am, m))
+                    out.append((yields, app, am, min(zones)))
+        foes = _FOES[key] = tuple(out)
+    return foes
+
+
+def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig, ego_pos: float,
+             ego_v: float, others: list) -> AgentPlan | None:
+    """The contest of a trial (``TrialConfig.contest``): one car on a movement whose path
+    crosses or joins the ego's (:func:`contest_foes`, taken in an order drawn from the
+    seed, the first whose lane has nobody of ``others`` between its start and the stop
+    line, nor within :data:`MIN_START_GAP_M` behind it: nobody is moved for it), timed to reach its conflict zone with the ego within :data:`CONTEST_JITTER_S`
+    of the moment the blind driver would (:func:`blind_arrival_s`; the zone's middle, at
+    most :data:`CONTEST_MEET_M` into it where the two paths join), at a constant speed it
+    can keep (it starts at least :data:`CONTEST_LINE_M` before its stop line: where the ego
+    starts that close, later than timed). Where it has the way over the ego it is an ordinary agent (the ego must let
+    it pass); where it does not, it is a violator (it ignores the ego at the junction), so
+    that a driver that keeps going meets it in most trials whoever has the way. None where
+    no movement meets the ego's or none fits. Drawn from a stream of its own
+    (:data:`CONTEST_STREAM`): the scene's agents, flows and pedestrians are the same with
+    and without it."""
+    foes = contest_foes(junction, move)
+    rng = np.random.default_rng([int(seed), CONTEST_STREAM])
+    draw, jitter, speed = rng.random(max(len(foes), 1)), rng.uniform(-CONTEST_JITTER_S, CONTEST_JITTER_S), \
+        rng.uniform(*CONTEST_SPEED_MPS)
+    length = VEHICLE_TYPES[CONTEST_TYPE][1]
+    for k in sorted(range(len(foes)), key=lambda i: (foes[i][0], draw[i])):  # the least held up first, at random
+        _, app, am, (e0, e1, a0, a1) = foes[k]
+        slowest = min((junction.lane_speeds.get(ln, math.inf) for ln, a, _, _ in am.spans if a < am.exit_s_m),
+                      default=math.inf)
+        v = min(float(speed), CONTEST_LANE_SPEED_FRAC * slowest)
+        t_meet = blind_arrival_s(ego_pos - EGO_TYPE[1] / 2.0, e0 + min(0.5 * (e1 - e0), CONTEST_MEET_M), ego_v)
+        t_meet += float(jitter)
+        front = a0 + min(0.5 * (a1 - a0), CONTEST_MEET_M) - v * t_meet + length / 2.0  # its front at the start
+        depart_time, start = 0.0, length + FLOW_START_GAP_M
+        if front < start:  # further back than its arm: it enters later, at the start of its arm
+            depart_time, front = (start - front) / v, start
+        front = am.depart_s(min(front, am.entry_s_m - CONTEST_LINE_M), length, length)
+        if front < length:
+            continue  # an arm too short to hold it
+        lane = am.approach_lane
+        if any(o.movement.approach_lane == lane and o.depart_pos_m > front - length - MIN_START_GAP_M
+               for o in others):
+            continue  # someone in front of it would hold it up, or stands where it would start
+        command = next(c for c, m in app.movements.items() if m is am)
+        return _plan("contest", CONTEST_TYPE, app, command, am, front, v, junction, move, trial_cfg, True,
+                     depart_time)
+    return None
 
 
 def _pedestrians(junction: Junction, ego_move: Movement, seed: int, trial_cfg: TrialConfig) -> list[AgentPlan]:
