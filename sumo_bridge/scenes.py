@@ -678,7 +678,8 @@ def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConf
     """The contest of a trial (``TrialConfig.contest``): one car on a movement whose path
     crosses or joins the ego's (:func:`contest_foes`, taken in an order drawn from the
     seed, the first whose lane has nobody of ``others`` between its start and the stop
-    line, nor within :data:`MIN_START_GAP_M` behind it: nobody is moved for it), timed to reach its conflict zone with the ego within :data:`CONTEST_JITTER_S`
+    line; one of them starting less than :data:`MIN_START_GAP_M` behind it is moved back
+    by the separation rule, as the scene's own agents are), timed to reach its conflict zone with the ego within :data:`CONTEST_JITTER_S`
     of the moment the blind driver would (:func:`blind_arrival_s`; the zone's middle, at
     most :data:`CONTEST_MEET_M` into it where the two paths join), at a constant speed it
     can keep (it starts at least :data:`CONTEST_LINE_M` before its stop line: where the ego
@@ -687,7 +688,7 @@ def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConf
     that a driver that keeps going meets it in most trials whoever has the way. None where
     no movement meets the ego's or none fits. Drawn from a stream of its own
     (:data:`CONTEST_STREAM`): the scene's agents, flows and pedestrians are the same with
-    and without it."""
+    and without it, but for one just behind it on its lane, moved back."""
     foes = contest_foes(junction, move)
     rng = np.random.default_rng([int(seed), CONTEST_STREAM])
     draw, jitter, speed = rng.random(max(len(foes), 1)), rng.uniform(-CONTEST_JITTER_S, CONTEST_JITTER_S), \
@@ -708,9 +709,8 @@ def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConf
         if front < length:
             continue  # an arm too short to hold it
         lane = am.approach_lane
-        if any(o.movement.approach_lane == lane and o.depart_pos_m > front - length - MIN_START_GAP_M
-               for o in others):
-            continue  # someone in front of it would hold it up, or stands where it would start
+        if any(o.movement.approach_lane == lane and o.depart_pos_m >= front for o in others):
+            continue  # someone in front of it would hold it up
         command = next(c for c, m in app.movements.items() if m is am)
         return _plan("contest", CONTEST_TYPE, app, command, am, front, v, junction, move, trial_cfg, True,
                      depart_time)

@@ -52,8 +52,10 @@ def test_the_contest_is_timed_to_meet_the_ego_and_leaves_the_rest_of_the_trial_a
     """Every trial gets one car on a movement whose path meets the ego's, at a speed it can
     keep, starting where it reaches the conflict zone within the jitter of when the blind
     driver would; it ignores the ego (a violator, even where it has the way). The scene's
-    agents and the flows are the very same with and without it; the same seed draws the
-    same contest, another seed another."""
+    agents and the flows are the same with and without it, but for one starting just behind
+    it on its lane, moved back; the same seed draws the same contest, another seed another."""
+    from dataclasses import replace
+
     from sumo_bridge.junction import Junction
     from sumo_bridge.scenes import (CONTEST_JITTER_S, CONTEST_LANE_SPEED_FRAC, CONTEST_LINE_M, CONTEST_MEET_M, CONTEST_SPEED_MPS, EGO_TYPE, blind_arrival_s,
                                     contest_foes, get_scene, make_trial)
@@ -66,7 +68,12 @@ def test_the_contest_is_timed_to_meet_the_ego_and_leaves_the_rest_of_the_trial_a
         assert c is not None and c.violator and c.conflicts
         assert spec == make_trial(scene, j, seed, _cfg(), approach)
         plain = make_trial(scene, j, seed, _cfg(contest=False), approach)
-        assert [a for a in spec.agents if a.vehicle_id != "contest"] == list(plain.agents)
+        rest = [a for a in spec.agents if a.vehicle_id != "contest"]
+        assert [a.vehicle_id for a in rest] == [a.vehicle_id for a in plain.agents]
+        for a, b in zip(rest, plain.agents):  # the same, but for one just behind it, moved back
+            if a != b:
+                assert replace(a, depart_pos_m=b.depart_pos_m) == b and a.depart_pos_m < b.depart_pos_m
+                assert a.movement.approach_lane == c.movement.approach_lane and a.depart_pos_m < c.depart_pos_m
         (zone,) = [z for _, _, m, z in contest_foes(j, spec.movement) if m == c.movement]
         e0, e1, a0, a1 = zone
         slowest = min(j.lane_speeds[ln] for ln, a, _, _ in c.movement.spans if a < c.movement.exit_s_m)
