@@ -3,7 +3,7 @@
 # (gcil/checkpoints/family, the default, gcil/checkpoints/paper, the paper's recipe, and
 # gcil/checkpoints/reactive, trained for reactive traffic; each reproduced by
 # `python -m gcil.ship --set family|paper|reactive`). Run from the repository
-# root with the project installed; about 70 minutes on 2 cores.
+# root with the project installed; about 60 minutes on 2 cores (and the seed studies, when gcil.ship's candidates are there, about 25 minutes each).
 # Agent mode: every folder runs the default (`follow`: agents ignore the ego at the
 # junction but follow it on a lane) unless its name ends in _paper (`--agent-mode paper`:
 # agents ignore the ego everywhere, as in the paper). Checkpoints: the default set
@@ -137,6 +137,25 @@ if [ -f "$W/gcil-unweighted-s2.pt" ]; then
       --out results/reactive_seeds/versus_by_approach.md
 else
   echo "results/reactive_seeds kept: no gcil.ship candidates in $W" >&2
+fi
+# the same seed study in the contested tier (the reactive tier and one car per trial timed to meet the ego)
+if [ -f "$W/gcil-unweighted-s2.pt" ]; then
+  fresh contested_tier/seeds; mkdir -p results/contested_tier/seeds
+  for m in gcil nn-cil set-cil attn-cil gcil-fully-connected gcil-star gcil-unweighted; do
+    case $m in gcil-*) kind=gcil ;; *) kind=$m ;; esac
+    for s in 0 1 2; do
+      $B --tier contested --density all --trials 50 --net networks/test/test.net.xml --method $kind \
+         --checkpoint "$W/$m-s$s.pt" --no-traces --out "results/contested_tier/seeds/$m-s$s" > /dev/null
+    done
+  done
+  $B --tier contested --density all --trials 50 --net networks/test/test.net.xml --method expert blind --no-traces \
+     --out results/contested_tier/seeds/rules > /dev/null
+  $PY evaluation/versus.py results/contested_tier/seeds/*-s? results/contested_tier/seeds/rules \
+      --csv results/contested_tier/seeds/versus.csv --out results/contested_tier/seeds/versus.md
+  $PY evaluation/versus.py results/contested_tier/seeds/*-s? results/contested_tier/seeds/rules --by-approach \
+      --out results/contested_tier/seeds/versus_by_approach.md
+else
+  echo "results/contested_tier/seeds kept: no gcil.ship candidates in $W" >&2
 fi
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \

@@ -181,9 +181,9 @@ class TrialConfig:
     """One more car in every trial, timed to meet the ego: on a movement whose path crosses
     or joins the ego's, it reaches their conflict zone within a fraction of a second of
     when a driver that keeps its preferred speed would (:func:`sumo_bridge.scenes._contest`).
-    Where it has the way the ego must let it pass; where the ego has the way it is a
-    violator, so a driver that does not look fails most trials whoever has the way. False
-    (default): the scene's agents, flows and pedestrians only."""
+    It never gives way to the ego: where it has the way the ego must let it pass, where the
+    ego has the way it violates it, so a driver that does not look fails most trials
+    whoever has the way. False (default): the scene's agents, flows and pedestrians only."""
 
     def __post_init__(self) -> None:
         _check_positive(self, *(f.name for f in fields(self)

@@ -676,19 +676,24 @@ def contest_foes(junction: Junction, move: Movement) -> tuple:
 def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConfig, ego_pos: float,
              ego_v: float, others: list) -> AgentPlan | None:
     """The contest of a trial (``TrialConfig.contest``): one car on a movement whose path
-    crosses or joins the ego's (:func:`contest_foes`, taken in an order drawn from the
-    seed, the first whose lane has nobody of ``others`` between its start and the stop
-    line; one of them starting less than :data:`MIN_START_GAP_M` behind it is moved back
-    by the separation rule, as the scene's own agents are), timed to reach its conflict zone with the ego within :data:`CONTEST_JITTER_S`
-    of the moment the blind driver would (:func:`blind_arrival_s`; the zone's middle, at
-    most :data:`CONTEST_MEET_M` into it where the two paths join), at a constant speed it
-    can keep (it starts at least :data:`CONTEST_LINE_M` before its stop line: where the ego
-    starts that close, later than timed). Where it has the way over the ego it is an ordinary agent (the ego must let
-    it pass); where it does not, it is a violator (it ignores the ego at the junction), so
-    that a driver that keeps going meets it in most trials whoever has the way. None where
-    no movement meets the ego's or none fits. Drawn from a stream of its own
-    (:data:`CONTEST_STREAM`): the scene's agents, flows and pedestrians are the same with
-    and without it, but for one just behind it on its lane, moved back."""
+    crosses or joins the ego's (:func:`contest_foes`: the least held up first, ties and the
+    rest in an order drawn from the seed; the first whose lane has nobody of ``others`` in
+    front of the car, one starting just behind it being moved back by the separation rule
+    as the scene's own agents are), timed to reach its conflict zone with the ego within
+    :data:`CONTEST_JITTER_S` of the moment the blind driver would (:func:`blind_arrival_s`;
+    the zone's middle, at most :data:`CONTEST_MEET_M` into it where the two paths join), at
+    a constant speed it can keep. It starts at least :data:`CONTEST_LINE_M` before its stop
+    line (where the ego starts that close it comes later than timed), or enters later at the
+    start of its arm where the timed start lies before it.
+
+    It never gives way to the ego: a violator, it ignores the ego at the junction (and in
+    car-following while the ego is on it). Where it has the way, the ego must let it pass,
+    and it does not brake for an ego that enters in front of it (SUMO's drivers otherwise
+    do); where the ego has the way, it drives on. So a driver that keeps going meets it in
+    most trials, whoever has the way. None where no movement meets the ego's or none fits.
+    Drawn from a stream of its own (:data:`CONTEST_STREAM`): the scene's agents, flows and
+    pedestrians are the same with and without it, but for one just behind it on its lane,
+    moved back."""
     foes = contest_foes(junction, move)
     rng = np.random.default_rng([int(seed), CONTEST_STREAM])
     draw, jitter, speed = rng.random(max(len(foes), 1)), rng.uniform(-CONTEST_JITTER_S, CONTEST_JITTER_S), \
