@@ -120,42 +120,26 @@ $PY evaluation/tables.py results/reactive results/contested_tier/contested resul
 # the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
 # --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set reactive --work data/ship-family --jobs 2` makes them)
 W=${SHIP_WORK:-data/ship-family}
-if [ -f "$W/gcil-unweighted-s2.pt" ]; then
-  fresh reactive_seeds; mkdir -p results/reactive_seeds
+seed_study() {  # $1: the tier, $2: the folder under results/
+  fresh "$2"; mkdir -p "results/$2"
   for m in gcil nn-cil set-cil attn-cil gcil-fully-connected gcil-star gcil-unweighted; do
     case $m in gcil-*) kind=gcil ;; *) kind=$m ;; esac
     for s in 0 1 2; do
-      $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method $kind \
-         --checkpoint "$W/$m-s$s.pt" --no-traces --out "results/reactive_seeds/$m-s$s" > /dev/null
+      $B --tier "$1" --density all --trials 50 --net networks/test/test.net.xml --method $kind \
+         --checkpoint "$W/$m-s$s.pt" --no-traces --out "results/$2/$m-s$s" > /dev/null
     done
   done
-  $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml --method expert blind --no-traces \
-     --out results/reactive_seeds/rules > /dev/null
-  $PY evaluation/versus.py results/reactive_seeds/*-s? results/reactive_seeds/rules \
-      --csv results/reactive_seeds/versus.csv --out results/reactive_seeds/versus.md
-  $PY evaluation/versus.py results/reactive_seeds/*-s? results/reactive_seeds/rules --by-approach \
-      --out results/reactive_seeds/versus_by_approach.md
-else
-  echo "results/reactive_seeds kept: no gcil.ship candidates in $W" >&2
-fi
-# the same seed study in the contested tier (the reactive tier and one car per trial timed to meet the ego)
+  $B --tier "$1" --density all --trials 50 --net networks/test/test.net.xml --method expert blind --no-traces \
+     --out "results/$2/rules" > /dev/null
+  $PY evaluation/versus.py results/$2/*-s? "results/$2/rules" --csv "results/$2/versus.csv" --out "results/$2/versus.md"
+  $PY evaluation/versus.py results/$2/*-s? "results/$2/rules" --by-approach --out "results/$2/versus_by_approach.md"
+}
 if [ -f "$W/gcil-unweighted-s2.pt" ]; then
-  fresh contested_tier/seeds; mkdir -p results/contested_tier/seeds
-  for m in gcil nn-cil set-cil attn-cil gcil-fully-connected gcil-star gcil-unweighted; do
-    case $m in gcil-*) kind=gcil ;; *) kind=$m ;; esac
-    for s in 0 1 2; do
-      $B --tier contested --density all --trials 50 --net networks/test/test.net.xml --method $kind \
-         --checkpoint "$W/$m-s$s.pt" --no-traces --out "results/contested_tier/seeds/$m-s$s" > /dev/null
-    done
-  done
-  $B --tier contested --density all --trials 50 --net networks/test/test.net.xml --method expert blind --no-traces \
-     --out results/contested_tier/seeds/rules > /dev/null
-  $PY evaluation/versus.py results/contested_tier/seeds/*-s? results/contested_tier/seeds/rules \
-      --csv results/contested_tier/seeds/versus.csv --out results/contested_tier/seeds/versus.md
-  $PY evaluation/versus.py results/contested_tier/seeds/*-s? results/contested_tier/seeds/rules --by-approach \
-      --out results/contested_tier/seeds/versus_by_approach.md
+  seed_study reactive reactive_seeds
+  # the same seed study in the contested tier (the reactive tier and one car per trial timed to meet the ego)
+  seed_study contested contested_tier/seeds
 else
-  echo "results/contested_tier/seeds kept: no gcil.ship candidates in $W" >&2
+  echo "results/reactive_seeds and results/contested_tier/seeds kept: no gcil.ship candidates in $W" >&2
 fi
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \
