@@ -5,7 +5,7 @@ A bad value fails when the config is built, naming the field (:class:`ConfigErro
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 
 from .errors import ConfigError
 
@@ -55,22 +55,23 @@ class Tier:
                            contest=self.contest)
 
 
+_REACTIVE = Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
+                 (("easy", 40.0), ("middle", 60.0), ("hard", 80.0)), 60.0,
+                 about="the nine scenes with the junction's right of way played between agents and the ego, "
+                       "three in ten agents violating it, flows on every arm, pedestrians at zebra crossings (where a "
+                       "junction has them), the ego on every approach (major and minor roads), 60 s a trial (a "
+                       "left turn from the minor road waits for gaps in both flows: at 40 s the expert timed out "
+                       "in 23 of 80 such hard trials on networks/zebra, at 60 s in 3)")
 TIERS = {
     "paper": Tier("paper", "follow", about="the paper's scenes as they are: agents ignore the ego at the junction "
                                            "(and follow it on a lane), no flows, no violators"),
-    "reactive": Tier("reactive", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
-                     (("easy", 40.0), ("middle", 60.0), ("hard", 80.0)), 60.0,
-                     about="the nine scenes with the junction's right of way played between agents and the ego, "
-                           "three in ten agents violating it, flows on every arm, pedestrians at zebra crossings (where a "
-                           "junction has them), the ego on every approach (major and minor roads), 60 s a trial (a "
-                           "left turn from the minor road waits for gaps in both flows: at 40 s the expert timed out "
-                           "in 23 of 80 such hard trials on networks/zebra, at 60 s in 3)"),
-    "contested": Tier("contested", "right-of-way", 0.3, (("easy", 100.0), ("middle", 150.0), ("hard", 200.0)), "all",
-                      (("easy", 40.0), ("middle", 60.0), ("hard", 80.0)), 60.0, contest=True,
-                      about="the reactive tier with one more car in every trial timed to meet the ego where their "
-                            "paths cross or join (within 0.6 s of when a driver keeping its speed would get there): "
-                            "where it has the way the ego must let it pass, where the ego has the way it violates "
-                            "it, so a driver that does not look fails most trials from every approach"),
+    "reactive": _REACTIVE,
+    "contested": replace(_REACTIVE, name="contested", contest=True,
+                         about="the reactive tier with one more car in every trial timed to meet the ego where their "
+                               "paths cross or join (within 0.6 s of when a driver keeping its speed would get there), "
+                               "never giving way to it: where it has the way the ego must let it pass, where the ego "
+                               "has the way it violates it, so a driver that does not look fails most trials from "
+                               "every approach"),
 }
 """The benchmark's traffic tiers; ``paper`` is the default."""
 
