@@ -643,8 +643,9 @@ _FOES: dict[tuple, tuple] = {}
 
 
 def contest_foes(junction: Junction, move: Movement) -> tuple:
-    """``(yields, approach, movement, zone)`` of every movement from another arm that a car
-    may take and whose path meets the ego's on ``move`` at the junction or past it:
+    """``(yields, approach, command, movement, zone, slowest)`` of every movement from another
+    arm that a car may take and whose path meets the ego's on ``move`` at the junction or
+    past it (``slowest``: the speed limit of its slowest lane up to its exit, turns included):
     ``yields`` counts the movements of the third arms it gives way to by the junction's
     right of way (the ego's arm not counted; a major road's straight-on, or an opposite
     left turn across a major-road ego, has none, so the scene's other traffic does not
@@ -668,7 +669,9 @@ def contest_foes(junction: Junction, move: Movement) -> tuple:
                 if zones:
                     third = (o for o in junction.approaches if o.edge_id not in (move.from_edge, app.edge_id))
                     yields = sum(1 for o in third for m in o.movements.values() if junction.gives_way(am, m))
-                    out.append((yields, app, am, min(zones)))
+                    slowest = min((junction.lane_speeds.get(ln, math.inf) for ln, a, _, _ in am.spans
+                                   if a < am.exit_s_m), default=math.inf)
+                    out.append((yields, app, command, am, min(zones), slowest))
         foes = _FOES[key] = tuple(out)
     return foes
 
@@ -700,9 +703,7 @@ def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConf
         rng.uniform(*CONTEST_SPEED_MPS)
     length = VEHICLE_TYPES[CONTEST_TYPE][1]
     for k in sorted(range(len(foes)), key=lambda i: (foes[i][0], draw[i])):  # the least held up first, at random
-        _, app, am, (e0, e1, a0, a1) = foes[k]
-        slowest = min((junction.lane_speeds.get(ln, math.inf) for ln, a, _, _ in am.spans if a < am.exit_s_m),
-                      default=math.inf)
+        _, app, command, am, (e0, e1, a0, a1), slowest = foes[k]
         v = min(float(speed), CONTEST_LANE_SPEED_FRAC * slowest)
         t_meet = blind_arrival_s(ego_pos - EGO_TYPE[1] / 2.0, e0 + min(0.5 * (e1 - e0), CONTEST_MEET_M), ego_v)
         t_meet += float(jitter)
@@ -716,7 +717,6 @@ def _contest(junction: Junction, move: Movement, seed: int, trial_cfg: TrialConf
         lane = am.approach_lane
         if any(o.movement.approach_lane == lane and o.depart_pos_m >= front for o in others):
             continue  # someone in front of it would hold it up
-        command = next(c for c, m in app.movements.items() if m is am)
         return _plan("contest", CONTEST_TYPE, app, command, am, front, v, junction, move, trial_cfg, True,
                      depart_time)
     return None

@@ -57,7 +57,7 @@ def test_the_contest_is_timed_to_meet_the_ego_and_leaves_the_rest_of_the_trial_a
     from dataclasses import replace
 
     from sumo_bridge.junction import Junction
-    from sumo_bridge.scenes import (CONTEST_JITTER_S, CONTEST_LANE_SPEED_FRAC, CONTEST_LINE_M, CONTEST_MEET_M, CONTEST_SPEED_MPS, EGO_TYPE, blind_arrival_s,
+    from sumo_bridge.scenes import (CONTEST_JITTER_S, CONTEST_LANE_SPEED_FRAC, CONTEST_LINE_M, CONTEST_MEET_M, CONTEST_SPEED_MPS, blind_arrival_s,
                                     contest_foes, get_scene, make_trial)
     j = Junction.from_net(major_net)
     scene = get_scene("middle-forward")
@@ -74,12 +74,12 @@ def test_the_contest_is_timed_to_meet_the_ego_and_leaves_the_rest_of_the_trial_a
             if a != b:
                 assert replace(a, depart_pos_m=b.depart_pos_m) == b and a.depart_pos_m < b.depart_pos_m
                 assert a.movement.approach_lane == c.movement.approach_lane and a.depart_pos_m < c.depart_pos_m
-        (zone,) = [z for _, _, m, z in contest_foes(j, spec.movement) if m == c.movement]
+        (zone,) = [z for _, _, _, m, z, _ in contest_foes(j, spec.movement) if m == c.movement]
         e0, e1, a0, a1 = zone
         slowest = min(j.lane_speeds[ln] for ln, a, _, _ in c.movement.spans if a < c.movement.exit_s_m)
         assert 0.0 < c.max_speed_mps <= min(CONTEST_SPEED_MPS[1], CONTEST_LANE_SPEED_FRAC * slowest) + 1e-9
         t_ego = blind_arrival_s(spec.ego_start_s_m, e0 + min(0.5 * (e1 - e0), CONTEST_MEET_M), spec.ego_speed_mps)
-        centre = c.depart_pos_m - 2.25  # a car is 4.5 m long
+        centre = c.depart_pos_m - c.length_m / 2.0
         t_car = c.depart_time_s + (a0 + min(0.5 * (a1 - a0), CONTEST_MEET_M) - centre) / c.max_speed_mps
         if c.depart_pos_m < c.movement.entry_s_m - CONTEST_LINE_M - 1e-6:  # not held back at its closest start
             assert abs(t_car - t_ego) <= CONTEST_JITTER_S + 1e-6, (seed, t_car, t_ego)
@@ -88,7 +88,6 @@ def test_the_contest_is_timed_to_meet_the_ego_and_leaves_the_rest_of_the_trial_a
             assert t_car > t_ego  # it starts as close as it may, and comes later than timed
         seen.add((c.movement.from_edge, round(c.depart_pos_m, 3)))
     assert len(seen) > 6 and timed >= 6  # seeds draw other contests, most of them timed
-    assert EGO_TYPE[1] == 4.5
 
 
 def test_the_contest_takes_a_movement_the_scenes_traffic_does_not_hold_up(major_net):
