@@ -327,6 +327,8 @@ def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | 
 def _reason_kind(reason: str) -> str:
     if "the ego's approach" in reason:
         return "the ego's arm too short"
+    if "the ego's exit" in reason:
+        return "the ego's exit too short"
     if "no agent of the scene" in reason:
         return "no agent fits"
     if "cannot be read" in reason or "malformed" in reason:

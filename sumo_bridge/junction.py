@@ -374,6 +374,18 @@ EXIT_CHAIN_M = 60.0
 """An exit is followed downstream the same way until it is at least this long (m): the
 goal (``TrialConfig.goal_past_junction_m`` past the junction) and the off-route rule
 follow it."""
+GOAL_END_MARGIN_M = 1.0
+"""Where an exit ends before ``TrialConfig.goal_past_junction_m``, the goal lies this far
+before its end (m)."""
+MIN_GOAL_PAST_M = 4.5 / 2 + 2.5
+"""The ego's goal must lie at least this far past the junction (m): half the ego's length
+(4.5 m, ``scenes.EGO_TYPE``) and the default ``TrialConfig.goal_tolerance_m`` (2.5 m), so
+the whole ego is off the junction when it reaches its goal. An exit still too short for
+that where its road does not go straight on (a T just past the junction) follows the
+right turn out of that node (the left where there is none), as a short arm does; one that
+ends sooner at a dead end (a city net's edge, often) or a signal cannot be played by the
+ego (``author.py check`` says so). Before this rule such a goal lay on the junction
+itself and the trial asked the ego to stop there."""
 
 
 def road_edges(edges) -> list:
@@ -673,6 +685,8 @@ def _chain(net, node, lane, upstream: bool) -> list:
         else:
             conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
             c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())
+            if c is None and total < MIN_GOAL_PAST_M + GOAL_END_MARGIN_M:  # no room for a goal: the right turn out
+                c = _pick(conns, lambda c: c.getToLane(), cur.getIndex(), turns=True)
         if c is None:
             break
         vias, to_lane = _vias(net, c)

@@ -22,7 +22,7 @@ import numpy as np
 
 from .config import TrialConfig
 from .errors import SceneError
-from .junction import ROLES, Junction, Movement
+from .junction import GOAL_END_MARGIN_M, MIN_GOAL_PAST_M, ROLES, Junction, Movement
 from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
 
 AGENT_ROLES = ROLES + ("ahead",)
@@ -382,7 +382,8 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
                         f"from the ego's approach {ego_app.edge_id!r} (it has: {', '.join(ego_app.commands)})",
                         1.0, (), ())
     roles = junction.roles(ego_app)
-    lane_len = ego_app.movements[preset.command].entry_s_m
+    move = ego_app.movements[preset.command]
+    lane_len = move.entry_s_m
     behind = [VEHICLE_TYPES[s.vtype][1] for s in preset.agents if s.role == "behind"
               and roles.get("behind") is not None and s.command in roles["behind"].movements]
     room = max(behind, default=-FOLLOWER_ROOM_M) + FOLLOWER_ROOM_M
@@ -399,6 +400,11 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
     if ego_scale < MIN_RANGE_SCALE:
         reasons.append(f"the ego's approach {ego_app.edge_id!r} ({lane_len:.1f} m) is too short for its start "
                        f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
+    goal_room = move.path.length - GOAL_END_MARGIN_M - move.exit_s_m
+    if goal_room < MIN_GOAL_PAST_M:
+        reasons.append(f"the ego's exit {move.to_edge!r} ends {move.path.length - move.exit_s_m:.1f} m past the "
+                       f"junction (its road does not go on), too soon for its goal, which needs "
+                       f"{MIN_GOAL_PAST_M:.2f} m")
     scales, placed = [], []
     for k, spec in enumerate(preset.agents):
         app = _approach_of(roles, spec.role)
@@ -495,7 +501,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
     ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
     ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
-    goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - 1.0)
+    goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - GOAL_END_MARGIN_M)
     gx, gy, _ = move.path.point_at(goal_s)
 
     roles = junction.roles(ego_app)

@@ -245,3 +245,58 @@ def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path
         assert south.route_from("ew")[:2] == ("ew", "xc")
     else:
         assert south.edges[0] == "xc" and south.entry_s_m < 16.0  # E is a stub: the arm ends at X
+
+
+@pytest.mark.parametrize("north", ["tee", "dead-end"])
+def test_an_exit_too_short_for_the_goal_turns_at_a_tee_and_is_refused_at_a_dead_end(tmp_path, north, sim):
+    """C's north exit is a street of a few metres that ends at X: where a road crosses
+    there (a T just past the junction) the exit follows the right turn, so the ego's goal
+    lies 25 m past C as on any junction; where X is the network's edge there is no room for
+    a goal past the junction (before, it lay on the junction itself) and check, the scene
+    builder and the benchmark refuse the ego's scenes that leave north, naming the exit."""
+    from sumo_bridge.errors import SceneError
+    from sumo_bridge.junction import GOAL_END_MARGIN_M, MIN_GOAL_PAST_M
+    from sumo_bridge.scenes import EGO_TYPE
+    assert MIN_GOAL_PAST_M == EGO_TYPE[1] / 2 + TrialConfig().goal_tolerance_m  # the whole ego off the junction
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>', '<node id="X" x="0" y="10" type="priority"/>',
+             '<node id="S" x="0" y="-100"/>', '<node id="E" x="100" y="0"/>', '<node id="W" x="-100" y="0"/>']
+    edges = [_edge("sin", "S", "C"), _edge("sout", "C", "S"), _edge("ein", "E", "C"), _edge("eout", "C", "E"),
+             _edge("win", "W", "C"), _edge("wout", "C", "W"), _edge("nout", "C", "X")]
+    if north == "tee":
+        nodes += ['<node id="XE" x="100" y="10"/>', '<node id="XW" x="-100" y="10"/>']
+        edges += [_edge("xe", "X", "XE"), _edge("xw", "X", "XW"), _edge("exx", "XE", "X"), _edge("wxx", "XW", "X")]
+    net = netconvert(tmp_path, "<nodes>" + "".join(nodes) + "</nodes>", "<edges>" + "".join(edges) + "</edges>")
+    j = Junction.from_net(net, "C")
+    move = j.ego_approach("sin").movements["forward"]
+    room = move.path.length - GOAL_END_MARGIN_M - move.exit_s_m
+    preset = get_scene("easy-forward")
+    if north == "tee":
+        assert move.edges[-2:] == ("nout", "xe") and room > TrialConfig().goal_past_junction_m  # the right turn at X
+        spec = make_trial(preset, j, 3, ego="sin")
+        assert spec.goal_s_m == pytest.approx(move.exit_s_m + TrialConfig().goal_past_junction_m)
+        assert run_trial(sim, spec, ExpertPolicy(), trial_cfg=TrialConfig()).outcome == "success"
+        assert not scene_fit(preset, j, "sin").reason
+        return
+    assert move.edges[-1] == "nout" and 0.0 < room < MIN_GOAL_PAST_M
+    reason = scene_fit(preset, j, "sin").reason
+    assert "the ego's exit 'nout' ends" in reason and "too soon for its goal" in reason
+    with pytest.raises(SceneError, match="the ego's exit 'nout'"):
+        make_trial(preset, j, 3, ego="sin")
+    assert not scene_fit(get_scene("easy-left"), j, "sin").reason  # the west exit is long: its scenes still play
+    table = tmp_path / "cov.csv"
+    res = subprocess.run(AUTHOR + ["check", str(net), "--all", "--csv", str(table)], capture_output=True,
+                         text=True, timeout=120, cwd=REPO)
+    assert res.returncode == 0, res.stderr
+    assert "the ego's exit too short: " in res.stdout.strip().splitlines()[-2]
+    rows = {(r["approach"], r["scene"]): r for r in csv.DictReader(open(table))}
+    assert rows[("sin", "easy-forward")]["status"] == "cannot" and rows[("sin", "easy-left")]["status"] != "cannot"
+    # one junction named: the scene is refused before any trial, one line; over every junction it is left out
+    res = bench("--net", str(net), "--junction", "C", "--ego-approach", "sin", "--density", "easy",
+                "--method", "expert", "--trials", "1", "--out", str(tmp_path / "one"), "--quiet", timeout=300)
+    assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and "the ego's exit 'nout'" in res.stderr
+    out = tmp_path / "b"
+    res = bench("--net", str(net), "--junction", "all", "--ego-approach", "sin", "--density", "easy",
+                "--method", "expert", "--trials", "1", "--out", str(out), "--quiet", timeout=300)
+    assert res.returncode == 0, res.stderr[-500:]
+    played = {r["scene"]: r["outcome"] for r in csv.DictReader(open(out / "trials.csv"))}
+    assert "easy-forward" not in played and played.get("easy-left") == "success", played
