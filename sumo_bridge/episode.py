@@ -285,8 +285,14 @@ class _Placer:
 
 
 def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: EgoConfig) -> tuple[float, float]:
-    """Insert the ego (see :func:`spawn`); its start speed and front position (arc length)."""
-    api, speed, s = sim.api, spec.ego_speed_mps, spec.ego_depart_pos_m
+    """Insert the ego (see :func:`spawn`); its start speed and front position (arc length).
+
+    SUMO is asked for ``spec.ego_insert_speed_mps`` where set (its insertion check wants a
+    stop before every node of a chained arm), then slower while it refuses; the ego's own
+    model starts at the scene's ``spec.ego_speed_mps`` all the same: only SUMO's view of
+    the ego at its insertion step is slower, and the next step writes the ego's speed."""
+    api, s = sim.api, spec.ego_depart_pos_m
+    speed = spec.ego_speed_mps if spec.ego_insert_speed_mps is None else spec.ego_insert_speed_mps
     move, length = spec.movement, EGO_TYPE[1]
     rid, lane, pos = place(move, s)
     for attempt in range(EGO_INSERT_TRIES + EGO_BACK_TRIES):
@@ -302,7 +308,7 @@ def _insert_ego(sim: Simulation, spec: TrialSpec, place, paper: bool, ego_cfg: E
             api.vehicle.setEmergencyDecel(EGO_ID, ego_cfg.max_brake_mps2)
         sim.step()
         if EGO_ID in api.vehicle.getIDList():
-            return speed, s
+            return spec.ego_speed_mps, s
         if EGO_ID in api.simulation.getPendingVehicles():
             api.vehicle.remove(EGO_ID)
         # refused at this speed (SUMO's insertion checks are stricter than the scene's cap

@@ -256,11 +256,15 @@ class Junction:
         allowed = self.lane_allowed
         return all(vclass in allowed[ln] for ln in movement.lanes if ln in allowed)
 
-    def start_speed_cap(self, movement: Movement, s_m: float, brake_mps2: float = START_BRAKE_MPS2) -> float:
+    def start_speed_cap(self, movement: Movement, s_m: float, brake_mps2: float = START_BRAKE_MPS2,
+                        upstream_nodes: bool = True) -> float:
         """The highest speed a vehicle may start with at arc length ``s_m`` of ``movement``
         (m/s): its lane's speed limit, and low enough to brake at ``brake_mps2`` to every
         slower lane ahead and to a stop before every node it crosses (upstream nodes of
-        a chained arm and the junction itself), as SUMO demands of an inserted vehicle."""
+        a chained arm and the junction itself), as SUMO demands of an inserted vehicle.
+        ``upstream_nodes=False`` leaves out the nodes a chained arm crosses before the
+        junction: the ego's own start speed (it is driven by its kinematic model, which no
+        such node holds up; only SUMO's insertion check asks for them)."""
         cap = math.inf
         for lane, a, b, normal in movement.spans:
             if b <= s_m:
@@ -271,7 +275,8 @@ class Junction:
             if normal:  # brake to a slower lane ahead
                 v = self.lane_speeds.get(lane, math.inf)
                 cap = min(cap, math.sqrt(v * v + 2.0 * brake_mps2 * d) if math.isfinite(v) else math.inf)
-            else:  # stop before a node, reaction time included: v * tau + v^2 / 2b <= d
+            elif upstream_nodes or b > movement.entry_s_m + 1e-9:
+                # stop before a node, reaction time included: v * tau + v^2 / 2b <= d
                 d = max(d - 0.5 * NODE_CLEARANCE_M, 0.0)
                 tau = START_REACTION_S
                 cap = min(cap, brake_mps2 * (math.sqrt(tau * tau + 2.0 * d / brake_mps2) - tau))

@@ -286,6 +286,10 @@ class TrialSpec:
     goal_xy: tuple[float, float]
     goal_s_m: float
     agents: tuple[AgentPlan, ...] = field(default=())
+    ego_insert_speed_mps: float | None = None
+    """The speed SUMO is first asked to insert the ego at, where its insertion check wants
+    less than ``ego_speed_mps`` (a node of a chained arm just ahead); None: the same. The
+    ego's own kinematic model starts at ``ego_speed_mps`` either way."""
 
     @property
     def ego_start_s_m(self) -> float:
@@ -483,7 +487,10 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ``ego`` names the ego's approach (:meth:`~sumo_bridge.junction.Junction.ego_approach`:
     an edge id, a bearing, or None for the arm nearest south). Start ranges follow
     :func:`scene_fit`; the ego's start speed is capped by its lane's speed limit and
-    what it can brake for ahead (:meth:`~sumo_bridge.junction.Junction.start_speed_cap`); a
+    what it can brake for ahead, the junction included
+    (:meth:`~sumo_bridge.junction.Junction.start_speed_cap`; SUMO's insertion, which also
+    wants a stop before every node of a chained arm, may take it slower: that speed is
+    ``ego_insert_speed_mps``, and the ego's own model still starts at the scene's); a
     start that falls inside a node upstream of the junction moves back to the lane before
     it (SUMO inserts on normal lanes only). Raises :class:`SceneError` if the scene cannot
     be played on the junction (no such ego command, or approaches far too short); agents
@@ -500,7 +507,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
     ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
-    ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
+    ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos, upstream_nodes=False))
+    insert_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - GOAL_END_MARGIN_M)
     gx, gy, _ = move.path.point_at(goal_s)
 
@@ -533,7 +541,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
                             trial_cfg, bool(violators[k])))
     agents = _with_traffic(agents, junction, move, seed, trial_cfg, ego_pos, ego_v)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
-                     ego_pos, ego_v, (gx, gy), goal_s, tuple(agents))
+                     ego_pos, ego_v, (gx, gy), goal_s, tuple(agents), insert_v if insert_v < ego_v else None)
 
 
 def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max_speed: float | None,

@@ -79,6 +79,29 @@ def test_the_ego_starts_no_faster_than_its_street_allows(chained):
     assert max(fast) > 5.0  # the preset's 5-8 m/s where the street allows it
 
 
+def test_a_node_of_the_arm_just_ahead_slows_only_sumos_insertion_not_the_egos_start(chained, sim):
+    """The south arm crosses geometry nodes G2 (20 m before C) and G1: an ego drawn to
+    start on a node is moved to just before it, where SUMO's insertion check wants a speed
+    it could stop from before the node. That speed is SUMO's alone: the ego's own model
+    starts at the scene's speed (before, every such trial started nearly standing, 35 m
+    out, and a learned driver seen so never started)."""
+    from sumo_bridge.episode import TrialLoop
+    j = Junction.from_net(chained, "C")
+    move = j.ego_approach("s1").movements["left"]
+    specs = [make_trial(get_scene("easy-left"), j, seed, ego="s1") for seed in range(30)]
+    held = [s for s in specs if s.ego_insert_speed_mps is not None]
+    assert len(held) >= 20  # 25-32 m before C: G2 is 5-12 m ahead
+    for spec in held:
+        assert spec.ego_insert_speed_mps < spec.ego_speed_mps and 5.0 <= spec.ego_speed_mps <= 8.0  # the preset's
+        assert spec.ego_insert_speed_mps == pytest.approx(j.start_speed_cap(move, spec.ego_depart_pos_m))
+    north = [make_trial(get_scene("easy-left"), j, seed, ego="nin") for seed in range(10)]
+    assert all(s.ego_insert_speed_mps is None for s in north)  # a one-edge arm: no node before the junction
+    spec = held[0]
+    loop = TrialLoop(sim, spec, trial_cfg=TrialConfig())
+    assert loop.ego.speed == spec.ego_speed_mps  # inserted slower by SUMO, started at the scene's speed
+    assert run_trial(sim, spec, ExpertPolicy(), trial_cfg=TrialConfig()).outcome == "success"
+
+
 def test_every_approach_takes_the_ego_role_and_the_others_follow(chained):
     j = Junction.from_net(chained, "C")
     for a in j.approaches:
