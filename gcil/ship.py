@@ -117,6 +117,11 @@ CITY_VAL_TRIALS = 2
 FAMILY_CITY_COLLECT = ["--junction", "all", "--ego-approach", "all", "--episodes", "3", "--random-scenes", "6",
                        "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "0", "--expert-intent", FAMILY_INTENT,
                        "--leader-prob", str(FAMILY_LEADER_PROB)]
+CITY_DATA_REVISION = 2
+"""Raised when the bridge changes what a city collection holds under the same options, so
+that a work folder's older city dataset is collected again instead of reused (its file name
+holds it): 2, exits too short for the goal followed through a T past the junction (or the
+site refused) and the ego's start speed no longer held down by nodes of its chained arm."""
 
 
 REACTIVE_COLLECT = ["--ego-approach", "all", "--episodes", "5", "--random-scenes", "10",
@@ -177,9 +182,10 @@ def default_data_name(features: str = FAMILY_FEATURES) -> str:
 
 
 def city_data_name(features: str = FAMILY_FEATURES) -> str:
-    """The city dataset's file name in ``--work``: named by the cities and their collection
-    options, so a changed recipe never reuses another's demonstrations."""
-    return _keyed(f"cities{len(FAMILY_CITIES)}", [FAMILY_CITIES, FAMILY_CITY_COLLECT, features])
+    """The city dataset's file name in ``--work``: named by the cities, their collection
+    options and :data:`CITY_DATA_REVISION`, so a changed recipe (or bridge) never reuses
+    another's demonstrations."""
+    return _keyed(f"cities{len(FAMILY_CITIES)}", [FAMILY_CITIES, FAMILY_CITY_COLLECT, features, CITY_DATA_REVISION])
 
 
 def _keyed(stem: str, key) -> str:

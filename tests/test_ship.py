@@ -217,3 +217,13 @@ def test_validate_summary_groups_seeds_into_recipes(tmp_path):
     assert bad.returncode == 2 and "not a gcil.validate CSV" in bad.stderr and len(bad.stderr.splitlines()) == 1
     none = run("gcil.validate", "--trials", "2")
     assert none.returncode == 2 and "--val-net" in none.stderr
+
+
+def test_a_city_dataset_from_an_older_bridge_is_not_reused(monkeypatch):
+    """The city dataset's file name holds the collection's revision: after a bridge change
+    that alters what the same options collect, a work folder's old file is not picked up."""
+    from gcil import ship
+    now = ship.city_data_name()
+    monkeypatch.setattr(ship, "CITY_DATA_REVISION", ship.CITY_DATA_REVISION - 1)
+    before = ship.city_data_name()
+    assert now != before and now.startswith("cities5-") and before.startswith("cities5-")
