@@ -371,9 +371,10 @@ SHORT_ARM_M = 25.0
 by turns (the stem of a T, a street that starts at a crossing road) is followed on through
 that node along the right turn into it (the left turn where there is none): the one
 exception to going straight on, so that a street shorter than a car's start range can
-still be played; a signal, a dead end or a U-turn still ends it, and so does a road
-shorter than :data:`TURN_FEEDER_M` (no room for a car) or one that also leads into the
-junction by another arm (the two arms would share lanes)."""
+still be played. A road shorter than :data:`TURN_FEEDER_M` (no room for a car) or one that
+also leads into the junction by another arm (the two arms would share lanes) does not
+count as a feeder: where the right turn comes from one, the left turn is taken; a signal,
+a dead end, a U-turn or no feeder at all still ends the arm."""
 TURN_FEEDER_M = 10.0
 EXIT_CHAIN_M = 60.0
 """An exit is followed downstream the same way until it is at least this long (m): the
@@ -683,10 +684,10 @@ def _chain(net, node, lane, upstream: bool) -> list:
                      for c in cs if c.getToLane().getID() == cur.getID()]
             c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
             if c is None and total < SHORT_ARM_M:  # a short street fed by turns only: the right turn in
-                c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex(), turns=True)
-                if c is not None and (c.getFromLane().getLength() < TURN_FEEDER_M
-                                      or _feeds_another_arm(c, node, cur.getEdge())):
-                    c = None  # from a stub, or from a road that is itself another arm of the junction
+                # not from a stub, nor from a road that is itself another arm of the junction
+                feeders = [c for c in conns if c.getFromLane().getLength() >= TURN_FEEDER_M
+                           and not _feeds_another_arm(c, node, cur.getEdge())]
+                c = _pick(feeders, lambda c: c.getFromLane(), cur.getIndex(), turns=True)
         else:
             conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
             c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())

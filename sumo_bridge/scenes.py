@@ -22,7 +22,7 @@ import numpy as np
 
 from .config import TrialConfig
 from .errors import SceneError
-from .junction import GOAL_END_MARGIN_M, MIN_GOAL_PAST_M, ROLES, Junction, Movement
+from .junction import GOAL_END_MARGIN_M, MIN_GOAL_PAST_M, NODE_CLEARANCE_M, ROLES, Junction, Movement
 from .vocabulary import COMMANDS, DENSITIES, TEST_DENSITIES
 
 AGENT_ROLES = ROLES + ("ahead",)
@@ -404,6 +404,9 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
     if ego_scale < MIN_RANGE_SCALE:
         reasons.append(f"the ego's approach {ego_app.edge_id!r} ({lane_len:.1f} m) is too short for its start "
                        f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
+    if ego_scale >= MIN_RANGE_SCALE and _ego_start_passes_entry(move, preset.ego_start_m, ego_scale):
+        reasons.append(f"the ego's approach {ego_app.edge_id!r} has no room for the ego before the junction "
+                       f"(its edges between the nodes its arm crosses are shorter than the ego)")
     goal_room = move.path.length - GOAL_END_MARGIN_M - move.exit_s_m
     if goal_room < MIN_GOAL_PAST_M:
         reasons.append(f"the ego's exit {move.to_edge!r} ends {move.path.length - move.exit_s_m:.1f} m past the "
@@ -431,6 +434,24 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
         reasons.append("no agent of the scene fits the junction's arms (" + "; ".join(left_out) + ")")
     reason = f"scene {preset.name} cannot be played: " + "; ".join(reasons) if reasons else ""
     return SceneFit(preset.name, reason, ego_scale, tuple(scales), tuple(placed), tuple(left_out))
+
+
+START_GRID_M = 0.25
+"""Spacing (m) at which :func:`scene_fit` tries the ego's start range for a start that
+:meth:`~sumo_bridge.junction.Movement.depart_s` would move onto the junction (nodes and
+their clearances are metres long, so no draw falls between two tries)."""
+
+
+def _ego_start_passes_entry(move: Movement, start_m: tuple[float, float], scale: float) -> bool:
+    """Whether some start in the ego's range, moved off the nodes of its arm, would stand
+    less than NODE_CLEARANCE_M before the junction or on it: an arm whose edges between
+    nodes are all shorter than the ego (seen on a real city: every trial an error row)."""
+    lo, hi = start_m[0] * scale, start_m[1] * scale
+    for d in np.linspace(lo, hi, max(2, int(math.ceil((hi - lo) / START_GRID_M)) + 1)):
+        pos = move.depart_s(move.entry_s_m - float(d), EGO_TYPE[1], EGO_TYPE[1])
+        if pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:
+            return True
+    return False
 
 
 def scene_fit(preset: ScenePreset, junction: Junction, ego: str | float | None = None) -> SceneFit:
@@ -507,6 +528,9 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
     ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
+    if ego_pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:  # scene_fit tries the range on a fine grid
+        raise SceneError(f"scene {preset.name} seed {seed}: the ego's start moved off the nodes of its arm "
+                         f"would stand on the junction")
     ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos, upstream_nodes=False))
     insert_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - GOAL_END_MARGIN_M)

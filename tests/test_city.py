@@ -247,15 +247,16 @@ def test_validate_plays_every_approach_of_a_city_junction_that_check_says_fits(c
     assert playable and int(row["val_trials"]) == len(playable)
 
 
-@pytest.mark.parametrize("east_m", [100, 6])
-def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path, east_m):
+@pytest.mark.parametrize("east_m, west_m", [(100, 100), (6, 100), (6, 6)])
+def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path, east_m, west_m):
     """C's south arm is a 15 m street from X, where a through road (W-X-E) crosses: no
     straight-on road leads into it, so it continues through the right turn in (from E),
-    unless that road is a stub shorter than TURN_FEEDER_M."""
+    through the left turn in (from W) where E is a stub shorter than TURN_FEEDER_M, and
+    ends at X where both are."""
     from sumo_bridge.junction import SHORT_ARM_M, TURN_FEEDER_M
     nodes = ['<node id="C" x="0" y="0" type="priority"/>', '<node id="X" x="0" y="-15" type="priority"/>',
-             '<node id="W" x="-100" y="-15"/>', f'<node id="E" x="{east_m}" y="-15"/>', '<node id="N" x="0" y="100"/>',
-             '<node id="CE" x="100" y="0"/>', '<node id="CW" x="-100" y="0"/>']
+             f'<node id="W" x="{-west_m}" y="-15"/>', f'<node id="E" x="{east_m}" y="-15"/>',
+             '<node id="N" x="0" y="100"/>', '<node id="CE" x="100" y="0"/>', '<node id="CW" x="-100" y="0"/>']
     edges = [_edge("we", "W", "X"), _edge("ew", "E", "X"), _edge("xw", "X", "W"), _edge("xe", "X", "E"),
              _edge("xc", "X", "C"), _edge("cx", "C", "X"), _edge("nin", "N", "C"), _edge("nout", "C", "N"),
              _edge("ein", "CE", "C"), _edge("eout", "C", "CE"), _edge("win", "CW", "C"), _edge("wout", "C", "CW")]
@@ -266,8 +267,10 @@ def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path
     if east_m == 100:
         assert south.edges[:2] == ("ew", "xc") and south.entry_s_m > 100.0  # through the right turn from E
         assert south.route_from("ew")[:2] == ("ew", "xc")
+    elif west_m == 100:
+        assert south.edges[:2] == ("we", "xc") and south.entry_s_m > 100.0  # E is a stub: the left turn from W
     else:
-        assert south.edges[0] == "xc" and south.entry_s_m < 16.0  # E is a stub: the arm ends at X
+        assert south.edges[0] == "xc" and south.entry_s_m < 16.0  # both are stubs: the arm ends at X
 
 
 @pytest.mark.parametrize("north", ["tee", "dead-end"])
@@ -323,3 +326,42 @@ def test_an_exit_too_short_for_the_goal_turns_at_a_tee_and_is_refused_at_a_dead_
     assert res.returncode == 0, res.stderr[-500:]
     played = {r["scene"]: r["outcome"] for r in csv.DictReader(open(out / "trials.csv"))}
     assert "easy-forward" not in played and played.get("easy-left") == "success", played
+
+
+@pytest.mark.parametrize("g_y, s_y", [(-14, -22), (-40, -80)])
+def test_an_arm_with_no_room_for_the_ego_between_its_nodes_is_refused_not_played_on_the_junction(tmp_path, g_y, s_y):
+    """C's south arm is two edges with a crossroads G between them: where both are shorter
+    than the ego (a city's junction cluster) every start moved off G's node would stand on
+    C itself (each trial an error row, seen on a real city); check and the scene builder
+    refuse the scene before any trial. Where the edges are long it plays."""
+    def e(i, a, b):
+        return _edge(i, a, b)
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>', f'<node id="G" x="0" y="{g_y}" type="priority"/>',
+             f'<node id="S" x="0" y="{s_y}"/>', f'<node id="GE" x="60" y="{g_y}"/>', f'<node id="GW" x="-60" y="{g_y}"/>',
+             '<node id="N" x="0" y="100"/>', '<node id="E" x="100" y="0"/>', '<node id="W" x="-100" y="0"/>']
+    edges = [e("sg", "S", "G"), e("gs", "G", "S"), e("gc", "G", "C"), e("cg", "C", "G"), e("ge", "G", "GE"),
+             e("eg", "GE", "G"), e("gw", "G", "GW"), e("wg", "GW", "G"), e("nin", "N", "C"), e("nout", "C", "N"),
+             e("ein", "E", "C"), e("eout", "C", "E"), e("win", "W", "C"), e("wout", "C", "W")]
+    net = netconvert(tmp_path, "<nodes>" + "".join(nodes) + "</nodes>", "<edges>" + "".join(edges) + "</edges>")
+    j = Junction.from_net(net, "C")
+    move = j.ego_approach("gc").movements["forward"]
+    assert move.edges[:2] == ("sg", "gc")  # the arm chains through G
+    reason = scene_fit(get_scene("easy-forward"), j, "gc").reason
+    out = tmp_path / "b"
+    res = bench("--net", str(net), "--junction", "C", "--ego-approach", "gc", "--density", "easy", "--command",
+                "forward", "right", "--method", "expert", "--trials", "2", "--out", str(out), "--quiet", timeout=300)
+    played = list(csv.DictReader(open(out / "trials.csv"))) if (out / "trials.csv").exists() else []
+    assert not [r for r in played if r["outcome"] == "error"], played
+    if g_y == -14:
+        assert "the ego's approach 'gc' has no room for the ego before the junction" in reason
+        from sumo_bridge.errors import SceneError
+        with pytest.raises(SceneError, match="no room for the ego"):
+            make_trial(get_scene("easy-forward"), j, 0, ego="gc")
+        # one junction named: refused before any trial, in one line naming the reason
+        assert res.returncode == 2 and len(res.stderr.strip().splitlines()) == 1 and "no room for the ego" in res.stderr
+    else:
+        assert not reason and res.returncode == 0 and len(played) == 4
+        for seed in range(20):
+            spec = make_trial(get_scene("easy-forward"), j, seed, ego="gc")
+            assert spec.ego_depart_pos_m <= move.entry_s_m - 1.0
+        assert all(r["outcome"] == "success" for r in played)
