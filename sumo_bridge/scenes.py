@@ -447,6 +447,8 @@ def _ego_start_passes_entry(move: Movement, start_m: tuple[float, float], scale:
     less than NODE_CLEARANCE_M before the junction or on it: an arm whose edges between
     nodes are all shorter than the ego (seen on a real city: every trial an error row)."""
     lo, hi = start_m[0] * scale, start_m[1] * scale
+    if not any(not normal and b <= move.entry_s_m + 1e-9 for _, _, b, normal in move.spans):
+        return lo < NODE_CLEARANCE_M  # no node before the junction: starts stay where they are drawn
     for d in np.linspace(lo, hi, max(2, int(math.ceil((hi - lo) / START_GRID_M)) + 1)):
         pos = move.depart_s(move.entry_s_m - float(d), EGO_TYPE[1], EGO_TYPE[1])
         if pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:
@@ -514,7 +516,8 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     ``ego_insert_speed_mps``, and the ego's own model still starts at the scene's); a
     start that falls inside a node upstream of the junction moves back to the lane before
     it (SUMO inserts on normal lanes only). Raises :class:`SceneError` if the scene cannot
-    be played on the junction (no such ego command, or approaches far too short); agents
+    be played on the junction (no such ego command, the ego's approach or exit far too
+    short: :func:`scene_fit`'s reasons); agents
     whose role or command the junction lacks are left out.
     """
     if not isinstance(seed, (int, np.integer)) or seed < 0:
@@ -525,14 +528,7 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     rng = np.random.default_rng(int(seed))
     ego_app = junction.ego_approach(ego)
     move = ego_app.movements[preset.command]
-    ego_d = float(rng.uniform(*preset.ego_start_m)) * fit.ego_scale
-    ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
-    if ego_pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:  # scene_fit tries the range on a fine grid
-        raise SceneError(f"scene {preset.name} seed {seed}: the ego's start moved off the nodes of its arm "
-                         f"would stand on the junction")
-    ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos, upstream_nodes=False))
-    insert_v = min(ego_v, junction.start_speed_cap(move, ego_pos))
+    ego_pos, ego_v, insert_v = _ego_start(preset, junction, move, fit.ego_scale, rng, seed)
     goal_s = min(move.exit_s_m + trial_cfg.goal_past_junction_m, move.path.length - GOAL_END_MARGIN_M)
     gx, gy, _ = move.path.point_at(goal_s)
 
@@ -566,6 +562,21 @@ def make_trial(preset: ScenePreset, junction: Junction, seed: int,
     agents = _with_traffic(agents, junction, move, seed, trial_cfg, ego_pos, ego_v)
     return TrialSpec(preset.name, int(seed), preset.command, str(junction.net_file), move,
                      ego_pos, ego_v, (gx, gy), goal_s, tuple(agents), insert_v if insert_v < ego_v else None)
+
+
+def _ego_start(preset: ScenePreset, junction: Junction, move: Movement, scale: float, rng,
+               seed: int) -> tuple[float, float, float]:
+    """The ego's front position (moved off the nodes of its arm), its start speed (capped by
+    its lanes and the junction) and the speed SUMO's insertion is asked for (also capped by
+    the nodes of its arm), drawn from ``rng`` (see :func:`make_trial`)."""
+    ego_d = float(rng.uniform(*preset.ego_start_m)) * scale
+    ego_v = float(rng.uniform(*preset.ego_speed_mps))
+    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
+    if ego_pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:  # scene_fit tries the range on a fine grid
+        raise SceneError(f"scene {preset.name} seed {seed}: the ego's start moved off the nodes of its arm "
+                         f"would stand on the junction")
+    ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos, upstream_nodes=False))
+    return ego_pos, ego_v, min(ego_v, junction.start_speed_cap(move, ego_pos))
 
 
 def _plan(vid: str, vtype: str, app, command: str, am: Movement, pos: float, max_speed: float | None,

@@ -226,4 +226,5 @@ def test_a_city_dataset_from_an_older_bridge_is_not_reused(monkeypatch):
     now = ship.city_data_name()
     monkeypatch.setattr(ship, "CITY_DATA_REVISION", ship.CITY_DATA_REVISION - 1)
     before = ship.city_data_name()
-    assert now != before and now.startswith("cities5-") and before.startswith("cities5-")
+    stem = f"cities{len(ship.FAMILY_CITIES)}-"
+    assert now != before and now.startswith(stem) and before.startswith(stem)
