@@ -423,7 +423,8 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
             continue
         s = _fit_factor(am.entry_s_m - VEHICLE_TYPES[spec.vtype][1], spec.start_m[1])
         if s < MIN_RANGE_SCALE:  # this agent's start does not fit its arm: it is left out
-            left_out.append(f"agent {k} ({spec.vtype}, {spec.role}: needs {spec.start_m[1] * MIN_RANGE_SCALE:.0f} m "
+            need = spec.start_m[1] * MIN_RANGE_SCALE + VEHICLE_TYPES[spec.vtype][1]  # its shortest start and length
+            left_out.append(f"agent {k} ({spec.vtype}, {spec.role}: needs {need:.1f} m "
                             f"of approach {app.edge_id!r}, which is {am.entry_s_m:.1f} m)")
             placed.append(False)
             scales.append(None)

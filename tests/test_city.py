@@ -365,3 +365,23 @@ def test_an_arm_with_no_room_for_the_ego_between_its_nodes_is_refused_not_played
             spec = make_trial(get_scene("easy-forward"), j, seed, ego="gc")
             assert spec.ego_depart_pos_m <= move.entry_s_m - 1.0
         assert all(r["outcome"] == "success" for r in played)
+
+
+def test_an_agent_left_out_of_a_short_arm_is_told_the_length_it_needs(tmp_path):
+    """check names, for every agent it leaves out, the approach length the agent would need
+    (its shortest start and its own length) and the length the arm has: the first is never
+    the smaller (it once named the shortest start alone: "needs 14 m ..., which is 14.8 m")."""
+    import re
+    nodes = ['<node id="C" x="0" y="0" type="priority"/>', '<node id="S" x="0" y="-100"/>',
+             '<node id="N" x="0" y="22"/>', '<node id="E" x="100" y="0"/>', '<node id="W" x="-100" y="0"/>']
+    edges = [_edge(i, a, b) for i, a, b in (("sin", "S", "C"), ("sout", "C", "S"), ("nin", "N", "C"),
+                                            ("nout", "C", "N"), ("ein", "E", "C"), ("eout", "C", "E"),
+                                            ("win", "W", "C"), ("wout", "C", "W"))]
+    net = netconvert(tmp_path, "<nodes>" + "".join(nodes) + "</nodes>", "<edges>" + "".join(edges) + "</edges>")
+    j = Junction.from_net(net, "C")
+    notes = [n for name in ("easy-left", "middle-left", "hard-left", "hard-forward")
+             for n in scene_fit(get_scene(name), j, "sin").left_out if "approach 'nin'" in n]
+    assert notes
+    for note in notes:
+        need, have = map(float, re.search(r"needs ([\d.]+) m of approach 'nin', which is ([\d.]+) m", note).groups())
+        assert need >= have == pytest.approx(j.approach("nin").length_m, abs=0.05)  # (both rounded to 0.1 m)
