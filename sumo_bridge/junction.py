@@ -90,6 +90,12 @@ class Movement:
         """The lane the chain starts on (the approach lane where the arm is one edge)."""
         return self.lanes[0]
 
+    @property
+    def upstream_nodes(self) -> list[tuple[float, float]]:
+        """``(start, end)`` arc lengths of the nodes the arm crosses before the junction
+        (empty where the arm is one edge)."""
+        return [(a, b) for _, a, b, normal in self.spans if not normal and b <= self.entry_s_m + 1e-9]
+
     def depart_s(self, s_m: float, min_s_m: float = 0.0, length_m: float = 0.0) -> float:
         """Where a vehicle ``length_m`` long whose front is drawn at ``s_m`` starts: moved
         back, if its front falls inside a node upstream of the junction or within
@@ -99,7 +105,7 @@ class Movement:
         stop for a node, and a vehicle reaching back into a node meets its traffic); if that
         would put it before ``min_s_m`` (its rear before the arm begins), just past the node
         instead. Unchanged where the arm is one edge."""
-        nodes = [(a, b) for _, a, b, normal in self.spans if not normal and b <= self.entry_s_m + 1e-9]
+        nodes = self.upstream_nodes
         if not nodes:
             return s_m
 

@@ -448,7 +448,7 @@ def _ego_start_passes_entry(move: Movement, start_m: tuple[float, float], scale:
     less than NODE_CLEARANCE_M before the junction or on it: an arm whose edges between
     nodes are all shorter than the ego (seen on a real city: every trial an error row)."""
     lo, hi = start_m[0] * scale, start_m[1] * scale
-    if not any(not normal and b <= move.entry_s_m + 1e-9 for _, _, b, normal in move.spans):
+    if not move.upstream_nodes:
         return lo < NODE_CLEARANCE_M  # no node before the junction: starts stay where they are drawn
     for d in np.linspace(lo, hi, max(2, int(math.ceil((hi - lo) / START_GRID_M)) + 1)):
         pos = move.depart_s(move.entry_s_m - float(d), EGO_TYPE[1], EGO_TYPE[1])
