@@ -245,6 +245,14 @@ def _dataset(data: Path, collect_cmd: list[str]) -> dict:
             "sha256": D.file_hash(data), "steps": ds.num_steps, "collect_wall_s": wall}
 
 
+def _collect_wall(parts: list[dict]) -> float | None:
+    """The datasets' collection time in this run (s), or None when any of them was reused
+    from the work folder (its time is not known here; summing it as 0 would understate
+    every checkpoint's cost)."""
+    walls = [p["collect_wall_s"] for p in parts]
+    return None if any(w is None for w in walls) else round(sum(walls), 1)
+
+
 def _record(ckpt: Path, cmd: list[str]) -> dict:
     from .checkpoint import read
     blob = read(ckpt)
@@ -393,7 +401,7 @@ def ship_family(args, out: Path, names: list[str], prov: dict, made_by: str) -> 
                               + REACTIVE_COLLECT + ["--workers", str(args.jobs), "--quiet"]))
     prov["dataset"] = parts[0] if len(parts) == 1 else {
         "command": "; ".join(p["command"] for p in parts), "sha256": [p["sha256"] for p in parts],
-        "steps": sum(p["steps"] for p in parts), "collect_wall_s": round(sum(p["collect_wall_s"] or 0.0 for p in parts), 1),
+        "steps": sum(p["steps"] for p in parts), "collect_wall_s": _collect_wall(parts),
         "parts": parts}
     datas = [data] + ([city_data] if city_nets else []) + ([reactive_data] if train_x_nets else [])
     val_sites, reactive_sites = _validation(prov, args.val_trials, val_nets, val_city_nets, val_x_nets)

@@ -122,6 +122,9 @@ def test_ship_family_reuses_finished_candidates_and_retrains_a_changed_recipe(ti
     assert all(c.stat().st_mtime_ns != s for c, s in zip(cands, stamps))
     prov = json.loads((root / "out" / "PROVENANCE.json").read_text())
     assert "--iterations 25" in prov["checkpoints"]["nn-cil"]["command"]
+    # the datasets were reused: their collection time is unknown to this run, not 0
+    assert prov["dataset"]["collect_wall_s"] is None and [x["collect_wall_s"] for x in prov["dataset"]["parts"]] == \
+        [None] * len(prov["dataset"]["parts"])
 
 
 def test_validate_scores_checkpoints_on_the_same_trials(tiny_ship, tmp_path):
