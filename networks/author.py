@@ -309,6 +309,10 @@ def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | 
     c = Counter(r["status"] for r in rows)
     exists = c["fits"] + c["scaled"] + c["cannot"]
     reasons = Counter(_reason_kind(r["reason"]) for r in rows if r["status"] == "cannot")
+    ends = Counter(e for r in rows if r["status"] == "cannot" for e in _chain_ends(r["reason"]))
+    if ends:
+        print("what ends the arms and exits too short (each one a refusal names): "
+              + ", ".join(f"{k}: {v}" for k, v in ends.most_common()))
     print(f"total: {len({r['junction'] for r in rows})} junctions, {len(sites)} (junction, approach) sites; of "
           f"{exists} (site, scene) triples whose command exists, {c['fits'] + c['scaled']} can be played "
           f"({100.0 * (c['fits'] + c['scaled']) / max(exists, 1):.1f} %: {c['fits']} as written, {c['scaled']} "
@@ -322,6 +326,17 @@ def coverage_report(net: Path, junctions: list[str] | None, ego_approach: str | 
             w.writerows(rows)
         print(f"wrote {csv_out}")
     return 0
+
+
+_END_KINDS = (("dead end", "a dead end"), ("signalled junction", "a signalled junction"),
+              ("feeds it by turns only", "a node fed by turns only"), ("loops back", "a loop back to the junction"),
+              ("does not go on unambiguously", "a node where the road does not go on unambiguously"))
+
+
+def _chain_ends(reason: str) -> list[str]:
+    """What ends each arm or exit a refusal names (``sumo_bridge.junction.CHAIN_ENDS``)."""
+    return [kind for part in reason.split("; ") for key, kind in _END_KINDS
+            if key in part and ("begins at" in part or "past the junction, at" in part)]
 
 
 def _reason_kind(reason: str) -> str:

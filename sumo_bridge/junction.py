@@ -73,6 +73,10 @@ class Movement:
     edges: tuple[str, ...] = ()
     entry_index: int = 0
     spans: tuple = field(default=(), compare=False, repr=False)
+    arm_end: str = field(default="", compare=False, repr=False)
+    """What ends the arm short of :data:`ARM_CHAIN_M` upstream (:data:`CHAIN_ENDS`), or ""."""
+    exit_end: str = field(default="", compare=False, repr=False)
+    """What ends the exit short of :data:`EXIT_CHAIN_M` downstream, or ""."""
 
     @property
     def approach_lane(self) -> str:
@@ -661,28 +665,37 @@ def _feeds_another_arm(conn, node, edge) -> bool:
     return feeder.getFromNode() is node or any(e is not edge and e.getToNode() is node for e in feeder.getOutgoing())
 
 
-def _upstream(net, node, lane) -> list:
-    """The lanes before ``lane`` along its arm (see :data:`ARM_CHAIN_M`), in driving order."""
+def _upstream(net, node, lane) -> tuple[list, str]:
+    """The lanes before ``lane`` along its arm (see :data:`ARM_CHAIN_M`), in driving order,
+    and where the arm begins (:func:`_chain`)."""
     return _chain(net, node, lane, upstream=True)
 
 
-def _downstream(net, node, lane) -> list:
-    """The lanes after exit lane ``lane`` along its road (see :data:`EXIT_CHAIN_M`)."""
+def _downstream(net, node, lane) -> tuple[list, str]:
+    """The lanes after exit lane ``lane`` along its road (see :data:`EXIT_CHAIN_M`), and
+    where it ends (:func:`_chain`)."""
     return _chain(net, node, lane, upstream=False)
 
 
-def _chain(net, node, lane, upstream: bool) -> list:
+def _chain(net, node, lane, upstream: bool) -> tuple[list, str]:
     """The lanes a road continues with from ``lane``, away from junction ``node``: upstream
     (towards where traffic comes from) to :data:`ARM_CHAIN_M`, or downstream to
     :data:`EXIT_CHAIN_M`; each step through one node along :func:`_pick`'s connection, the
-    node's internal lanes included, in driving order."""
+    node's internal lanes included, in driving order. With it, what ends the chain short of
+    that length, in words (:data:`CHAIN_ENDS`; "" where it reached it): what ``check`` says
+    of an arm or an exit too short to play."""
     chain: list = []
     total = lane.getLength()
     seen = {lane.getEdge().getID()}
     cur = lane
+    end = ""
     while total < (ARM_CHAIN_M if upstream else EXIT_CHAIN_M):
         far = cur.getEdge().getFromNode() if upstream else cur.getEdge().getToNode()
-        if far is node or far.getType() in SIGNALLED_TYPES:
+        if far is node:
+            end = CHAIN_ENDS["loop"]
+            break
+        if far.getType() in SIGNALLED_TYPES:
+            end = CHAIN_ENDS["signal"].format(node=far.getID())
             break
         if upstream:
             conns = [c for e, cs in cur.getEdge().getIncoming().items()
@@ -700,6 +713,12 @@ def _chain(net, node, lane, upstream: bool) -> list:
             if c is None and total < MIN_GOAL_PAST_M + GOAL_END_MARGIN_M:  # no room for a goal: the right turn out
                 c = _pick(conns, lambda c: c.getToLane(), cur.getIndex(), turns=True)
         if c is None:
+            lane_of = (lambda x: x.getFromLane()) if upstream else (lambda x: x.getToLane())
+            ways = [x for x in conns if x.getDirection() != "t" and lane_of(x).allows(VCLASS)]
+            kind = "ambiguous" if ways else "dead end"
+            if ways and upstream and total < SHORT_ARM_M:
+                kind = "turns"
+            end = CHAIN_ENDS[kind].format(node=far.getID())
             break
         vias, to_lane = _vias(net, c)
         nxt = c.getFromLane() if upstream else to_lane
@@ -707,7 +726,18 @@ def _chain(net, node, lane, upstream: bool) -> list:
         total += nxt.getLength() + sum(v.getLength() for v in vias)
         seen.add(nxt.getEdge().getID())
         cur = nxt
-    return chain
+    return chain, end
+
+
+CHAIN_ENDS = {
+    "loop": "a road that loops back to the junction",
+    "signal": "signalled junction {node}",
+    "dead end": "dead end {node} (nothing leads on; often the network's edge)",
+    "ambiguous": "node {node}, where the road does not go on unambiguously",
+    "turns": "node {node}, which feeds it by turns only, none from a road that will do",
+}
+"""What can end an arm or an exit short of its chain length (:func:`_chain`), as ``check``
+names it."""
 
 
 def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approach:
@@ -721,9 +751,9 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
     for lane in all_lanes:
         lanes.add(lane)
     road = [ln for ln in all_lanes if ln.allows(VCLASS)]
-    ups: dict[str, list] = {}
+    ups: dict[str, tuple[list, str]] = {}
 
-    def up(lane):
+    def up(lane) -> tuple[list, str]:
         if lane.getID() not in ups:
             ups[lane.getID()] = _upstream(net, node, lane)
         return ups[lane.getID()]
@@ -745,7 +775,7 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
     for to_edge, ways in pairs.items():
         if len(road) > 1 or len(ways) > 1:
             for command, lane, conn in ways:
-                m = _movement(net, node, command, lane, conn, up(lane), lanes)
+                m = _movement(net, node, command, lane, conn, *up(lane), lanes)
                 lane_movements.setdefault((m.from_edge, m.to_edge), []).append(m)
     for command in COMMANDS:
         best = None
@@ -758,11 +788,11 @@ def _approach(net, node, edge, center, lanes: _Lanes, lane_movements) -> Approac
                 if best is None or key < best[0]:
                     best = (key, lane, conn)
         if best is not None:
-            movements[command] = _movement(net, node, command, best[1], best[2], up(best[1]), lanes)
+            movements[command] = _movement(net, node, command, best[1], best[2], *up(best[1]), lanes)
     # bearing of the arm: from the centre towards a point ~20 m up the approach (its
     # rightmost road lane and the lanes before it)
     first = road[0] if road else all_lanes[0]
-    arm = Polyline.concat([lanes.add(ln) for ln in up(first) + [first]])
+    arm = Polyline.concat([lanes.add(ln) for ln in up(first)[0] + [first]])
     px, py, _ = arm.point_at(max(0.0, arm.length - 20.0))
     bearing = math.degrees(math.atan2(py - cy, px - cx)) % 360.0
     return Approach(edge.getID(), bearing, first.getLength(), len(road), movements, arm.length, edge.getPriority())
@@ -782,9 +812,10 @@ def _usable(net, lane) -> list:
     return out
 
 
-def _movement(net, node, command, lane, conn, upstream, lanes: _Lanes) -> Movement:
+def _movement(net, node, command, lane, conn, upstream, arm_end: str, lanes: _Lanes) -> Movement:
     vias, to_lane = _vias(net, conn)
-    chain = list(upstream) + [lane] + vias + [to_lane] + _downstream(net, node, to_lane)
+    downstream, exit_end = _downstream(net, node, to_lane)
+    chain = list(upstream) + [lane] + vias + [to_lane] + downstream
     shapes = [lanes.add(ln) for ln in chain]
     path = Polyline.concat(shapes)
     # arc length at the end of each lane: the raw concatenation's cumulative length (the
@@ -803,7 +834,7 @@ def _movement(net, node, command, lane, conn, upstream, lanes: _Lanes) -> Moveme
     exit_ = path.length - Polyline.concat(shapes[i_exit:]).length
     edges = tuple(dict.fromkeys(ln.getEdge().getID() for ln in chain if ln.getEdge().getFunction() != "internal"))
     return Movement(command, lane.getEdge().getID(), to_lane.getEdge().getID(),
-                    tuple(ln.getID() for ln in chain), path, entry, exit_, edges, i_entry, spans)
+                    tuple(ln.getID() for ln in chain), path, entry, exit_, edges, i_entry, spans, arm_end, exit_end)
 
 
 ALL = "all"

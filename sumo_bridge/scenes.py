@@ -403,15 +403,16 @@ def _scene_fit(preset: ScenePreset, junction: Junction, ego) -> SceneFit:
         left_out.append(f"followers (the ego's approach {ego_app.edge_id!r}, {lane_len:.1f} m, has no room behind it)")
     if ego_scale < MIN_RANGE_SCALE:
         reasons.append(f"the ego's approach {ego_app.edge_id!r} ({lane_len:.1f} m) is too short for its start "
-                       f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else ""))
+                       f"{preset.ego_start_m[1]:.0f} m before the junction" + (" and a follower" if behind else "")
+                       + (f"; its arm begins at {move.arm_end}" if move.arm_end else ""))
     if ego_scale >= MIN_RANGE_SCALE and _ego_start_passes_entry(move, preset.ego_start_m, ego_scale):
         reasons.append(f"the ego's approach {ego_app.edge_id!r} has no room for the ego before the junction "
                        f"(its edges between the nodes its arm crosses are shorter than the ego)")
     goal_room = move.path.length - GOAL_END_MARGIN_M - move.exit_s_m
     if goal_room < MIN_GOAL_PAST_M:
         reasons.append(f"the ego's exit {move.to_edge!r} ends {move.path.length - move.exit_s_m:.1f} m past the "
-                       f"junction (its road does not go on), too soon for its goal, which needs "
-                       f"{MIN_GOAL_PAST_M:.2f} m")
+                       f"junction, at {move.exit_end or 'a node where its road does not go on'}: too soon for its "
+                       f"goal, which needs {MIN_GOAL_PAST_M:.2f} m")
     scales, placed = [], []
     for k, spec in enumerate(preset.agents):
         app = _approach_of(roles, spec.role)

@@ -45,6 +45,8 @@ def test_an_arm_chains_its_edges_and_vehicles_start_anywhere_on_it(chained, sim)
     move = south.movements["left"]
     assert move.edges[:3] == ("s3", "s2", "s1") and move.from_edge == "s1" and move.approach_lane == "s1_0"
     assert move.entry_s_m == pytest.approx(south.length_m)
+    # what ends it short of ARM_CHAIN_M, by name (check's refusals say it); the exit north is long enough
+    assert move.arm_end.startswith("dead end S (") and move.exit_end == ""
     # the ego starts 25-32 m before the stop line: on s2 or s3, not on the 15 m approach edge
     spec = make_trial(get_scene("easy-left"), j, 3, ego="s1")
     edge, _, pos = move.locate(spec.ego_depart_pos_m)
@@ -271,6 +273,9 @@ def test_a_short_street_fed_by_turns_only_chains_through_the_right_turn(tmp_path
         assert south.edges[:2] == ("we", "xc") and south.entry_s_m > 100.0  # E is a stub: the left turn from W
     else:
         assert south.edges[0] == "xc" and south.entry_s_m < 16.0  # both are stubs: the arm ends at X
+        assert south.arm_end == "node X, which feeds it by turns only, none from a road that will do"
+        reason = scene_fit(get_scene("easy-forward"), j, "xc").reason
+        assert "is too short for its start" in reason and reason.endswith("; its arm begins at " + south.arm_end)
 
 
 @pytest.mark.parametrize("north", ["tee", "dead-end"])
@@ -306,6 +311,7 @@ def test_an_exit_too_short_for_the_goal_turns_at_a_tee_and_is_refused_at_a_dead_
     assert move.edges[-1] == "nout" and 0.0 < room < MIN_GOAL_PAST_M
     reason = scene_fit(preset, j, "sin").reason
     assert "the ego's exit 'nout' ends" in reason and "too soon for its goal" in reason
+    assert "at dead end X (nothing leads on" in reason  # what ends the exit, by name
     with pytest.raises(SceneError, match="the ego's exit 'nout'"):
         make_trial(preset, j, 3, ego="sin")
     assert not scene_fit(get_scene("easy-left"), j, "sin").reason  # the west exit is long: its scenes still play
@@ -313,8 +319,13 @@ def test_an_exit_too_short_for_the_goal_turns_at_a_tee_and_is_refused_at_a_dead_
     res = subprocess.run(AUTHOR + ["check", str(net), "--all", "--csv", str(table)], capture_output=True,
                          text=True, timeout=120, cwd=REPO)
     assert res.returncode == 0, res.stderr
-    assert "the ego's exit too short: " in res.stdout.strip().splitlines()[-2]
+    lines = res.stdout.strip().splitlines()
+    assert "the ego's exit too short: " in next(ln for ln in lines if ln.startswith("total:"))
+    ends = next(ln for ln in lines if ln.startswith("what ends the arms and exits too short"))
     rows = {(r["approach"], r["scene"]): r for r in csv.DictReader(open(table))}
+    north = [r for r in rows.values() if r["status"] == "cannot"]
+    assert north and all("exit 'nout'" in r["reason"] for r in north)  # every approach's scenes that leave north
+    assert ends.endswith(f": a dead end: {len(north)}")
     assert rows[("sin", "easy-forward")]["status"] == "cannot" and rows[("sin", "easy-left")]["status"] != "cannot"
     # one junction named: the scene is refused before any trial, one line; over every junction it is left out
     res = bench("--net", str(net), "--junction", "C", "--ego-approach", "sin", "--density", "easy",
