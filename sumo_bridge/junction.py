@@ -689,6 +689,7 @@ def _chain(net, node, lane, upstream: bool) -> tuple[list, str]:
     seen = {lane.getEdge().getID()}
     cur = lane
     end = ""
+    lane_of = (lambda c: c.getFromLane()) if upstream else (lambda c: c.getToLane())  # the far side of a connection
     while total < (ARM_CHAIN_M if upstream else EXIT_CHAIN_M):
         far = cur.getEdge().getFromNode() if upstream else cur.getEdge().getToNode()
         if far is node:
@@ -701,19 +702,18 @@ def _chain(net, node, lane, upstream: bool) -> tuple[list, str]:
             conns = [c for e, cs in cur.getEdge().getIncoming().items()
                      if e.getFunction() != "internal" and e.getID() not in seen
                      for c in cs if c.getToLane().getID() == cur.getID()]
-            c = _pick(conns, lambda c: c.getFromLane(), cur.getIndex())
+            c = _pick(conns, lane_of, cur.getIndex())
             if c is None and total < SHORT_ARM_M:  # a short street fed by turns only: the right turn in
                 # not from a stub, nor from a road that is itself another arm of the junction
                 feeders = [c for c in conns if c.getFromLane().getLength() >= TURN_FEEDER_M
                            and not _feeds_another_arm(c, node, cur.getEdge())]
-                c = _pick(feeders, lambda c: c.getFromLane(), cur.getIndex(), turns=True)
+                c = _pick(feeders, lane_of, cur.getIndex(), turns=True)
         else:
             conns = [c for c in cur.getOutgoing() if c.getToLane().getEdge().getID() not in seen]
-            c = _pick(conns, lambda c: c.getToLane(), cur.getIndex())
+            c = _pick(conns, lane_of, cur.getIndex())
             if c is None and total < MIN_GOAL_PAST_M + GOAL_END_MARGIN_M:  # no room for a goal: the right turn out
-                c = _pick(conns, lambda c: c.getToLane(), cur.getIndex(), turns=True)
+                c = _pick(conns, lane_of, cur.getIndex(), turns=True)
         if c is None:
-            lane_of = (lambda x: x.getFromLane()) if upstream else (lambda x: x.getToLane())
             ways = [x for x in conns if x.getDirection() != "t" and lane_of(x).allows(VCLASS)]
             kind = "ambiguous" if ways else "dead end"
             if ways and upstream and total < SHORT_ARM_M:

@@ -451,11 +451,16 @@ def _ego_start_passes_entry(move: Movement, start_m: tuple[float, float], scale:
     lo, hi = start_m[0] * scale, start_m[1] * scale
     if not move.upstream_nodes:
         return lo < NODE_CLEARANCE_M  # no node before the junction: starts stay where they are drawn
-    for d in np.linspace(lo, hi, max(2, int(math.ceil((hi - lo) / START_GRID_M)) + 1)):
-        pos = move.depart_s(move.entry_s_m - float(d), EGO_TYPE[1], EGO_TYPE[1])
-        if pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:
-            return True
-    return False
+    tries = np.linspace(lo, hi, max(2, int(math.ceil((hi - lo) / START_GRID_M)) + 1))
+    return any(_ego_front(move, float(d))[1] for d in tries)
+
+
+def _ego_front(move: Movement, d: float) -> tuple[float, bool]:
+    """The ego's front for a start drawn ``d`` m before the junction, moved off the nodes of
+    its arm (:meth:`~sumo_bridge.junction.Movement.depart_s`), and whether it would then stand
+    less than NODE_CLEARANCE_M before the junction or on it."""
+    pos = move.depart_s(move.entry_s_m - d, EGO_TYPE[1], EGO_TYPE[1])
+    return pos, pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9
 
 
 def scene_fit(preset: ScenePreset, junction: Junction, ego: str | float | None = None) -> SceneFit:
@@ -573,8 +578,8 @@ def _ego_start(preset: ScenePreset, junction: Junction, move: Movement, scale: f
     the nodes of its arm), drawn from ``rng`` (see :func:`make_trial`)."""
     ego_d = float(rng.uniform(*preset.ego_start_m)) * scale
     ego_v = float(rng.uniform(*preset.ego_speed_mps))
-    ego_pos = move.depart_s(move.entry_s_m - ego_d, EGO_TYPE[1], EGO_TYPE[1])
-    if ego_pos > move.entry_s_m - NODE_CLEARANCE_M + 1e-9:  # scene_fit tries the range on a fine grid
+    ego_pos, on_junction = _ego_front(move, ego_d)
+    if on_junction:  # scene_fit tries the range on a fine grid
         raise SceneError(f"scene {preset.name} seed {seed}: the ego's start moved off the nodes of its arm "
                          f"would stand on the junction")
     ego_v = min(ego_v, junction.start_speed_cap(move, ego_pos, upstream_nodes=False))
