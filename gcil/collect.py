@@ -62,11 +62,13 @@ class Recorder:
 
 
 class NoisyExpert(Recorder):
-    """Wraps the expert: records each state and label, executes a perturbed action."""
+    """Wraps the expert: records each state and label, executes a perturbed action: the
+    label, or with ``driver`` (an expert that stops further on, :class:`NoiseFactory`) that
+    driver's action at the state, plus the noise pulses."""
 
-    def __init__(self, expert, rng: np.random.Generator, prob: float, peak: float, dt: float) -> None:
+    def __init__(self, expert, rng: np.random.Generator, prob: float, peak: float, dt: float, driver=None) -> None:
         super().__init__(expert)
-        self.rng, self.prob, self.peak, self.dt = rng, prob, peak, dt
+        self.rng, self.prob, self.peak, self.dt, self.driver = rng, prob, peak, dt, driver
         self._noise = None  # (start step, length, peak steer, peak throttle)
 
     def reset(self, spec) -> None:
@@ -89,9 +91,10 @@ class NoisyExpert(Recorder):
         return ps * shape, pt * shape
 
     def drive(self, obs, command, label, *features):
-        steer, throttle = label
+        steer, throttle = label if self.driver is None else self.driver.act(obs, command)
         ds, dt = self._perturbation(obs.step)
-        return (max(-1.0, min(1.0, steer + ds)), max(-1.0, min(1.0, throttle + dt))), ds != 0.0 or dt != 0.0
+        moved = (steer, throttle) != tuple(label)
+        return (max(-1.0, min(1.0, steer + ds)), max(-1.0, min(1.0, throttle + dt))), moved or ds != 0.0 or dt != 0.0
 
 
 _EGO_BLOCKS, _AGENT_BLOCKS = all_blocks()
@@ -222,19 +225,49 @@ def shared_expert(ego_cfg, expert_cfg):
     return state[key]
 
 
+OVERSHOOT_STEP_M = 0.25
+"""The overshoot drivers' stops are drawn on this grid, so a worker keeps a handful of
+experts (each with its geometry caches), not one per episode."""
+
+
 class NoiseFactory:
     """The recorder of each collection episode: the expert with CIL-style noise, its noise
     stream keyed by (run seed, scene, episode[, net]), so it does not depend on which
-    worker plays the episode or in what order. Picklable (sent to workers)."""
+    worker plays the episode or in what order. Picklable (sent to workers).
 
-    def __init__(self, seed: int, prob: float, peak: float, dt: float, ego_cfg, expert_cfg) -> None:
+    ``overshoot_prob``: the share of episodes driven by an expert that stops up to
+    ``overshoot_max_m`` further on before the stop line (``ExpertConfig.stop_line_gap_m``
+    lowered by a draw from [0, max], on a :data:`OVERSHOOT_STEP_M` grid), as a learner
+    that brakes a little late does, while the label stays the expert's own action: where
+    the ego's front ends up past the line, agents that see it stop for it, and the data
+    shows that state and the expert driving on out of it (a learner that never saw it
+    waits there for the cars waiting for it). Drawn from a stream of its own, so the
+    noise pulses are the same with and without it."""
+
+    def __init__(self, seed: int, prob: float, peak: float, dt: float, ego_cfg, expert_cfg,
+                 overshoot_prob: float = 0.0, overshoot_max_m: float = 0.0) -> None:
         self.seed, self.prob, self.peak, self.dt = seed, prob, peak, dt
         self.ego_cfg, self.expert_cfg = ego_cfg, expert_cfg
+        self.overshoot_prob, self.overshoot_max_m = overshoot_prob, overshoot_max_m
+
+    def overshoot_m(self, key: list) -> float:
+        """How much further on the episode's driver stops (m; 0: the expert drives)."""
+        if self.overshoot_prob <= 0.0:
+            return 0.0
+        rng = np.random.default_rng(key + [11])
+        if rng.random() >= self.overshoot_prob:
+            return 0.0
+        return round(rng.uniform(0.0, self.overshoot_max_m) / OVERSHOOT_STEP_M) * OVERSHOOT_STEP_M
 
     def __call__(self, n: int, preset, i: int) -> NoisyExpert:
+        from dataclasses import replace
         key = [self.seed, COMMANDS.index(preset.command), i, sum(map(ord, preset.name))] + ([n] if n else [])
+        over = self.overshoot_m(key)
+        driver = shared_expert(self.ego_cfg, replace(self.expert_cfg,
+                                                     stop_line_gap_m=self.expert_cfg.stop_line_gap_m - over)) \
+            if over > 0.0 else None
         return NoisyExpert(shared_expert(self.ego_cfg, self.expert_cfg), np.random.default_rng(key), self.prob,
-                           self.peak, self.dt)
+                           self.peak, self.dt, driver)
 
 
 def _play(entries, make_recorder, ego_cfg, trial_cfg, sim) -> list:
@@ -324,7 +357,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
             agent_mode: str = "follow", random_scenes: int = 0, workers: int = 1, executor: str = "process",
             address: str | None = None, expert_intent: str = "known", leader_prob: float = 0.0,
             junctions: list[str] | None = None, ego_approach: str | None = None, sample: int | None = None,
-            violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0, contest: bool = False) -> dict:
+            violators: float = 0.0, flow_vph: float = 0.0, pedestrians_ph: float = 0.0, contest: bool = False,
+            overshoot_prob: float = 0.0, overshoot_max_m: float = 0.0) -> dict:
     from dataclasses import asdict
 
     from sumo_bridge import features as F
@@ -341,7 +375,8 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
     if not plan:
         raise GcilError("no scene can be played on the given nets; check them with networks/author.py check")
 
-    noisy = NoiseFactory(seed, noise_prob, noise_max, trial_cfg.step_length_s, ego_cfg, expert_cfg)
+    noisy = NoiseFactory(seed, noise_prob, noise_max, trial_cfg.step_length_s, ego_cfg, expert_cfg, overshoot_prob,
+                         overshoot_max_m)
     t0 = time.perf_counter()
     data, total_steps = record(plan, noisy, ego_cfg, trial_cfg, progress, workers=workers, executor=executor,
                                address=address)
@@ -355,6 +390,7 @@ def collect(out: Path, scenes: list[str], episodes: int, seed: int, nets: list[s
                 "sites": [list(x) for x in where]} if (junctions, ego_approach, sample) != (None, None, None) else {}),
             "random_scenes_per_net": random_scenes, "random_leader_prob": leader_prob,
             "noise_prob_per_s": noise_prob, "noise_max": noise_max,
+            **({"overshoot_prob": overshoot_prob, "overshoot_max_m": overshoot_max_m} if overshoot_prob else {}),
             "ego_features": list(F.EGO_FEATURES), "agent_features": list(F.AGENT_FEATURES),
             **{b.key: list(b.columns) for b in _BLOCKS},
             "commands": list(COMMANDS), "ego_config": asdict(ego_cfg), "trial_config": asdict(trial_cfg),
@@ -424,6 +460,11 @@ def _checked(args) -> Path:
         raise GcilError("--seed must be a non-negative integer")
     if args.noise_prob < 0 or not (0 <= args.noise_max <= 2):
         raise GcilError("--noise-prob must be >= 0 and --noise-max within [0, 2]")
+    if not 0.0 <= args.overshoot_prob <= 1.0 or not 0.0 <= args.overshoot_max <= 5.0:
+        raise GcilError("--overshoot-prob must be a share in [0, 1] and --overshoot-max 0-5 m")
+    if args.overshoot_prob and args.agent_mode != "right-of-way":
+        raise GcilError("--overshoot-prob needs --agent-mode right-of-way (it moves the ego's stop before the stop "
+                        "line, which only that mode's expert keeps)")
     for s in args.scenes:
         get_scene(s)
     out = check_output_file(args.out, {"--net": args.net}, "expert.npz")
@@ -465,6 +506,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--noise-prob", type=float, default=0.0,
                     help="rate of noise stretches per simulated second (default: 0, no noise)")
     ap.add_argument("--noise-max", type=float, default=0.3, help="peak perturbation of steer/throttle (default: 0.3)")
+    ap.add_argument("--overshoot-prob", type=float, default=0.0,
+                    help="with --agent-mode right-of-way: share of episodes driven by an expert that stops up to "
+                         "--overshoot-max further on before the stop line, the labels still the expert's (default: 0)")
+    ap.add_argument("--overshoot-max", type=float, default=2.0,
+                    help="the furthest such a driver stops past the expert's own stop, m (default: 2)")
     add_traffic_options(ap)
     ap.add_argument("--expert-intent", default="known", help="known (default: the expert knows every agent's "
                     "movement) or any (it allows for any movement from an agent's approach, as a learner must)")
@@ -479,7 +525,8 @@ def main(argv: list[str] | None = None) -> int:
                           address=args.address, expert_intent=args.expert_intent, leader_prob=args.leader_prob,
                           junctions=args.junction, ego_approach=args.ego_approach, sample=args.sample,
                           violators=args.violators, flow_vph=args.flow, pedestrians_ph=args.pedestrians,
-                          contest=args.contest)
+                          contest=args.contest, overshoot_prob=args.overshoot_prob,
+                          overshoot_max_m=args.overshoot_max)
     except OSError as exc:
         raise GcilError(f"cannot write {args.out}: {exc.strerror}") from None
     print(json.dumps(summary))

@@ -459,3 +459,60 @@ def test_the_rules_feature_set_says_who_must_give_way_and_who_brakes(sim, major_
     walkers = {(y, e) for _, vc, y, e, _ in zebra if vc == "pedestrian"}
     assert walkers == {(0.0, 1.0)}
     assert any(e > 0.0 and y == 0.0 for _, vc, y, e, _ in zebra if vc != "pedestrian")  # the major road's cars
+
+
+def test_the_overshoot_draws_are_a_seeded_share_on_a_grid():
+    """``gcil.collect --overshoot-prob``: per episode, whether its driver stops further on
+    and by how much, from the episode's key alone (any worker, any order)."""
+    from gcil.collect import OVERSHOOT_STEP_M, NoiseFactory
+    keys = [[100, c, i, 977] for c in range(3) for i in range(200)]
+    off = NoiseFactory(100, 0.3, 0.3, 0.1, None, None)
+    assert {off.overshoot_m(k) for k in keys} == {0.0}
+    half = NoiseFactory(100, 0.3, 0.3, 0.1, None, None, 0.5, 2.5)
+    draws = [half.overshoot_m(k) for k in keys]
+    assert draws == [half.overshoot_m(k) for k in keys]
+    assert 0.4 < np.mean([d > 0 for d in draws]) < 0.6
+    moved = [d for d in draws if d > 0]
+    assert max(moved) <= 2.5 and len(set(moved)) > 5
+    assert all(abs(d / OVERSHOOT_STEP_M - round(d / OVERSHOOT_STEP_M)) < 1e-9 for d in moved)
+
+
+def test_an_overshoot_driver_stops_past_the_experts_stop_and_the_labels_stay_the_experts(sim, test_junction):
+    """The ego on the test junction's minor road yields at the line to the major road's
+    traffic (reactive tier, easy): driven by an expert told to stop 2 m further on, it stops
+    more than a metre past where the expert stops, and the recorded labels are the
+    expert's own actions at the states visited (it would have braked earlier)."""
+    from gcil.collect import NoisyExpert
+    from sumo_bridge.config import TIERS
+    from sumo_bridge.episode import run_trial
+    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+    from sumo_bridge.scenes import get_scene, make_trial
+    cfg = TIERS["reactive"].trial_config("easy")
+    spec = make_trial(get_scene("easy-forward"), test_junction, 821328062, cfg, ego="N_in")
+    expert = ExpertPolicy(cfg=ExpertConfig(intent="any"))
+    driver = ExpertPolicy(cfg=ExpertConfig(intent="any", stop_line_gap_m=0.5 - 2.0))
+
+    def first_stop(res):
+        k = int(np.argmax(res.log[:, 6] < 0.3))
+        assert res.log[k, 6] < 0.3, "the ego never stopped"
+        return spec.movement.path.project(*res.log[k, 3:5]).s_m
+
+    plain = run_trial(sim, spec, expert, trial_cfg=cfg)
+    rec = NoisyExpert(expert, np.random.default_rng(0), 0.0, 0.0, 0.1, driver)
+    pushed = run_trial(sim, spec, rec, trial_cfg=cfg)
+    assert first_stop(pushed) > first_stop(plain) + 1.0
+    labels = np.array([r[5] for r in rec.rows])
+    executed = np.array([r[6] for r in rec.rows])
+    flagged = np.array([r[7] for r in rec.rows])
+    assert flagged.any() and np.array_equal(flagged, np.any(labels != executed, axis=1))
+    # where the driver went on, the expert braked: more throttle executed than labelled
+    assert (executed[flagged, 1] > labels[flagged, 1]).mean() > 0.5
+
+
+def test_overshoot_needs_the_right_of_way_mode_and_a_share(tmp_path):
+    import sys
+    for extra, needle in ((["--overshoot-prob", "0.5"], "--overshoot-prob needs --agent-mode right-of-way"),
+                          (["--overshoot-prob", "1.5", "--agent-mode", "right-of-way"], "--overshoot-prob must be")):
+        bad = subprocess.run([sys.executable, "-m", "gcil.collect", "--out", str(tmp_path / "x.npz"), *extra],
+                             cwd=tmp_path, capture_output=True, text=True, timeout=60)
+        one_line_exit_2(bad, needle)
