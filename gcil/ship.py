@@ -127,12 +127,17 @@ site refused) and the ego's start speed no longer held down by nodes of its chai
 REACTIVE_COLLECT = ["--ego-approach", "all", "--episodes", "5", "--random-scenes", "10",
                     "--noise-prob", "0.3", "--noise-max", "0.3", "--seed", "100", "--expert-intent", FAMILY_INTENT,
                     "--leader-prob", str(FAMILY_LEADER_PROB), "--agent-mode", "right-of-way",
-                    "--violators", "0.3", "--flow", "150", "--pedestrians", "60"]
+                    "--violators", "0.3", "--flow", "150", "--pedestrians", "60",
+                    "--overshoot-prob", "0.5", "--overshoot-max", "2.5"]
 """The reactive traffic's demonstrations: the training members built with a zebra crossing over
 every arm (``networks/family.py --crossings``, the same geometry), the ego on every approach,
 agents playing the right of way with three in ten violating it, 150 vehicles per hour and arm
 arriving through each episode, 60 pedestrians per hour and crossing (the reactive tier's
-middle density)."""
+middle density); half the episodes driven by an expert that stops up to 2.5 m further on
+before the stop line, the labels the expert's (``gcil.collect --overshoot-prob``): where the
+ego's front ends up past the line the cars that see it stop for it, and the demonstrations
+show the expert driving on out of that state, which a learner braking a little late reaches
+and, never shown it, waits in for the cars waiting for it."""
 REACTIVE_VAL_TRIALS = 2
 """Seeds per scene and approach of the reactive validation (the validation members' crossing
 twins, every approach, the reactive tier's traffic)."""
