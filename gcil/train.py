@@ -68,6 +68,13 @@ class TrainConfig:
     labels of like states split between braking and going on, the learner leans to braking:
     the minimiser is an expectile of the labels (a quantile with ``l1``) instead of their
     mean, so a late, soft brake into a conflict zone costs more than an early one."""
+    start_weight: float = 1.0
+    """Weight of the throttle error where the ego stands (slower than :data:`STOPPED_MPS`)
+    and the prediction is below the expert's throttle (holds where the expert pulls away);
+    1 is the plain loss. Standing states are many and the expert holds in most of them, so
+    a learner (the more so with ``brake_weight``) learns to stay put where a stop has ended:
+    in reactive traffic, once stopped for a pedestrian or a car, it waited out the trial
+    in states where the expert, asked there, went."""
     ema: float = 0.0
     """Exponential moving average of the weights with this decay per update (0: none). With
     it, validation and the kept best weights are the averaged ones."""
@@ -89,11 +96,15 @@ class TrainConfig:
             raise ConfigError("--seed must be a non-negative integer")
         if not (1.0 <= self.brake_weight <= 100.0):
             raise ConfigError(f"--brake-weight must be within [1, 100] (1: the plain loss), got {self.brake_weight}")
+        if not (1.0 <= self.start_weight <= 100.0):
+            raise ConfigError(f"--start-weight must be within [1, 100] (1: the plain loss), got {self.start_weight}")
         if self.loss not in LOSSES:
             raise ConfigError(f"unknown --loss {self.loss!r}; known: {', '.join(LOSSES)}")
 
 
 LOSSES = ("mse", "l1")
+STOPPED_MPS = 0.5
+"""Below this speed the ego stands (``TrainConfig.start_weight``), from its recorded velocity."""
 MAX_NEAREST = 32
 """``--nearest``'s bound: the agent rows a dataset holds per state are padded to its largest scene."""
 
@@ -153,7 +164,16 @@ def prepare(ds: D.Dataset, kind: str, graph: str | None, feature_set: str = "pap
     out = {k: torch.from_numpy(v) for k, v in b.items() if k != "positions"}
     out["command"] = torch.from_numpy(ds["command"].astype(np.int64))
     out["action"] = torch.from_numpy(ds["action"].astype(np.float32))
+    out["stopped"] = torch.from_numpy(ego_speed(ds) < STOPPED_MPS)
     return out
+
+
+def ego_speed(ds: D.Dataset) -> np.ndarray:
+    """The ego's speed at every step (m/s), from the recorded velocity features."""
+    from sumo_bridge.features import EGO_FEATURES
+    names = list(ds.meta.get("ego_features", EGO_FEATURES))
+    e = ds["ego_features"]
+    return np.hypot(e[:, names.index("vx")], e[:, names.index("vy")])
 
 
 def batch_of(data: dict, idx: torch.Tensor, trim: bool = True) -> tuple:
@@ -167,27 +187,31 @@ def batch_of(data: dict, idx: torch.Tensor, trim: bool = True) -> tuple:
     return data["x_ego"][idx], data["agents"][idx, :k], mask[:, :k], adj
 
 
-def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse",
-          brake_weight: float = 1.0, trim: bool = True) -> tuple[torch.Tensor, torch.Tensor]:
+def _loss(model, data: dict, idx: torch.Tensor, loss: str = "mse", brake_weight: float = 1.0,
+          trim: bool = True, start_weight: float = 1.0) -> tuple[torch.Tensor, torch.Tensor]:
     """(mean loss, per-sample loss) on the command branch (``loss``: see :data:`LOSSES`;
-    ``brake_weight``: see :class:`TrainConfig`; ``trim``: :func:`batch_of`'s)."""
+    ``brake_weight``, ``start_weight``: see :class:`TrainConfig`; ``trim``: :func:`batch_of`'s)."""
     x_ego, agents, mask, adj = batch_of(data, idx, trim)
     out = model(x_ego, agents, mask, adj)
     pred = out[torch.arange(len(idx)), data["command"][idx]]
     err = pred - data["action"][idx]
     per = err.abs() if loss == "l1" else err ** 2
-    if brake_weight != 1.0:  # the throttle column, where the learner would go more than the expert
-        per = torch.stack([per[:, 0], torch.where(err[:, 1] > 0, brake_weight * per[:, 1], per[:, 1])], 1)
+    if brake_weight != 1.0 or start_weight != 1.0:  # the throttle column: going more / standing where it goes
+        w = torch.where(err[:, 1] > 0, brake_weight, 1.0)
+        if start_weight != 1.0:
+            w = torch.where((err[:, 1] < 0) & data["stopped"][idx], start_weight, w)
+        per = torch.stack([per[:, 0], w * per[:, 1]], 1)
     per = per.sum(1)
     return per.mean(), per
 
 
-def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse", brake_weight: float = 1.0) -> dict:
+def evaluate(model, data: dict, idx: torch.Tensor, loss: str = "mse", brake_weight: float = 1.0,
+             start_weight: float = 1.0) -> dict:
     model.eval()
     per_all = []
     with torch.inference_mode():
         for lo in range(0, len(idx), 8192):
-            per_all.append(_loss(model, data, idx[lo:lo + 8192], loss, brake_weight)[1])
+            per_all.append(_loss(model, data, idx[lo:lo + 8192], loss, brake_weight, start_weight=start_weight)[1])
     model.train()
     per = torch.cat(per_all)
     cmd = data["command"][idx]
@@ -233,7 +257,8 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
     try:
         model.train()
         for it in bar:
-            loss, _ = _loss(model, data, balanced_batch(buffers, it, cfg.batch_size, gen), cfg.loss, cfg.brake_weight)
+            loss, _ = _loss(model, data, balanced_batch(buffers, it, cfg.batch_size, gen), cfg.loss, cfg.brake_weight,
+                            start_weight=cfg.start_weight)
             opt.zero_grad(set_to_none=True)
             loss.backward()
             opt.step()
@@ -243,7 +268,7 @@ def _optimise(model, data, buffers, va, cfg: TrainConfig, gen, curve_path: Path,
             running += loss.item()
             seen += 1
             if it % cfg.eval_every == 0 or it == cfg.iterations:
-                ev = evaluate(judged, data, va, cfg.loss, cfg.brake_weight)
+                ev = evaluate(judged, data, va, cfg.loss, cfg.brake_weight, cfg.start_weight)
                 row = {"iteration": it, "train_loss": running / seen, **ev,
                        "lr": opt.param_groups[0]["lr"], "wall_s": time.perf_counter() - t0}
                 writer.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in row.items()})
@@ -440,6 +465,9 @@ def main(argv: list[str] | None = None) -> int:
                     f"action errors (default: {d.loss})")
     ap.add_argument("--brake-weight", type=float, default=d.brake_weight, help="weight of the throttle error where "
                     "the learner goes more than the expert (default: 1, the plain loss; see TrainConfig)")
+    ap.add_argument("--start-weight", type=float, default=d.start_weight, help="weight of the throttle error where "
+                    "the ego stands and the learner holds while the expert goes (default: 1, the plain loss; see "
+                    "TrainConfig)")
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
     ap.add_argument("--ema", type=float, default=d.ema, help="keep a moving average of the weights with this decay "
                     "per update (e.g. 0.999) and validate and keep it (default: 0, none)")
@@ -456,7 +484,7 @@ def main(argv: list[str] | None = None) -> int:
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema,
-                      brake_weight=args.brake_weight)
+                      brake_weight=args.brake_weight, start_weight=args.start_weight)
     out = check_output_file(args.out, {"--data": args.data}, kind + ".pt")
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)

@@ -186,6 +186,42 @@ def test_brake_weight_weighs_the_throttle_error_where_the_learner_goes_more():
     torch.testing.assert_close(plain, torch.tensor([0.26, 0.29, 0.25]))
 
 
+def test_start_weight_weighs_the_throttle_error_where_the_ego_stands_and_the_learner_holds():
+    """Hand computation: a standing ego whose prediction holds below the expert's throttle
+    counts ``start_weight`` times; a moving one, or one predicted to go more, does not (the
+    brake weight still applies there)."""
+    import torch
+
+    from gcil.train import _loss
+    pred = torch.tensor([[[0.0, -0.1]], [[0.0, -0.1]], [[0.0, 0.5]], [[0.0, -0.1]]])
+    data = {"x_ego": torch.zeros(4, 1), "agents": torch.zeros(4, 1), "mask": torch.zeros(4, 1),
+            "command": torch.zeros(4, dtype=torch.long),
+            "action": torch.tensor([[0.0, 0.9], [0.0, 0.9], [0.0, 0.0], [0.0, -0.5]]),
+            "stopped": torch.tensor([True, False, True, True])}
+
+    def model(x_ego, agents, mask, adj):
+        return pred
+    _, per = _loss(model, data, torch.arange(4), "mse", 3.0, start_weight=5.0)
+    # 0: stands, holds 1.0 below the expert's go: 5 x 1.0; 1: the same but moving: 1.0;
+    # 2: stands, goes 0.5 more: the brake weight, 3 x 0.25; 3: stands, brakes less: 3 x 0.16
+    torch.testing.assert_close(per, torch.tensor([5.0, 1.0, 0.75, 0.48]))
+    _, plain = _loss(model, data, torch.arange(4), "mse", 3.0)
+    torch.testing.assert_close(plain, torch.tensor([1.0, 1.0, 0.75, 0.48]))
+
+
+def test_prepare_marks_the_steps_where_the_ego_stands(small_data):
+    import torch
+
+    from gcil.train import STOPPED_MPS, ego_speed, prepare
+    ds = D.load(small_data)
+    data = prepare(ds, "nn-cil", None)
+    v = ego_speed(ds)
+    assert data["stopped"].dtype == torch.bool and len(data["stopped"]) == ds.num_steps
+    assert 0 < int(data["stopped"].sum()) < ds.num_steps  # the expert stops for a crossing car in these scenes
+    np.testing.assert_array_equal(data["stopped"].numpy(), v < STOPPED_MPS)
+    assert 0.0 <= v.min() and v.max() < 14.0  # within the ego's speed cap (13.89 m/s)
+
+
 def test_several_datasets_train_as_one_with_each_recorded(small_data, tmp_path):
     import shutil
     other = tmp_path / "other.npz"
