@@ -135,6 +135,8 @@ def _recipe_options(args) -> list[str]:
         out += ["--threads", str(args.threads)]
     if args.brake_weight is not None:
         out += ["--brake-weight", repr(args.brake_weight)]
+    if args.start_weight is not None:
+        out += ["--start-weight", repr(args.start_weight)]
     return out
 
 
@@ -294,6 +296,7 @@ def _model_options(ap: argparse.ArgumentParser) -> None:
     add_model_options(ap, model_default="gcil", features_default="route")
     ap.add_argument("--threads", type=int, default=None, help="gcil.train --threads (torch threads)")
     ap.add_argument("--brake-weight", type=float, default=None, help="gcil.train --brake-weight for every training")
+    ap.add_argument("--start-weight", type=float, default=None, help="gcil.train --start-weight for every training")
 
 
 @guarded
@@ -383,9 +386,10 @@ def check_args(args) -> None:
     sites(args.val_net, None, args.val_ego_approach)
     for path in args.data:
         D.load(path)
-    if args.brake_weight is not None:
-        from .train import TrainConfig
-        TrainConfig(brake_weight=args.brake_weight)  # refused here as gcil.train would
+    if args.brake_weight is not None or args.start_weight is not None:
+        from .train import TrainConfig  # refused here as gcil.train would
+        TrainConfig(brake_weight=1.0 if args.brake_weight is None else args.brake_weight,
+                    start_weight=1.0 if args.start_weight is None else args.start_weight)
     if args.init:
         check_init(args)
 

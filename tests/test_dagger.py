@@ -128,12 +128,13 @@ def test_the_model_recipe_options_reach_every_training(demos, tmp_path):
     from gcil import checkpoint as C
     out = tmp_path / "recipe"
     res = dagger(demos, out, "--iterations", "0", "--node-encoder", "8", "--aggregation", "sum", "--alpha-m", "20",
-                 "--threads", "1", "--brake-weight", "2")
+                 "--threads", "1", "--brake-weight", "2", "--start-weight", "4")
     assert res.returncode == 0, res.stderr
     blob = C.read(out / "iter-0.pt")
     hp = blob["hparams"]
     assert hp["node_encoder"] == [8] and hp["aggregation"] == "sum" and hp["alpha_m"] == 20.0
     assert blob["meta"]["train_config"]["brake_weight"] == 2.0
+    assert blob["meta"]["train_config"]["start_weight"] == 4.0
     res = dagger(demos, tmp_path / "nn", "--iterations", "0", "--model", "nn-cil", "--nearest", "4", "--node-encoder",
                  "8")
     assert res.returncode == 0, res.stderr
@@ -209,3 +210,5 @@ def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tm
     assert res.returncode == 2 and "--eval-every" in res.stderr
     res = dagger(demos, tmp_path / "b", "--brake-weight", "0.5")
     assert res.returncode == 2 and "--brake-weight must be within" in res.stderr and not (tmp_path / "b").exists()
+    res = dagger(demos, tmp_path / "s", "--start-weight", "0.5")
+    assert res.returncode == 2 and "--start-weight must be within" in res.stderr and not (tmp_path / "s").exists()
