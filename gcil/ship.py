@@ -21,9 +21,11 @@ defaults to the set's folder, ``gcil/checkpoints/<set>``):
   and sampled junctions of the validation cities (never the test junction,
   ``networks/skew`` or a city to be measured) and the best one is shipped.
 - ``reactive``: the family recipe with a third dataset in reactive traffic
-  (:data:`REACTIVE_COLLECT`: right of way, violators, flows, pedestrians) over the
+  (:data:`REACTIVE_COLLECT`: right of way, violators, flows, pedestrians, half its
+  episodes driven by an expert that stops further on, the labels the expert's) over the
   training members' twins with zebra crossings (``networks/family.py --crossings``), the
-  ``rules`` features (:data:`REACTIVE_FEATURES`), and every seed also scored in the
+  ``rules`` features (:data:`REACTIVE_FEATURES`), the standing ego's holds weighed
+  (:data:`REACTIVE_START_WEIGHT`), and every seed also scored in the
   reactive tier on the validation members' crossing twins (never the reactive tier's
   ``networks/zebra``); the best one by the mean of both tiers' success is shipped.
 
@@ -157,6 +159,16 @@ def _relative(path: Path) -> str:
         return str(path)
 
 
+REACTIVE_START_WEIGHT = 4.0
+"""The reactive recipe's ``gcil.train --start-weight``: the throttle error counts four times
+where the ego stands and the learner holds while the expert pulls away. With it Set-CIL (seed
+0) rose from 88.2 to 91.5 % on the reactive validation (the paper tier's 99.5 to 98.9); with
+10, 88.6 and 98.3 (docs/training.md)."""
+RECIPE_TRAIN_EXTRA = {REACTIVE_FEATURES: ["--start-weight", repr(REACTIVE_START_WEIGHT)]}
+"""Training options of a family-style recipe beyond :data:`FAMILY_TRAIN_ARGS`, by its feature
+set (``conflict``: the family recipe; ``rules``: the reactive one, :func:`recipe_of_set`)."""
+
+
 def train_args(name: str, data, out: Path, iterations: int | None, seed: int | None = None,
                features: str = FAMILY_FEATURES) -> list[str]:
     """The ``gcil.train`` command of checkpoint ``name``: the paper recipe when ``seed`` is
@@ -169,7 +181,7 @@ def train_args(name: str, data, out: Path, iterations: int | None, seed: int | N
         args += ["--out", str(out / f"{name}.pt")] + PAPER_TRAIN
     else:
         args += ["--out", str(out / f"{name}-s{seed}.pt"), "--features", features] + FAMILY_TRAIN_ARGS \
-            + FAMILY_MODEL_ARGS[kind] + ["--seed", str(seed)]
+            + RECIPE_TRAIN_EXTRA.get(features, []) + FAMILY_MODEL_ARGS[kind] + ["--seed", str(seed)]
     if iterations is not None:
         args[args.index("--iterations") + 1] = str(iterations)
     return args + ["--quiet"]

@@ -118,8 +118,8 @@ $PY evaluation/tables.py results/reactive results/contested_tier/contested resul
     --method gcil nn-cil set-cil attn-cil expert blind --out results/contested_tier/tiers.md
 # every model, each of its three training seeds, in the reactive tier at 200 trials per scene (50 per approach) on
 # the test junction, side by side with intervals. The seeds' checkpoints are gcil.ship's candidates, kept in its
-# --work folder (SHIP_WORK, default data/ship-family; `python -m gcil.ship --set reactive --work data/ship-family --jobs 2` makes them)
-W=${SHIP_WORK:-data/ship-family}
+# --work folder (SHIP_WORK, default data/ship-reactive, gcil.ship's own; `python -m gcil.ship --set reactive --jobs 2` makes them)
+W=${SHIP_WORK:-data/ship-reactive}
 seed_study() {  # $1: the tier, $2: the folder under results/
   fresh "$2"; mkdir -p "results/$2"
   for m in gcil nn-cil set-cil attn-cil gcil-fully-connected gcil-star gcil-unweighted; do
