@@ -28,9 +28,9 @@ from sumo_bridge.errors import ConfigError
 REPO = Path(__file__).resolve().parent.parent
 
 
-def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None,
-          junction: str | None = None, approach: str | None = None):
-    """(MethodSpec, the trial's row) for the request; one line naming the choices otherwise."""
+def run_method(config: dict, method: str | None, graph: str | None) -> dict:
+    """The run's method entry (``config["methods"]``) the request names; one line naming the
+    choices otherwise. A user's own policy (code) only when the request names it."""
     specs = config.get("methods")
     if not isinstance(specs, list) or not specs or not all(isinstance(m, dict) and isinstance(m.get("method"), str)
                                                            for m in specs) or not isinstance(config.get("net"), str):
@@ -48,18 +48,12 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
     if not cands:
         raise ConfigError(f"no method {method!r}" + (f" with graph {graph!r}" if graph else "")
                           + f" in this run; it holds {', '.join(names)}")
-    m = cands[0]
-    density, _, command = scene.partition("-")
-    row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
-                and r["density"] == density and r["command"] == command and r["trial"] == str(trial)
-                and junction in (None, r["junction"]) and approach in (None, r["approach"])), None)
-    if row is None and (junction or approach):
-        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method} at junction {junction or 'any'}, "
-                          f"approach {approach or 'any'}; junctions: "
-                          + ", ".join(sorted({r['junction'] for r in rows})[:12]))
-    if row is None:
-        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method}; scenes: "
-                          + ", ".join(sorted({f"{r['density']}-{r['command']}" for r in rows})))
+    return cands[0]
+
+
+def checked_spec(m: dict) -> MethodSpec:
+    """The :class:`MethodSpec` of a run's method entry, its checkpoint's SHA-256 checked
+    against the run's (a replaced checkpoint would not replay the trials that were played)."""
     ck = m.get("checkpoint") or ""
     if ck and not Path(ck).is_absolute():
         ck = str(REPO / ck)
@@ -71,11 +65,32 @@ def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | 
         if digest != m["checkpoint_sha256"]:
             raise ConfigError(f"the run's checkpoint {ck} has changed since the run (another SHA-256): the replay "
                               "would not be the trial that was played")
-    return MethodSpec(m["method"], m.get("graph", ""), ck), row
+    return MethodSpec(m["method"], m.get("graph", ""), ck)
 
 
-def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False):
-    """Play the trial again; (TrialResult, frames) with one RGB frame per ``every`` steps."""
+def _pick(config: dict, rows: list[dict], scene: str, trial: int, method: str | None, graph: str | None,
+          junction: str | None = None, approach: str | None = None):
+    """(MethodSpec, the trial's row) for the request; one line naming the choices otherwise."""
+    m = run_method(config, method, graph)
+    density, _, command = scene.partition("-")
+    row = next((r for r in rows if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
+                and r["density"] == density and r["command"] == command and r["trial"] == str(trial)
+                and junction in (None, r["junction"]) and approach in (None, r["approach"])), None)
+    if row is None and (junction or approach):
+        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method} at junction {junction or 'any'}, "
+                          f"approach {approach or 'any'}; junctions: "
+                          + ", ".join(sorted({r['junction'] for r in rows})[:12]))
+    if row is None:
+        raise ConfigError(f"trials.csv has no trial {trial} of {scene} for {method}; scenes: "
+                          + ", ".join(sorted({f"{r['density']}-{r['command']}" for r in rows})))
+    return checked_spec(m), row
+
+
+def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: int = 360, gui: bool = False,
+           draw: bool = True, observe=None):
+    """Play the trial again; (TrialResult, frames) with one RGB frame per ``every`` steps
+    (none without ``draw``). ``observe(obs, action)``, if given, sees every step's
+    observation and the action the policy chose there, before it is applied."""
     from evaluation.runner import benchmark_trial, net_path, trial_config_of
     from sumo_bridge.episode import TrialLoop
     from sumo_bridge.render import TopDown
@@ -90,7 +105,7 @@ def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: i
     from sumo_bridge.junction import Junction
     center = Junction.from_net(net, junction).center
     policy = build(spec)
-    frames, view = [], None if gui else TopDown(size_px)
+    frames, view = [], None if gui or not draw else TopDown(size_px)
     with Simulation(net, cfg, backend="traci" if gui else "libsumo", gui=gui) as sim:
         loop = TrialLoop(sim, trial, trial_cfg=cfg)
         if hasattr(policy, "reset"):
@@ -102,7 +117,10 @@ def replay(config: dict, spec: MethodSpec, row: dict, every: int = 1, size_px: i
                     frames.append(view.trial_frame(loop, center, spec.label))
                 if obs is None:
                     break
-                obs = loop.advance(*policy.act(obs, trial.command))
+                action = policy.act(obs, trial.command)
+                if observe is not None:
+                    observe(obs, action)
+                obs = loop.advance(*action)
         return loop.result(), frames
 
 
