@@ -14,10 +14,11 @@ what it would do there; its answer is recorded, never executed. Each failure get
     :data:`HOLD_THROTTLE`): a deadlock the driver made, not the traffic.
 ``waited with the expert`` (a timeout)
     any other timeout: where the driver stood, the expert mostly waited too.
-``stood in the way`` (a collision)
-    the ego slower than :data:`CRAWL_MPS` at contact and the expert, asked, braking at none of
-    the last :data:`LOOKBACK_S` seconds' steps: hit standing or crawling where the expert would
-    have driven on.
+``hesitated in the way`` (a collision)
+    the expert, asked, braking at none of the last :data:`LOOKBACK_S` seconds' steps, and the
+    ego slower than :data:`CRAWL_MPS` at contact or the driver's throttle below the expert's by
+    more than :data:`DISAGREE_THROTTLE` for :data:`HESITATE_S` of them: hit standing, crawling
+    or holding back where the expert would have driven on.
 ``went where the expert holds`` (a collision)
     in at least :data:`OVERRIDE_S` of the last :data:`LOOKBACK_S` seconds the expert braked
     while the driver's throttle was positive.
@@ -29,7 +30,8 @@ Each row also says when the driver first left the expert: the start of the first
 :data:`DISAGREE_THROTTLE`. Rows are written to ``DIR/failures.csv`` (``--out``) as each replay
 ends; a rerun keeps every row already there and plays only the failures it has no row for
 (with that expert). The replay's outcome and step count are checked against the saved row
-(``replay_matches``). The printed table counts the kinds per method and density.
+(``replay_matches``). The printed table (after a line naming the command) counts the kinds per
+method and density.
 
 The expert is the benchmark's (``--expert-intent known``, the intent of every agent known) or
 the labeller of the intent-blind demonstrations (``any``: it allows for every movement an agent
@@ -61,13 +63,18 @@ LOOKBACK_S = 3.0
 OVERRIDE_S = 0.5
 """The expert braking while the driver's throttle was positive for this long (s, within
 :data:`LOOKBACK_S`): the driver went where the expert holds."""
+HESITATE_S = 1.0
+"""The driver's throttle below the expert's by more than :data:`DISAGREE_THROTTLE` for this
+long (s, within :data:`LOOKBACK_S`), the expert braking at none of it: hesitated."""
 DISAGREE_THROTTLE = 0.5
+"""Throttles further apart than this disagree."""
 DISAGREE_S = 1.0
+"""Disagreeing this long in a row (s): the driver left the expert."""
 
-KINDS = ("stood where the expert goes", "waited with the expert", "stood in the way", "went where the expert holds",
+KINDS = ("stood where the expert goes", "waited with the expert", "hesitated in the way", "went where the expert holds",
          "other collision")
 FIELDS = ("method", "graph", "density", "command", "trial", "junction", "approach", "seed", "outcome", "kind",
-          "contact_speed_mps", "override_s", "expert_brake_s", "stand_s", "stand_expert_goes_s", "left_expert_at_s",
+          "contact_speed_mps", "override_s", "expert_brake_s", "slower_s", "stand_s", "stand_expert_goes_s", "left_expert_at_s",
           "steps", "replay_matches", "expert_intent")
 
 
@@ -83,7 +90,7 @@ class Shadow:
 def classify(outcome: str, s: Shadow) -> dict:
     """The failure's kind and the numbers it was decided on (pure; see the module docstring)."""
     n = len(s.speed)
-    row = {"contact_speed_mps": None, "override_s": None, "expert_brake_s": None, "stand_s": None,
+    row = {"contact_speed_mps": None, "override_s": None, "expert_brake_s": None, "slower_s": None, "stand_s": None,
            "stand_expert_goes_s": None, "left_expert_at_s": left_expert_at(s)}
     if outcome == "timeout":
         stand = s.speed < STAND_MPS
@@ -95,10 +102,11 @@ def classify(outcome: str, s: Shadow) -> dict:
     last = slice(max(0, n - k), n)
     brakes = s.expert[last] < 0.0
     override = brakes & (s.driver[last] > 0.0)
+    slower = s.expert[last] - s.driver[last] > DISAGREE_THROTTLE
     contact = float(s.speed[-1]) if n else 0.0
     row.update(contact_speed_mps=round(contact, 2), override_s=round(override.sum() * s.dt, 1),
-               expert_brake_s=round(brakes.sum() * s.dt, 1))
-    if contact < CRAWL_MPS and not brakes.any():
+               expert_brake_s=round(brakes.sum() * s.dt, 1), slower_s=round(slower.sum() * s.dt, 1))
+    if not brakes.any() and (contact < CRAWL_MPS or slower.sum() * s.dt >= HESITATE_S - 1e-9):
         row["kind"] = KINDS[2]
     elif override.sum() * s.dt >= OVERRIDE_S - 1e-9:
         row["kind"] = KINDS[3]
@@ -229,6 +237,7 @@ def main(argv: list[str] | None = None) -> int:
     if not rows:
         print(f"{out}: no failures to replay")
         return 0
+    print("made by: python -m evaluation.failures " + " ".join(argv))
     print(_kind_table(rows))
     print(f"{out}: {len(rows)} failures with the expert intent {args.expert_intent} "
           f"({sum(1 for r in rows if str(r['replay_matches']) != 'True')} replays differ from trials.csv)")

@@ -92,6 +92,8 @@ for spec in "test reactive" "skew reactive_skew" "zebra reactive_zebra"; do
   $B --tier reactive --density all --trials 25 --net "networks/$1/$1.net.xml" $RM $R --no-traces \
      --out "results/reactive_set/$2" > "results/reactive_set/$2/report.txt"
 done
+# why each of the reactive set's failures in the reactive tier on the test junction: replayed with the expert asked along
+$PY -m evaluation.failures results/reactive_set/reactive --quiet > results/reactive_set/reactive/failures.txt
 $PY evaluation/tables.py results/benchmark results/benchmark_attn results/reactive_set/benchmark results/skew \
     results/skew_attn results/reactive_set/skew results/train_scenes results/train_scenes_attn \
     results/reactive_set/train_scenes results/reactive results/reactive_set/reactive results/reactive_skew \
@@ -133,6 +135,9 @@ seed_study() {  # $1: the tier, $2: the folder under results/
      --out "results/$2/rules" > /dev/null
   $PY evaluation/versus.py results/$2/*-s? "results/$2/rules" --csv "results/$2/versus.csv" --out "results/$2/versus.md"
   $PY evaluation/versus.py results/$2/*-s? "results/$2/rules" --by-approach --out "results/$2/versus_by_approach.md"
+  for d in results/$2/*-s?; do  # why each failure, every candidate: replayed with the expert asked along
+    $PY -m evaluation.failures "$d" --quiet > "$d/failures.txt"
+  done
 }
 if [ -f "$W/gcil-unweighted-s2.pt" ]; then
   seed_study reactive reactive_seeds

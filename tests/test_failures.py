@@ -36,7 +36,15 @@ def test_a_timeout_standing_where_the_expert_goes_is_the_drivers_deadlock():
 def test_collision_kinds_read_the_last_three_seconds():
     # crawling at 0.3 m/s into contact, the expert asking full throttle throughout: in the way
     row = F.classify("collision", _shadow(np.full(200, 0.3), np.zeros(200), np.ones(200)))
-    assert row["kind"] == "stood in the way" and row["contact_speed_mps"] == pytest.approx(0.3)
+    assert row["kind"] == "hesitated in the way" and row["contact_speed_mps"] == pytest.approx(0.3)
+    # at 4 m/s, holding back (throttle 0.2 against the expert's 1.0) for 1 s of the last 3: hesitated too
+    driver = np.full(200, 0.9)
+    driver[-15:-5] = 0.2
+    row = F.classify("collision", _shadow(np.full(200, 4.0), driver, np.ones(200)))
+    assert row["kind"] == "hesitated in the way" and row["slower_s"] == pytest.approx(1.0)
+    # 0.9 s of it at that speed is not
+    driver[-15] = 0.9
+    assert F.classify("collision", _shadow(np.full(200, 4.0), driver, np.ones(200)))["kind"] == "other collision"
     # the same, but the expert braked once 2.9 s before contact: no longer "in the way"
     expert = np.ones(200)
     expert[-29] = -0.5
