@@ -23,7 +23,9 @@ what it would do there; its answer is recorded, never executed. Each failure get
     in at least :data:`OVERRIDE_S` of the last :data:`LOOKBACK_S` seconds the expert braked
     while the driver's throttle was positive.
 ``other collision``
-    neither: the expert, asked along the driver's path, also had no clear way out there.
+    neither rule holds: e.g. the expert too braking at the end, the driver already somewhere
+    the expert's answer no longer saves, or the expert braking now and then while the driver
+    held.
 
 Each row also says when the driver first left the expert: the start of the first
 :data:`DISAGREE_S` seconds in a row in which their throttles differ by more than
