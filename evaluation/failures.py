@@ -162,15 +162,8 @@ def _key(r: dict, intent: str) -> tuple:
                                                "approach", "seed")) + (intent,)
 
 
-@guarded
-def main(argv: list[str] | None = None) -> int:
-    from evaluation.methods import LEARNED
-    from evaluation.report import open_run
-    from evaluation.runner import trial_config_of
-    from evaluation.watch import checked_spec, replay, run_method
-    from sumo_bridge.expert import INTENTS, ExpertConfig, ExpertPolicy
-
-    argv = sys.argv[1:] if argv is None else argv
+def _parser():
+    from sumo_bridge.expert import INTENTS
     ap = argparse.ArgumentParser(prog="python -m evaluation.failures", description=__doc__.split("\n")[0])
     ap.add_argument("dir", help="a benchmark results folder")
     ap.add_argument("--method", nargs="+", default=None,
@@ -181,35 +174,69 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int, default=None, help="at most this many failures per method (the first ones)")
     ap.add_argument("--out", default=None, help="the table of failures (default: DIR/failures.csv)")
     ap.add_argument("--quiet", action="store_true", help="no line per replay")
-    args = ap.parse_args(argv)
+    return ap
+
+
+def _failed_trials(run, names: list[str] | None, graph: str | None, limit: int | None) -> list[tuple]:
+    """(MethodSpec, trials.csv row) of every failure to look at: the named methods' (default:
+    every learned method of the run), the first ``limit`` per method entry."""
+    from evaluation.methods import LEARNED
+    from evaluation.watch import checked_spec, run_method
+    config = run.config
+    names = names or sorted({m.get("method") for m in config.get("methods") or []
+                             if isinstance(m, dict) and m.get("method") in LEARNED})
+    if not names:
+        raise ConfigError(f"{run.folder}'s run holds no learned method; name the methods with --method")
+    todo = []
+    for name in names:
+        first = run_method(config, name, graph)  # one line if the run has no such method
+        for m in config["methods"]:
+            if m.get("method") != first["method"] or (graph is not None and m.get("graph") != graph):
+                continue
+            spec = checked_spec(m)
+            fails = [r for r in run.trials if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
+                     and r["outcome"] in ("collision", "timeout")]
+            todo += [(spec, r) for r in fails[:limit]]
+    return todo
+
+
+def diagnose(config: dict, spec, row: dict, expert, intent: str) -> dict:
+    """One failure replayed with ``expert`` asked along: its row of ``failures.csv``."""
+    from evaluation.runner import trial_config_of
+    from evaluation.watch import replay
+    steps: list = []
+
+    def observe(obs, action):
+        steps.append((obs.ego.speed, float(action[1]), float(expert.act(obs, obs.command)[1])))
+    res, _ = replay(config, spec, row, draw=False, observe=observe)
+    arr = np.asarray(steps, dtype=float).reshape(-1, 3)
+    dt = trial_config_of(config, row["density"]).step_length_s
+    out = {k: row.get(k, "") for k in FIELDS if k in row}
+    out.update(classify(row["outcome"], Shadow(arr[:, 0], arr[:, 1], arr[:, 2], dt)))
+    out.update(steps=res.steps, expert_intent=intent,
+               replay_matches=res.outcome == row["outcome"] and str(res.steps) == str(row["steps"]))
+    return out
+
+
+@guarded
+def main(argv: list[str] | None = None) -> int:
+    from evaluation.report import open_run
+    from sumo_bridge.expert import ExpertConfig, ExpertPolicy
+
+    argv = sys.argv[1:] if argv is None else argv
+    args = _parser().parse_args(argv)
     if args.limit is not None and args.limit < 1:
         raise ConfigError("--limit must be at least 1")
     d = Path(args.dir)
     run = open_run(d)
-    config = run.config
-    names = args.method or sorted({m.get("method") for m in config.get("methods") or []
-                                   if isinstance(m, dict) and m.get("method") in LEARNED})
-    if not names:
-        raise ConfigError(f"{d}'s run holds no learned method; name the methods with --method")
-    entries = []
-    for name in names:
-        first = run_method(config, name, args.graph)  # one line if the run has no such method
-        for m in config["methods"]:
-            if m.get("method") == first["method"] and (args.graph is None or m.get("graph") == args.graph):
-                entries.append(m)
+    todo = _failed_trials(run, args.method, args.graph, args.limit)
     out = Path(args.out) if args.out else d / "failures.csv"
     kept = _done(out)
     done = {_key(r, r["expert_intent"]) for r in kept}
-    expert = ExpertPolicy(cfg=ExpertConfig(intent=args.expert_intent))
-    todo = []
-    for m in entries:
-        spec = checked_spec(m)
-        fails = [r for r in run.trials if r["method"] == m["method"] and r["graph"] == m.get("graph", "")
-                 and r["outcome"] in ("collision", "timeout")]
-        todo += [(spec, r) for r in fails[:args.limit]]
     wanted = {_key(r, args.expert_intent) for _, r in todo}
     rows = [r for r in kept if _key(r, r["expert_intent"]) in wanted]
     left = [(spec, r) for spec, r in todo if _key(r, args.expert_intent) not in done]
+    expert = ExpertPolicy(cfg=ExpertConfig(intent=args.expert_intent))
     try:
         f = out.open("a", newline="")  # the rows already there stay as they are
     except OSError as exc:
@@ -219,17 +246,7 @@ def main(argv: list[str] | None = None) -> int:
         if f.tell() == 0:
             w.writeheader()
         for i, (spec, r) in enumerate(left):
-            steps: list = []
-
-            def observe(obs, action, steps=steps):
-                steps.append((obs.ego.speed, float(action[1]), float(expert.act(obs, obs.command)[1])))
-            res, _ = replay(config, spec, r, draw=False, observe=observe)
-            arr = np.asarray(steps, dtype=float).reshape(-1, 3)
-            dt = trial_config_of(config, r["density"]).step_length_s
-            row = {k: r.get(k, "") for k in FIELDS if k in r}
-            row.update(classify(r["outcome"], Shadow(arr[:, 0], arr[:, 1], arr[:, 2], dt)))
-            row.update(steps=res.steps, expert_intent=args.expert_intent,
-                       replay_matches=res.outcome == r["outcome"] and str(res.steps) == str(r["steps"]))
+            row = diagnose(run.config, spec, r, expert, args.expert_intent)
             w.writerow(row)
             f.flush()
             rows.append(row)
