@@ -44,6 +44,7 @@ from __future__ import annotations
 import argparse
 import csv
 import sys
+from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -131,14 +132,14 @@ def left_expert_at(s: Shadow) -> float | None:
 
 def _kind_table(rows: list[dict]) -> str:
     """Counts per (method, density) and kind, as an aligned text table."""
-    keys = sorted({(r["method"] + (f"[{r['graph']}]" if r["graph"] else ""), r["density"]) for r in rows})
-    head = ["method", "density", "failures"] + list(KINDS)
-    lines = [head]
-    for m, d in keys:
-        sel = [r for r in rows if (r["method"] + (f"[{r['graph']}]" if r["graph"] else ""), r["density"]) == (m, d)]
-        lines.append([m, d, str(len(sel))] + [str(sum(r["kind"] == k for r in sel)) for k in KINDS])
-    widths = [max(len(x[i]) for x in lines) for i in range(len(head))]
-    return "\n".join("  ".join(x[i].ljust(widths[i]) for i in range(len(head))) for x in lines)
+    counts = Counter((r["method"] + (f"[{r['graph']}]" if r["graph"] else ""), r["density"], r["kind"]) for r in rows)
+    cells = sorted({(m, d) for m, d, _ in counts})
+    lines = [["method", "density", "failures"] + list(KINDS)]
+    for m, d in cells:
+        per = [counts[(m, d, k)] for k in KINDS]
+        lines.append([m, d, str(sum(per))] + [str(n) for n in per])
+    widths = [max(len(x[i]) for x in lines) for i in range(len(lines[0]))]
+    return "\n".join("  ".join(c.ljust(w) for c, w in zip(x, widths)) for x in lines)
 
 
 def _done(out: Path) -> list[dict]:
