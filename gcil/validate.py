@@ -131,9 +131,17 @@ def recipe_of(checkpoint: str) -> str:
     return named[0] if named else stem
 
 
+def _label(key: tuple[str, str], groups: dict) -> str:
+    """A recipe's row label: its name, with its folder when another folder holds a recipe of
+    the same name (two work folders' ``gcil-s0.pt`` trained on different recipes)."""
+    folder, recipe = key
+    return f"{folder}/{recipe}" if sum(r == recipe for _, r in groups) > 1 else recipe
+
+
 def summary_table(paths: list[str]) -> str:
-    """Markdown: per recipe (checkpoints grouped by :func:`recipe_of`), the validation
-    success per density and overall as mean [min-max] over its seeds, best mean first."""
+    """Markdown: per recipe (checkpoints grouped by folder and :func:`recipe_of`), the
+    validation success per density and overall as mean [min-max] over its seeds, best mean
+    first."""
     groups: dict[str, list[dict]] = {}
     for path in paths:
         try:
@@ -144,7 +152,8 @@ def summary_table(paths: list[str]) -> str:
         if not rows or set(FIELDS) - set(rows[0]):
             raise ConfigError(f"{path} is not a gcil.validate CSV (columns {', '.join(FIELDS)})")
         for r in rows:
-            groups.setdefault(recipe_of(r["checkpoint"]), []).append(r)
+            groups.setdefault((str(Path(r["checkpoint"]).parent), recipe_of(r["checkpoint"])), []).append(r)
+    groups = {_label(key, groups): rows for key, rows in groups.items()}
     cols = [f"val_{d}" for d in TEST_DENSITIES] + ["val_success", "val_collision"]
     order = sorted(groups, key=lambda g: -sum(float(r["val_success"]) for r in groups[g]) / len(groups[g]))
     head = ["recipe", "seeds", *TEST_DENSITIES, "all", "collision", "trials per seed"]

@@ -218,6 +218,15 @@ def test_validate_summary_groups_seeds_into_recipes(tmp_path):
     (tmp_path / "bad.csv").write_text("x,y\n1,2\n")
     bad = run("gcil.validate", "--summary", str(tmp_path / "bad.csv"))
     assert bad.returncode == 2 and "not a gcil.validate CSV" in bad.stderr and len(bad.stderr.splitlines()) == 1
+    # two folders' seeds of one recipe name are two recipes, each row named with its folder
+    with open(tmp_path / "w.csv", "w") as fh:
+        fh.write(",".join(FIELDS) + "\n")
+        for ck, ok in (("work1/gcil-s0.pt", 90), ("work1/gcil-s1.pt", 92), ("work2/gcil-s0.pt", 70)):
+            fh.write(f"{ck},{ok},{ok},{ok},{ok},{100 - ok},100\n")
+    two = run("gcil.validate", "--summary", str(tmp_path / "w.csv"))
+    assert two.returncode == 0, two.stderr
+    labels = [line.split(" | ")[0] for line in two.stdout.splitlines() if line.startswith("| work")]
+    assert labels == ["| work1/gcil", "| work2/gcil"]
     none = run("gcil.validate", "--trials", "2")
     assert none.returncode == 2 and "--val-net" in none.stderr
 
