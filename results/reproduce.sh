@@ -146,6 +146,14 @@ if [ -f "$W/gcil-unweighted-s2.pt" ]; then
 else
   echo "results/reactive_seeds and results/contested_tier/seeds kept: no gcil.ship candidates in $W" >&2
 fi
+# the paper tier on the validation members from every approach, G-CIL's seeds of each recipe (gcil.ship's and
+# reactive_longer's candidates; about 8 minutes)
+if [ -f "${FAMILY_WORK:-data/ship-full}/gcil-s2.pt" ] && [ -f "$W/gcil-s2.pt" ] && \
+   [ -f "${LONGER_WORK:-data/reactive-longer}/gcil-s2.pt" ]; then
+  PY=$PY results/paper_validation/run.sh
+else
+  echo "results/paper_validation kept: gcil.ship's or reactive_longer's candidates missing" >&2
+fi
 for d in benchmark benchmark_paperset benchmark_paper ablation ablation_paper ablation_200 ablation_200_paperset \
          train_scenes train_scenes_paperset skew skew_paperset benchmark_attn skew_attn train_scenes_attn \
          diagnosis_test_scenes_on_train_junction diagnosis_train_scenes_on_test_junction; do
