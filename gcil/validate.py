@@ -3,6 +3,7 @@
     python -m gcil.validate CKPT... --val-net NET... [--trials 10] [--seed 0] [--csv out.csv] [--by-scene]
     python -m gcil.validate CKPT... --val-net CITY... --junction all --ego-approach all [--sample N]
     python -m gcil.validate CKPT... --val-net NET... --tier reactive --ego-approach all
+    python -m gcil.validate CKPT... --val-net NET... --tier reactive --ego-approach all --scene middle-left
     python -m gcil.validate --summary out.csv... [--out table.md]
 
 Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
@@ -10,7 +11,9 @@ left / right) that fits a validation junction, ``--trials`` seeds each (seeds
 ``seed + 10000 + t``, the same for every checkpoint, so the comparison is paired), in the
 traffic of ``--tier`` (the benchmark's tiers, :data:`sumo_bridge.config.TIERS`: ``paper`` by
 default, ``reactive`` with the right of way, violators, flows and pedestrians of each
-density; the approach stays ``--ego-approach``'s). The
+density; the approach stays ``--ego-approach``'s); ``--scene`` narrows the scenes to those
+that tell recipes apart (a probe: the reactive tier's middle-left, where the learned
+drivers are furthest below the expert). The
 test junction and ``networks/skew`` are refused: they are held out for evaluation, and
 choosing a checkpoint or a recipe on them would leak it. Prints one row per checkpoint
 (success per density and overall, collisions) and writes them to ``--csv`` as each
@@ -57,11 +60,21 @@ def tier_configs(tier: str) -> dict:
     return {d: t.trial_config(d) for d in TEST_DENSITIES}
 
 
-def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "paper") -> list[dict]:
+def check_scenes(names: list[str] | None) -> None:
+    """Refuse a name that is not a test scene (one line, naming the known ones)."""
+    from sumo_bridge.scenes import TEST_SCENES
+    for name in names or ():
+        if name not in TEST_SCENES:
+            raise ConfigError(f"unknown --scene {name!r}; test scenes: {', '.join(TEST_SCENES)}")
+
+
+def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "paper",
+         scenes: tuple | list | None = None) -> list[dict]:
     """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and site) in the
     traffic of ``tier``: its net, junction, approach, scene, density, outcome and collision
     kind, in play order. ``nets``: nets (each its only junction from its default approach)
-    or :func:`gcil.collect.sites` tuples (a junction of a city, an approach)."""
+    or :func:`gcil.collect.sites` tuples (a junction of a city, an approach); ``scenes``:
+    test scene names (default: all nine)."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
@@ -78,7 +91,7 @@ def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "pape
         for net, jid, app in sites:
             where = play_net(net, jid)  # a city junction plays on its neighbourhood
             j = Junction.from_net(where, jid)
-            for name in TEST_SCENES:
+            for name in scenes or TEST_SCENES:
                 preset = get_scene(name)
                 if scene_fit(preset, j, app).reason:
                     continue
@@ -168,6 +181,7 @@ def _score_all(args) -> int:
         raise ConfigError("give checkpoints and --val-net (or --summary CSV...)")
     check_held_out(args.val_net)
     tier_configs(args.tier)  # an unknown tier: one line before any trial
+    check_scenes(args.scene)
     from .collect import sites
     if args.sample is not None and args.sample < 1:
         raise ConfigError("--sample must be at least 1")
@@ -186,7 +200,7 @@ def _score_all(args) -> int:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
         for c in args.checkpoint:
-            played = play(Path(c), where, args.trials, args.seed, args.tier)
+            played = play(Path(c), where, args.trials, args.seed, args.tier, args.scene)
             row = {"checkpoint": c, **score(played)}
             if args.by_scene:
                 print(f"{c} per scene:\n" + by_scene(played), flush=True)
@@ -214,6 +228,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0, help="first trial seed is seed + 10000 (default: 0)")
     ap.add_argument("--tier", default="paper", help="traffic tier of the trials: paper (default), reactive or "
                     "contested (the benchmark's --tier)")
+    ap.add_argument("--scene", nargs="+", help="play only these test scenes (density-command, e.g. middle-left; "
+                    "default: all nine); a density without a scene scores nan")
     ap.add_argument("--csv", help="write the rows here as they finish")
     ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "
                     "failures (by collision kind) per scene")

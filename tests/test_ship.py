@@ -152,6 +152,21 @@ def test_validate_by_scene_accounts_for_every_trial(tiny_ship):
         assert failed == round(int(n) * (1 - float(ok) / 100)), (name, n, ok, fails)
 
 
+def test_validate_scene_plays_only_those_scenes_on_the_same_trials():
+    """``--scene``: only the named scenes, each with the trials and outcomes it has in the
+    full run (the same seeds); a density with none of them scores nan."""
+    ck = str(shipped_checkpoint("gcil"))
+    runs = {}
+    for extra in ([], ["--scene", "easy-left", "hard-right"]):
+        res = run("gcil.validate", ck, "--val-net", TEE, FIVE, "--trials", "2", "--by-scene", *extra)
+        assert res.returncode == 0, res.stderr
+        table = [r.split("|")[1:-1] for r in res.stdout.splitlines() if r.startswith("| ") and "---" not in r][1:]
+        runs[bool(extra)] = ({r[0].strip(): r[1:] for r in table}, res.stdout.strip().splitlines()[-2].split())
+    (some, row), (every, _) = runs[True], runs[False]
+    assert set(some) == {"easy-left", "hard-right"} and all(some[k] == every[k] for k in some)
+    assert row[2] == "nan" and int(row[-1]) == sum(int(v[0]) for v in some.values())  # val_middle, val_trials
+
+
 def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
     """``--tier reactive``: the trials get the TrialConfig the benchmark gives that tier's
     densities, and the traffic is played: the shipped G-CIL, 8 of 9 on the training
@@ -184,6 +199,7 @@ def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
     (["--val-net", "nowhere.net.xml"], "not found"),
     (["--val-net", TEE, "--trials", "0"], "--trials"),
     (["--val-net", TEE, "--tier", "rush-hour"], "unknown --tier"),
+    (["--val-net", TEE, "--scene", "middle-u-turn"], "unknown --scene"),
 ])
 def test_validate_bad_input_is_one_line(args, message):
     ck = str(shipped_checkpoint("nn-cil", "paper"))
