@@ -4,6 +4,7 @@
     python -m gcil.validate CKPT... --val-net CITY... --junction all --ego-approach all [--sample N]
     python -m gcil.validate CKPT... --val-net NET... --tier reactive --ego-approach all
     python -m gcil.validate CKPT... --val-net NET... --tier reactive --ego-approach all --scene middle-left
+    python -m gcil.validate CKPT... --val-net NET... --expert   # the expert on the same trials, for reference
     python -m gcil.validate --summary out.csv... [--out table.md]
 
 Every checkpoint plays the same trials: each test scene (easy / middle / hard x forward /
@@ -13,7 +14,8 @@ traffic of ``--tier`` (the benchmark's tiers, :data:`sumo_bridge.config.TIERS`: 
 default, ``reactive`` with the right of way, violators, flows and pedestrians of each
 density; the approach stays ``--ego-approach``'s); ``--scene`` narrows the scenes to those
 that tell recipes apart (a probe: the reactive tier's middle-left, where the learned
-drivers are furthest below the expert). The
+drivers are furthest below the expert); ``--expert`` adds the rule-based expert's row, on
+the same trials, for reference. The
 test junction and ``networks/skew`` are refused: they are held out for evaluation, and
 choosing a checkpoint or a recipe on them would leak it. Prints one row per checkpoint
 (success per density and overall, collisions) and writes them to ``--csv`` as each
@@ -38,6 +40,9 @@ from sumo_bridge.errors import ConfigError
 from sumo_bridge.metrics import seed_table, split_seed, summarise_group
 from sumo_bridge.vocabulary import TEST_DENSITIES
 
+EXPERT = "expert"
+"""The name :func:`play` and ``--expert`` give the rule-based expert, the benchmark's upper
+bound, played on the same trials as the checkpoints (a reference row, never the best)."""
 FIELDS = ("checkpoint", *(f"val_{d}" for d in TEST_DENSITIES), "val_success", "val_collision", "val_trials")
 
 
@@ -82,8 +87,12 @@ def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "pape
     from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
     from sumo_bridge.sim import Simulation, sumo_quiet
 
-    from .policy import LearnedPolicy
-    policy = LearnedPolicy.from_checkpoint(checkpoint)
+    if str(checkpoint) == EXPERT:
+        from sumo_bridge.expert import ExpertPolicy
+        policy = ExpertPolicy()  # the benchmark's expert (intentions known)
+    else:
+        from .policy import LearnedPolicy
+        policy = LearnedPolicy.from_checkpoint(checkpoint)
     cfg, traffic = TrialConfig(), tier_configs(tier)
     out = []
     sites = [site if isinstance(site, tuple) else (site, None, None) for site in nets]
@@ -177,8 +186,8 @@ def summary_table(paths: list[str]) -> str:
 def _score_all(args) -> int:
     if args.trials < 1:
         raise ConfigError("--trials must be at least 1")
-    if not args.checkpoint or not args.val_net:
-        raise ConfigError("give checkpoints and --val-net (or --summary CSV...)")
+    if not (args.checkpoint or args.expert) or not args.val_net:
+        raise ConfigError("give checkpoints (or --expert) and --val-net (or --summary CSV...)")
     check_held_out(args.val_net)
     tier_configs(args.tier)  # an unknown tier: one line before any trial
     check_scenes(args.scene)
@@ -189,6 +198,7 @@ def _score_all(args) -> int:
     from .checkpoint import read
     for c in args.checkpoint:
         read(c)  # every checkpoint readable before the first trial
+    played_by = ([EXPERT] if args.expert else []) + list(args.checkpoint)
     rows = []
     try:
         fh = open(args.csv or os.devnull, "w", newline="")
@@ -199,7 +209,7 @@ def _score_all(args) -> int:
     with fh:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
-        for c in args.checkpoint:
+        for c in played_by:
             played = play(Path(c), where, args.trials, args.seed, args.tier, args.scene)
             row = {"checkpoint": c, **score(played)}
             if args.by_scene:
@@ -208,8 +218,10 @@ def _score_all(args) -> int:
             print("  ".join(str(row[k]) for k in FIELDS), flush=True)
             writer.writerow(row)
             fh.flush()
-    best = max(rows, key=lambda r: r["val_success"])
-    print(f"best on validation: {best['checkpoint']} ({best['val_success']} %)")
+    learned = [r for r in rows if r["checkpoint"] != EXPERT]
+    if learned:
+        best = max(learned, key=lambda r: r["val_success"])
+        print(f"best on validation: {best['checkpoint']} ({best['val_success']} %)")
     return 0
 
 
@@ -230,6 +242,8 @@ def main(argv: list[str] | None = None) -> int:
                     "contested (the benchmark's --tier)")
     ap.add_argument("--scene", nargs="+", help="play only these test scenes (density-command, e.g. middle-left; "
                     "default: all nine); a density without a scene scores nan")
+    ap.add_argument("--expert", action="store_true", help="also play the rule-based expert (the benchmark's, "
+                    "intentions known) on the same trials: a reference row named expert, first")
     ap.add_argument("--csv", help="write the rows here as they finish")
     ap.add_argument("--by-scene", action="store_true", help="also print each checkpoint's success and "
                     "failures (by collision kind) per scene")

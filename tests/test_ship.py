@@ -167,6 +167,22 @@ def test_validate_scene_plays_only_those_scenes_on_the_same_trials():
     assert row[2] == "nan" and int(row[-1]) == sum(int(v[0]) for v in some.values())  # val_middle, val_trials
 
 
+def test_validate_expert_plays_the_same_trials_first_and_is_never_the_best(tmp_path):
+    """``--expert``: the benchmark's expert on the same trials, the first row, named expert;
+    the best named is a checkpoint's even where the expert scores higher."""
+    import csv
+    ck, out = str(shipped_checkpoint("gcil", "paper")), tmp_path / "v.csv"
+    res = run("gcil.validate", ck, "--val-net", TEE, "--trials", "2", "--expert", "--tier", "reactive",
+              "--scene", "middle-left", "hard-left", "--csv", str(out))
+    assert res.returncode == 0, res.stderr
+    rows = list(csv.DictReader(out.open()))
+    assert [r["checkpoint"] for r in rows] == ["expert", ck] and rows[0]["val_trials"] == rows[1]["val_trials"]
+    assert float(rows[0]["val_success"]) > float(rows[1]["val_success"])  # the paper recipe in reactive traffic
+    assert res.stdout.strip().splitlines()[-1].startswith(f"best on validation: {ck}")
+    alone = run("gcil.validate", "--expert", "--val-net", TEE, "--trials", "1", "--scene", "easy-right")
+    assert alone.returncode == 0 and alone.stdout.splitlines()[1].startswith("expert  ") and "best" not in alone.stdout
+
+
 def test_validate_tier_plays_the_benchmarks_traffic(tmp_path):
     """``--tier reactive``: the trials get the TrialConfig the benchmark gives that tier's
     densities, and the traffic is played: the shipped G-CIL, 8 of 9 on the training
