@@ -176,9 +176,11 @@ def summary_table(paths: list[str]) -> str:
         for r in rows:
             groups.setdefault((str(Path(r["checkpoint"]).parent), recipe_of(r["checkpoint"])), []).append(r)
     groups = {_label(key, groups): rows for key, rows in groups.items()}
-    cols = [f"val_{d}" for d in TEST_DENSITIES] + ["val_success", "val_collision"]
+    # a density no row played (``--scene``) is left out rather than shown as nan
+    played = [d for d in TEST_DENSITIES if any(not math.isnan(float(r[f"val_{d}"])) for g in groups.values() for r in g)]
+    cols = [f"val_{d}" for d in played] + ["val_success", "val_collision"]
     order = sorted(groups, key=lambda g: -sum(float(r["val_success"]) for r in groups[g]) / len(groups[g]))
-    head = ["recipe", "seeds", *TEST_DENSITIES, "all", "collision", "trials per seed"]
+    head = ["recipe", "seeds", *played, "all", "collision", "trials per seed"]
     return seed_table(head, [([g], len(groups[g]), [[float(r[k]) for r in groups[g]] for k in cols],
                               [groups[g][0]["val_trials"]]) for g in order])
 

@@ -151,6 +151,7 @@ fi
 if [ -f "${FAMILY_WORK:-data/ship-full}/gcil-s2.pt" ] && [ -f "$W/gcil-s2.pt" ] && \
    [ -f "${LONGER_WORK:-data/reactive-longer}/gcil-s2.pt" ]; then
   PY=$PY results/paper_validation/run.sh
+  PY=$PY results/middle_left_probe/run.sh  # the reactive tier's middle-left on validation (about 16 minutes)
 else
   echo "results/paper_validation kept: gcil.ship's or reactive_longer's candidates missing" >&2
 fi

@@ -167,6 +167,16 @@ def test_validate_scene_plays_only_those_scenes_on_the_same_trials():
     assert row[2] == "nan" and int(row[-1]) == sum(int(v[0]) for v in some.values())  # val_middle, val_trials
 
 
+def test_validate_summary_leaves_out_a_density_no_row_played(tmp_path):
+    from gcil.validate import FIELDS
+    (tmp_path / "v.csv").write_text(",".join(FIELDS) + "\nw/a-s0.pt,nan,80.0,nan,80.0,10.0,40\nw/a-s1.pt,nan,70.0,nan,70.0,20.0,40\n")
+    res = run("gcil.validate", "--summary", str(tmp_path / "v.csv"))
+    assert res.returncode == 0, res.stderr
+    lines = [line for line in res.stdout.splitlines() if line.startswith("| ")]
+    assert lines[0] == "| recipe | seeds | middle | all | collision | trials per seed |"
+    assert lines[2] == "| a | 2 | 75.0 [70-80] | 75.0 [70-80] | 15.0 [10-20] | 40 |"
+
+
 def test_validate_expert_plays_the_same_trials_first_and_is_never_the_best(tmp_path):
     """``--expert``: the benchmark's expert on the same trials, the first row, named expert;
     the best named is a checkpoint's even where the expert scores higher."""
