@@ -190,12 +190,21 @@ def train_args(name: str, data, out: Path, iterations: int | None, seed: int | N
 REPO = Path(__file__).resolve().parent.parent
 
 
+MEMBER_DATA_REVISION = 1
+"""Raised when the bridge changes what the members' collections (the family dataset and the
+reactive one) hold under the same options, so that a work folder's older dataset is
+collected again instead of reused; revision 1 (the datasets collected so far) adds nothing
+to the file names, so they stay reusable until the first raise."""
+
+
 def default_data_name(features: str = FAMILY_FEATURES) -> str:
     """The family dataset's file name in ``--work``: named by its training junction count,
-    labeller, feature set and leader share, so a changed recipe never reuses another's
-    demonstrations (nor a dataset collected before its features were recorded)."""
+    labeller, feature set, leader share and :data:`MEMBER_DATA_REVISION`, so a changed recipe
+    (or bridge) never reuses another's demonstrations (nor a dataset collected before its
+    features were recorded)."""
     lead = f"-lead{round(100 * FAMILY_LEADER_PROB)}" if FAMILY_LEADER_PROB else ""
-    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{features}{lead}.npz"
+    rev = f"-r{MEMBER_DATA_REVISION}" if MEMBER_DATA_REVISION > 1 else ""
+    return f"family{len(FAMILY_TRAIN) + len(FAMILY_EXTRA_NETS)}-{FAMILY_INTENT}-{features}{lead}{rev}.npz"
 
 
 def city_data_name(features: str = FAMILY_FEATURES) -> str:
@@ -212,8 +221,10 @@ def _keyed(stem: str, key) -> str:
 
 
 def reactive_data_name(features: str = REACTIVE_FEATURES) -> str:
-    """The reactive dataset's file name in ``--work``: named by its members and collection options."""
-    return _keyed(f"family{len(FAMILY_TRAIN)}x-reactive", [FAMILY_TRAIN, REACTIVE_COLLECT, features])
+    """The reactive dataset's file name in ``--work``: named by its members, collection options
+    and :data:`MEMBER_DATA_REVISION` (from revision 2 on)."""
+    key = [FAMILY_TRAIN, REACTIVE_COLLECT, features] + ([MEMBER_DATA_REVISION] if MEMBER_DATA_REVISION > 1 else [])
+    return _keyed(f"family{len(FAMILY_TRAIN)}x-reactive", key)
 
 
 def _cities(work: Path, cities, folder: str) -> tuple[list[str], list[str]]:

@@ -282,3 +282,17 @@ def test_a_city_dataset_from_an_older_bridge_is_not_reused(monkeypatch):
     before = ship.city_data_name()
     stem = f"cities{len(ship.FAMILY_CITIES)}-"
     assert now != before and now.startswith(stem) and before.startswith(stem)
+
+
+def test_member_datasets_from_an_older_bridge_are_not_reused(monkeypatch):
+    """The members' datasets (the family one and the reactive one) keep the names they were
+    collected under at revision 1 (the work folders' files stay reusable), and a raised
+    revision names both anew, so a bridge change never picks up a dataset collected before it."""
+    from gcil import ship
+    assert ship.MEMBER_DATA_REVISION == 1
+    assert ship.default_data_name("rules") == "family33-any-rules-lead20.npz"
+    assert ship.reactive_data_name() == "family33x-reactive-c8d49fd6.npz"  # the shipped reactive set's
+    monkeypatch.setattr(ship, "MEMBER_DATA_REVISION", 2)
+    assert ship.default_data_name("rules") == "family33-any-rules-lead20-r2.npz"
+    raised = ship.reactive_data_name()
+    assert raised.startswith("family33x-reactive-") and raised != "family33x-reactive-c8d49fd6.npz"
