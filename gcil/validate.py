@@ -41,8 +41,9 @@ from sumo_bridge.metrics import seed_table, split_seed, summarise_group
 from sumo_bridge.vocabulary import TEST_DENSITIES
 
 EXPERT = "expert"
-"""The name :func:`play` and ``--expert`` give the rule-based expert, the benchmark's upper
-bound, played on the same trials as the checkpoints (a reference row, never the best)."""
+"""The row name of the rule-based expert (``--expert``; :func:`play` with no checkpoint), the
+benchmark's upper bound, played on the same trials as the checkpoints (a reference row,
+never the best)."""
 FIELDS = ("checkpoint", *(f"val_{d}" for d in TEST_DENSITIES), "val_success", "val_collision", "val_trials")
 
 
@@ -73,13 +74,13 @@ def check_scenes(names: list[str] | None) -> None:
             raise ConfigError(f"unknown --scene {name!r}; test scenes: {', '.join(TEST_SCENES)}")
 
 
-def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "paper",
+def play(checkpoint: Path | None, nets: list, trials: int, seed: int, tier: str = "paper",
          scenes: tuple | list | None = None) -> list[dict]:
     """Every validation trial of ``checkpoint`` (``trials`` seeds per scene and site) in the
     traffic of ``tier``: its net, junction, approach, scene, density, outcome and collision
     kind, in play order. ``nets``: nets (each its only junction from its default approach)
     or :func:`gcil.collect.sites` tuples (a junction of a city, an approach); ``scenes``:
-    test scene names (default: all nine)."""
+    test scene names (default: all nine). No ``checkpoint``: the benchmark's expert plays."""
     from sumo_bridge.config import TrialConfig
     from sumo_bridge.episode import run_trial
     from sumo_bridge.junction import Junction
@@ -87,7 +88,7 @@ def play(checkpoint: Path, nets: list, trials: int, seed: int, tier: str = "pape
     from sumo_bridge.scenes import TEST_SCENES, get_scene, make_trial, scene_fit
     from sumo_bridge.sim import Simulation, sumo_quiet
 
-    if str(checkpoint) == EXPERT:
+    if checkpoint is None:
         from sumo_bridge.expert import ExpertPolicy
         policy = ExpertPolicy()  # the benchmark's expert (intentions known)
     else:
@@ -200,7 +201,7 @@ def _score_all(args) -> int:
     from .checkpoint import read
     for c in args.checkpoint:
         read(c)  # every checkpoint readable before the first trial
-    played_by = ([EXPERT] if args.expert else []) + list(args.checkpoint)
+    played_by = ([None] if args.expert else []) + list(args.checkpoint)
     rows = []
     try:
         fh = open(args.csv or os.devnull, "w", newline="")
@@ -211,8 +212,9 @@ def _score_all(args) -> int:
     with fh:
         writer = csv.DictWriter(fh, fieldnames=FIELDS)
         writer.writeheader()
-        for c in played_by:
-            played = play(Path(c), where, args.trials, args.seed, args.tier, args.scene)
+        for ck in played_by:
+            played = play(Path(ck) if ck else None, where, args.trials, args.seed, args.tier, args.scene)
+            c = ck or EXPERT
             row = {"checkpoint": c, **score(played)}
             if args.by_scene:
                 print(f"{c} per scene:\n" + by_scene(played), flush=True)
@@ -220,7 +222,7 @@ def _score_all(args) -> int:
             print("  ".join(str(row[k]) for k in FIELDS), flush=True)
             writer.writerow(row)
             fh.flush()
-    learned = [r for r in rows if r["checkpoint"] != EXPERT]
+    learned = rows[1:] if args.expert else rows
     if learned:
         best = max(learned, key=lambda r: r["val_success"])
         print(f"best on validation: {best['checkpoint']} ({best['val_success']} %)")
