@@ -4,7 +4,7 @@
                           [--model gcil] [--features route] [--iterations 3] [--beta 0.5]
                           [--episodes 10] [--random-scenes 30] [--leader-prob 0] [--train-iterations 6000]
                           [--val-trials 10] [--seed 0] [--resume] [--workers 2] [--executor ray]
-                          [--init CKPT] [--eval-every N]
+                          [--init CKPT] [--eval-every N] [--warm-start]
                           [--ego-approach all] [--agent-mode right-of-way --violators 0.3 --flow 150
                            --pedestrians 60] [--val-tier reactive] [--val-ego-approach all]
 
@@ -24,7 +24,10 @@ places take ``gcil.collect``'s options: ``--agent-mode right-of-way --violators 
 VPH --pedestrians PH`` (the benchmark's reactive traffic: agents that yield to the ego,
 some that do not, vehicles and people that keep coming) and ``--ego-approach all`` (every
 approach of every junction is the ego's). The new states join the
-aggregate and the model is retrained on all of it from scratch (same seed).
+aggregate and the model is retrained on all of it from scratch (same seed), or, with
+``--warm-start``, fine-tuned from the iteration before for ``--train-iterations`` steps (its
+weights and input scales; ``gcil.train --warm-start``), which lets a short budget per
+iteration follow a long first training.
 
 After every iteration the checkpoint is scored in closed loop on ``--val-net`` (the test
 scenes that fit each validation junction, ``--val-trials`` seeds each) in the traffic
@@ -165,12 +168,14 @@ def check_init(args) -> None:
                           "order); give the demonstrations it was trained on, in its order")
 
 
-def _train(args, data_path: Path, ckpt: Path) -> float:
+def _train(args, data_path: Path, ckpt: Path, start: Path | None = None) -> float:
+    """Train iteration ``ckpt`` on ``data_path`` (from ``start``'s weights with ``--warm-start``);
+    its best validation loss."""
     from . import train as T
     cmd = ["--data", str(data_path), "--model", args.model, "--features", args.features, "--seed", str(args.seed),
            "--iterations", str(args.train_iterations), "--eval-every", str(eval_every(args)),
            "--out", str(ckpt), "--quiet"] + (["--graph", args.graph] if args.graph else []) \
-        + _recipe_options(args)
+        + _recipe_options(args) + (["--warm-start", str(start)] if start else [])
     if T.main(cmd) != 0:
         raise GcilError(f"training iteration {ckpt.stem} failed")
     return float(read_checkpoint(ckpt)["meta"]["metrics"]["best"]["val_loss"])
@@ -184,7 +189,7 @@ def _done_rows(path: Path) -> list[dict]:
 
 
 OPTIONS_BEFORE_TRAFFIC = {"agent_mode": "follow", "violators": 0.0, "flow": 0.0, "pedestrians": 0.0, "contest": False,
-                          "ego_approach": None, "val_tier": "paper", "val_ego_approach": None}
+                          "ego_approach": None, "val_tier": "paper", "val_ego_approach": None, "warm_start": False}
 
 RESUMABLE_CHANGES = ("iterations", "resume", "quiet", "out", "workers", "executor", "address")
 """Options a resumed DAgger run may change: more iterations, progress display, the
@@ -244,7 +249,8 @@ def run(args, argv: list[str]) -> list[dict]:
                 shutil.copyfile(args.init, out / "iter-0.pt")  # checked by check_args (not hashed again)
                 loss = float(read_checkpoint(args.init)["meta"]["metrics"]["best"]["val_loss"])
             else:
-                loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt")
+                start = out / f"iter-{i - 1}.pt" if args.warm_start and i else None
+                loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt", start)
             val = validate(out / f"iter-{i}.pt", _val_sites(args), args.val_trials, args.seed, args.val_tier)
             row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
                    "new_steps": len(fresh.get("command", [])), **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
@@ -316,6 +322,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--random-scenes", type=int, default=30, help="sampled scenes per net per iteration (default: 30)")
     ap.add_argument("--leader-prob", type=float, default=0.0, help="gcil.collect --leader-prob (default: 0)")
     ap.add_argument("--train-iterations", type=int, default=6000, help="optimiser steps per training (default: 6000)")
+    ap.add_argument("--warm-start", action="store_true", help="iterations >= 1 fine-tune the iteration before "
+                    "(gcil.train --warm-start) for --train-iterations instead of training from scratch")
     ap.add_argument("--eval-every", type=int, default=None, help="gcil.train --eval-every of every training "
                     "(default: a twelfth of --train-iterations)")
     ap.add_argument("--init", default=None, metavar="CKPT", help="iteration 0: this checkpoint, trained by gcil.train "

@@ -78,6 +78,13 @@ class TrainConfig:
     ema: float = 0.0
     """Exponential moving average of the weights with this decay per update (0: none). With
     it, validation and the kept best weights are the averaged ones."""
+    warm_start: str = ""
+    """A checkpoint of the same model recipe (kind, graph, feature set, options) whose weights
+    and input scales the training starts from instead of a fresh initialisation ("": none);
+    e.g. a DAgger iteration fine-tuned from the one before on the grown aggregate. Its
+    SHA-256 is recorded beside it. The learning rate schedule is this config's, from
+    ``lr``; the train/validation split is drawn on this data, so states the start had
+    trained on may sit in the validation split."""
 
     def __post_init__(self) -> None:
         if self.iterations < 1:
@@ -300,6 +307,22 @@ def check_values(ds: D.Dataset, data_path: Path, feature_set: str) -> None:
                             f"{int(np.argwhere(bad)[0][0])}); collect the data again")
 
 
+def _warm_start(model, path: str, graph: str | None) -> dict:
+    """Load ``path``'s weights and scales into ``model`` (a fresh model of this run's
+    recipe); a checkpoint of another kind, graph, feature set or options is refused in one
+    line. Returns its record (path, SHA-256)."""
+    blob = C.read(path)
+    theirs = {"kind": blob["kind"], "graph": blob["graph"], "features": blob.get("feature_set", "paper"),
+              "options": blob["hparams"]}
+    mine = {"kind": model.kind, "graph": graph, "features": model.feature_set, "options": model.hparams}
+    for key in theirs:
+        if theirs[key] != mine[key]:
+            raise ConfigError(f"--warm-start {path} has {key} {theirs[key]!r}, this training {mine[key]!r}; give a "
+                              "checkpoint of this recipe or drop --warm-start")
+    model.load_state_dict(blob["state_dict"])
+    return {"path": str(path), "sha256": D.file_hash(Path(path))}
+
+
 def train(data_path: Path | list[Path], kind: str, graph: str | None, out: Path, cfg: TrainConfig,
           argv: list[str], progress: bool = True, feature_set: str = "paper", hparams: dict | None = None) -> dict:
     """Train one checkpoint on ``data_path`` (a dataset file, or several trained on as one)."""
@@ -317,6 +340,7 @@ def train(data_path: Path | list[Path], kind: str, graph: str | None, out: Path,
     gen = torch.Generator().manual_seed(cfg.seed)
     train_mask, val_mask = split_episodes(ds, cfg.val_fraction, rng, cfg.only_success)
     model = make_model(kind, feature_set, **(hparams or {}))
+    start = _warm_start(model, cfg.warm_start, graph) if cfg.warm_start else None
     agents = agent_inputs(ds, feature_set)
     data = prepare(ds, kind, graph, feature_set, float(model.hparams.get("alpha_m", ALPHA_M)),
                    model.hparams.get("aggregation", "mean") == "mean", agents)
@@ -324,7 +348,8 @@ def train(data_path: Path | list[Path], kind: str, graph: str | None, out: Path,
     va = torch.from_numpy(np.flatnonzero(val_mask))
     rows = ds["agent_offsets"]
     agent_train = np.repeat(train_mask, np.diff(rows))
-    model.set_scales(data["x_ego"].numpy()[train_mask].std(0), agents[agent_train].std(0))
+    if start is None:  # a warm start keeps its scales: its weights were learnt on inputs scaled by them
+        model.set_scales(data["x_ego"].numpy()[train_mask].std(0), agents[agent_train].std(0))
 
     buffers = [tr[data["command"][tr] == c] for c in range(len(COMMANDS))]
     curve_path = out.with_name(out.name + ".curve.csv")
@@ -338,7 +363,7 @@ def train(data_path: Path | list[Path], kind: str, graph: str | None, out: Path,
                         "episodes": ds.num_episodes, "collected_by": ds.meta.get("made_by")},
             "split": {"train_steps": int(train_mask.sum()), "val_steps": int(val_mask.sum()),
                       "val_episodes": sorted(int(e) for e in np.unique(ds["episode"][val_mask]))},
-            "metrics": {"best": best, "train_wall_s": wall},
+            "metrics": {"best": best, "train_wall_s": wall}, **({"warm_start": start} if start else {}),
             "versions": {"torch": str(torch.__version__), "numpy": np.__version__, "python": platform.python_version()},
             "torch_threads": torch.get_num_threads()}
     C.save(out, model, graph, meta)
@@ -471,6 +496,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=d.seed, help=f"split, initialisation and batches (default: {d.seed})")
     ap.add_argument("--ema", type=float, default=d.ema, help="keep a moving average of the weights with this decay "
                     "per update (e.g. 0.999) and validate and keep it (default: 0, none)")
+    ap.add_argument("--warm-start", default="", metavar="CKPT", help="start from this checkpoint's weights and "
+                    "input scales (the same model recipe) instead of a fresh initialisation")
     ap.add_argument("--threads", type=int, default=None,
                     help="torch threads (default: torch's, the cores); give 1 when trainings run side by side")
     ap.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -484,8 +511,8 @@ def main(argv: list[str] | None = None) -> int:
     cfg = TrainConfig(iterations=args.iterations, batch_size=args.batch_size, lr=args.lr,
                       val_fraction=args.val_fraction, eval_every=args.eval_every,
                       only_success=args.only_success, loss=args.loss, seed=args.seed, ema=args.ema,
-                      brake_weight=args.brake_weight, start_weight=args.start_weight)
-    out = check_output_file(args.out, {"--data": args.data}, kind + ".pt")
+                      brake_weight=args.brake_weight, start_weight=args.start_weight, warm_start=args.warm_start)
+    out = check_output_file(args.out, {"--data": args.data, "--warm-start": args.warm_start or None}, kind + ".pt")
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)
     try:

@@ -192,7 +192,7 @@ def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tm
     n0 = D.load(demos).num_steps
     assert d1["noisy"][n0:].all() and rows[1]["beta"] == "0.0"  # beta 0: the learner drove every new step
     meta = C.read(out / "iter-1.pt")["meta"]
-    assert meta["train_config"]["eval_every"] == 15
+    assert meta["train_config"]["eval_every"] == 15 and "warm_start" not in meta  # from scratch, not --warm-start
     # another feature set than the checkpoint's
     res = dagger(demos, tmp_path / "paper", "--iterations", "1", "--init", str(init), "--features", "paper")
     assert res.returncode == 2 and "features 'route'" in res.stderr and len(res.stderr.strip().splitlines()) == 1
@@ -212,3 +212,17 @@ def test_init_continues_a_finished_training_and_refuses_another_recipe(demos, tm
     assert res.returncode == 2 and "--brake-weight must be within" in res.stderr and not (tmp_path / "b").exists()
     res = dagger(demos, tmp_path / "s", "--start-weight", "0.5")
     assert res.returncode == 2 and "--start-weight must be within" in res.stderr and not (tmp_path / "s").exists()
+
+
+def test_warm_start_fine_tunes_each_iteration_from_the_one_before(demos, tmp_path):
+    """--warm-start: iteration 1 is trained by gcil.train --warm-start iter-0.pt (its weights
+    and scales the start, recorded with the file's hash); without it, from scratch."""
+    from gcil import checkpoint as C
+    out = tmp_path / "warm"
+    res = dagger(demos, out, "--iterations", "1", "--warm-start", "--train-iterations", "20", "--eval-every", "10")
+    assert res.returncode == 0, res.stderr
+    meta = C.read(out / "iter-1.pt")["meta"]
+    assert meta["warm_start"] == {"path": str(out / "iter-0.pt"), "sha256": D.file_hash(out / "iter-0.pt")}
+    assert "--warm-start" in meta["made_by"] and "warm_start" not in C.read(out / "iter-0.pt")["meta"]
+    first, second = (C.load(out / f"iter-{i}.pt")[0].state_dict() for i in (0, 1))
+    assert all(np.array_equal(first[k].numpy(), second[k].numpy()) for k in ("ego_scale", "agent_scale"))

@@ -163,6 +163,33 @@ def test_ema_keeps_the_moving_average_of_the_weights(small_data, tmp_path):
     assert moved and all(k.endswith(("weight", "bias")) for k in moved)  # the scales are not averaged
 
 
+def test_warm_start_begins_at_the_checkpoints_weights_and_scales(small_data, tmp_path):
+    """--warm-start CKPT: the training starts from the checkpoint's weights and keeps its input
+    scales (with a vanishing learning rate the result is the checkpoint, though this run's
+    seed, and so its split and scales, differ; a fresh start is not); recorded with the file's hash;
+    a checkpoint of another recipe is refused in one line."""
+    import torch
+    base = ["--data", str(small_data), "--model", "nn-cil", "--iterations", "30", "--eval-every", "10",
+            "--batch-size", "48", "--seed", "2", "--quiet"]
+    assert main(base + ["--out", str(tmp_path / "a.pt")]) == 0
+    again = base[:-3] + ["--seed", "7", "--quiet", "--lr", "1e-12"]  # another seed: another split
+    assert main(again + ["--out", str(tmp_path / "warm.pt"), "--warm-start", str(tmp_path / "a.pt")]) == 0
+    assert main(again + ["--out", str(tmp_path / "cold.pt")]) == 0
+    a, warm, cold = (C.load(tmp_path / f"{n}.pt")[0].state_dict() for n in ("a", "warm", "cold"))
+    for k in a:
+        torch.testing.assert_close(warm[k], a[k], rtol=1e-6, atol=1e-7)
+    assert not torch.allclose(cold["agent_scale"], a["agent_scale"])  # this split's scales, had it not started warm
+    assert any(not torch.allclose(cold[k], a[k]) for k in a if k.endswith("weight"))
+    meta = C.read(tmp_path / "warm.pt")["meta"]
+    assert meta["warm_start"] == {"path": str(tmp_path / "a.pt"), "sha256": D.file_hash(tmp_path / "a.pt")}
+    assert meta["train_config"]["warm_start"] == str(tmp_path / "a.pt") and "warm_start" not in C.read(
+        tmp_path / "cold.pt")["meta"]
+    res = subprocess.run([sys.executable, "-m", "gcil.train", "--data", str(small_data), "--model", "set-cil",
+                          "--out", str(tmp_path / "b.pt"), "--iterations", "5", "--warm-start", str(tmp_path / "a.pt")],
+                         cwd=tmp_path, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 2 and "has kind 'nn-cil'" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
 def test_brake_weight_weighs_the_throttle_error_where_the_learner_goes_more():
     """Hand computation: steer errors stay as they are; a throttle above the label counts
     ``brake_weight`` times, one below it once, for both losses; 1 is the plain loss."""
