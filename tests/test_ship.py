@@ -285,14 +285,17 @@ def test_a_city_dataset_from_an_older_bridge_is_not_reused(monkeypatch):
 
 
 def test_member_datasets_from_an_older_bridge_are_not_reused(monkeypatch):
-    """The members' datasets (the family one and the reactive one) keep the names they were
-    collected under at revision 1 (the work folders' files stay reusable), and a raised
-    revision names both anew, so a bridge change never picks up a dataset collected before it."""
+    """The members' datasets (the family one and the reactive one) keep the names they had
+    before the revision existed at revision 1 (the work folders' files stay reusable), and a
+    raised revision names both anew, so a bridge change never picks up a dataset collected
+    before it. (Relative to the module's recipe constants, which tiny_ship patches.)"""
     from gcil import ship
     assert ship.MEMBER_DATA_REVISION == 1
-    assert ship.default_data_name("rules") == "family33-any-rules-lead20.npz"
-    assert ship.reactive_data_name() == "family33x-reactive-c8d49fd6.npz"  # the shipped reactive set's
+    stem = f"family{len(ship.FAMILY_TRAIN) + len(ship.FAMILY_EXTRA_NETS)}-{ship.FAMILY_INTENT}-rules"
+    before = ship._keyed(f"family{len(ship.FAMILY_TRAIN)}x-reactive", [ship.FAMILY_TRAIN, ship.REACTIVE_COLLECT, "rules"])
+    name = ship.default_data_name("rules")
+    assert name.startswith(stem) and "-r" not in name.removeprefix(stem) and ship.reactive_data_name() == before
     monkeypatch.setattr(ship, "MEMBER_DATA_REVISION", 2)
-    assert ship.default_data_name("rules") == "family33-any-rules-lead20-r2.npz"
+    assert ship.default_data_name("rules") == name.removesuffix(".npz") + "-r2.npz"
     raised = ship.reactive_data_name()
-    assert raised.startswith("family33x-reactive-") and raised != "family33x-reactive-c8d49fd6.npz"
+    assert raised.startswith(f"family{len(ship.FAMILY_TRAIN)}x-reactive-") and raised != before
