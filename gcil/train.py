@@ -515,6 +515,8 @@ def main(argv: list[str] | None = None) -> int:
     out = check_output_file(args.out, {"--data": args.data, "--warm-start": args.warm_start or None}, kind + ".pt")
     from sumo_bridge.features import check_feature_set
     check_feature_set(args.features)
+    if args.warm_start:  # another recipe's checkpoint: refused before the data is loaded
+        _warm_start(make_model(kind, args.features, **hparams), args.warm_start, graph)
     try:
         res = train([Path(d) for d in args.data], kind, graph, out, cfg, argv, progress=not args.quiet, feature_set=args.features,
                     hparams=hparams)
