@@ -1,21 +1,51 @@
 #!/usr/bin/env bash
-# The reactive recipe trained twice as long (gcil.train --iterations 24000 instead of 12000; everything else the
-# reactive set's G-CIL command): each seed's checkpoint, then the reactive tier at 200 trials per scene on the test
-# junction as results/reactive_seeds/ plays it, failures.txt, and the paper tier's protocol on the test junction and
-# skew. Project commands only; about 12-18 minutes per seed for the training (one torch thread) and 4 for its benchmarks.
-# The longer training was chosen on validation only (gcil.ship's scoring; results/README.md, "Trained longer").
-# Usage: results/reactive_longer/run.sh SEED [train|bench]; then results/reactive_longer/run.sh - versus
+# The reactive recipe trained twice as long (--iterations 24000 instead of 12000; everything else the reactive set's
+# commands): each checkpoint, then the reactive tier at 200 trials per scene on the test junction as
+# results/reactive_seeds/ plays it, failures.txt, and the paper tier's protocol on the test junction and skew.
+# Project commands only. G-CIL: gcil.train, about 12-18 minutes per seed (one torch thread); NN-CIL, Set-CIL and
+# attn-cil: gcil.ship --only at 24,000 iterations (its candidates, all three seeds, two at a time: about 75 minutes
+# after its data collection); about 4 minutes of benchmarks per checkpoint.
+# The longer training was chosen on validation only (gcil.ship's scoring; results/README.md, "Trained twice as long").
+# Usage: results/reactive_longer/run.sh SEED [train|bench]    G-CIL's seed SEED
+#        results/reactive_longer/run.sh models [train|bench]  NN-CIL, Set-CIL and attn-cil, seeds 0-2
+#        results/reactive_longer/run.sh models bench MODEL SEED  one of them (played as its training ends)
+#        results/reactive_longer/run.sh - versus              the tables
 set -euo pipefail
 PY=${PY:-python}
 S=$1
 W=${SHIP_WORK:-data/ship-reactive}
 D=${LONGER_WORK:-data/reactive-longer}
+W24=${LONGER_SHIP_WORK:-data/ship-reactive24}
 OUT=results/reactive_longer
 if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,000 iterations) and the rules
   $PY evaluation/versus.py results/reactive_seeds/gcil-s? $OUT/reactive/gcil-long-s? results/reactive_seeds/set-cil-s? \
       results/reactive_seeds/rules --by-recipe --out $OUT/versus.md
   $PY evaluation/versus.py results/reactive_seeds/gcil-s? $OUT/reactive/gcil-long-s? results/reactive_seeds/rules \
       --by-recipe --by-approach --out $OUT/versus_by_approach.md
+  if [ -d $OUT/reactive/set-cil-long-s2 ]; then  # the four models at 24,000 iterations, G-CIL first
+    L="$OUT/reactive/gcil-long-s? $OUT/reactive/attn-cil-long-s? $OUT/reactive/nn-cil-long-s? $OUT/reactive/set-cil-long-s?"
+    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --csv $OUT/versus_models.csv \
+        --out $OUT/versus_models.md
+    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --by-approach --out $OUT/versus_models_by_approach.md
+  fi
+  exit 0
+fi
+bench() {  # $1: the method, $2: the checkpoint, $3: the folder name under each tier's folder
+  local B="$PY evaluation/benchmark.py --quiet" C="--method $1 --checkpoint $2 --no-traces" d
+  for d in reactive paper skew; do rm -rf "$OUT/$d/$3"; mkdir -p "$OUT/$d"; done
+  $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml $C --out "$OUT/reactive/$3" > /dev/null
+  $PY -m evaluation.failures "$OUT/reactive/$3" --quiet > "$OUT/reactive/$3/failures.txt"
+  $B --density all $C --out "$OUT/paper/$3" > /dev/null
+  $B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/$3" > /dev/null
+}
+if [ "$S" = models ]; then
+  if [ "${2:-train}" = train ]; then
+    $PY -m gcil.ship --set reactive --work "$W24" --jobs 2 --iterations 24000 --only nn-cil set-cil attn-cil \
+        --out "$W24/set"
+  fi
+  for m in ${3:-nn-cil set-cil attn-cil}; do
+    for s in ${4:-0 1 2}; do bench $m "$W24/$m-s$s.pt" "$m-long-s$s"; done
+  done
   exit 0
 fi
 if [ "${2:-train}" = train ]; then
@@ -24,11 +54,4 @@ if [ "${2:-train}" = train ]; then
     --model gcil --graph n-close --out "$D/gcil-s$S.pt" --features rules --iterations 24000 --eval-every 500 \
     --threads 1 --brake-weight 3.0 --start-weight 4.0 --node-encoder 64 64 --aggregation sum --alpha-m 25 --seed $S --quiet
 fi
-B="$PY evaluation/benchmark.py --quiet"
-C="--method gcil --checkpoint $D/gcil-s$S.pt --no-traces"
-for d in reactive paper skew; do rm -rf "$OUT/$d/gcil-long-s$S"; mkdir -p "$OUT/$d"; done
-$B --tier reactive --density all --trials 50 --net networks/test/test.net.xml $C --out "$OUT/reactive/gcil-long-s$S" \
-   > /dev/null
-$PY -m evaluation.failures "$OUT/reactive/gcil-long-s$S" --quiet > "$OUT/reactive/gcil-long-s$S/failures.txt"
-$B --density all $C --out "$OUT/paper/gcil-long-s$S" > /dev/null
-$B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/gcil-long-s$S" > /dev/null
+bench gcil "$D/gcil-s$S.pt" "gcil-long-s$S"
