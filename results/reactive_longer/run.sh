@@ -6,9 +6,11 @@
 # attn-cil: gcil.ship --only at 24,000 iterations (its candidates, all three seeds, two at a time: about 75 minutes
 # after its data collection); about 4 minutes of benchmarks per checkpoint.
 # The longer training was chosen on validation only (gcil.ship's scoring; results/README.md, "Trained twice as long").
+# The graph ablation (G-CIL with the fully connected, star and unweighted graphs): gcil.ship --only the same way.
 # Usage: results/reactive_longer/run.sh SEED [train|bench]    G-CIL's seed SEED
 #        results/reactive_longer/run.sh models [train|bench]  NN-CIL, Set-CIL and attn-cil, seeds 0-2
-#        results/reactive_longer/run.sh models bench MODEL SEED  one of them (played as its training ends)
+#        results/reactive_longer/run.sh graphs [train|bench]  the three ablation graphs, seeds 0-2
+#        results/reactive_longer/run.sh models|graphs bench NAME SEED  one of them (played as its training ends)
 #        results/reactive_longer/run.sh - versus              the tables
 set -euo pipefail
 PY=${PY:-python}
@@ -28,6 +30,11 @@ if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,
         --out $OUT/versus_models.md
     $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --by-approach --out $OUT/versus_models_by_approach.md
   fi
+  if [ -d $OUT/reactive/gcil-unweighted-long-s2 ]; then  # the four graphs at 24,000 iterations, n-close first
+    L="$OUT/reactive/gcil-long-s? $OUT/reactive/gcil-fully-connected-long-s? $OUT/reactive/gcil-star-long-s?"
+    $PY evaluation/versus.py $L $OUT/reactive/gcil-unweighted-long-s? --by-recipe --csv $OUT/versus_graphs.csv \
+        --out $OUT/versus_graphs.md
+  fi
   exit 0
 fi
 bench() {  # $1: the method, $2: the checkpoint, $3: the folder name under each tier's folder
@@ -38,13 +45,16 @@ bench() {  # $1: the method, $2: the checkpoint, $3: the folder name under each 
   $B --density all $C --out "$OUT/paper/$3" > /dev/null
   $B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/$3" > /dev/null
 }
-if [ "$S" = models ]; then
+if [ "$S" = models ] || [ "$S" = graphs ]; then
+  NAMES="nn-cil set-cil attn-cil" SET=set
+  if [ "$S" = graphs ]; then NAMES="gcil-fully-connected gcil-star gcil-unweighted" SET=set-graphs; fi
   if [ "${2:-train}" = train ]; then
-    $PY -m gcil.ship --set reactive --work "$W24" --jobs 2 --iterations 24000 --only nn-cil set-cil attn-cil \
-        --out "$W24/set"
+    $PY -m gcil.ship --set reactive --work "$W24" --jobs 2 --iterations 24000 --only $NAMES --out "$W24/$SET"
   fi
-  for m in ${3:-nn-cil set-cil attn-cil}; do
-    for s in ${4:-0 1 2}; do bench $m "$W24/$m-s$s.pt" "$m-long-s$s"; done
+  for m in ${3:-$NAMES}; do
+    method=$m
+    case $m in gcil-*) method=gcil;; esac  # an ablation graph's checkpoint holds its graph
+    for s in ${4:-0 1 2}; do bench $method "$W24/$m-s$s.pt" "$m-long-s$s"; done
   done
   exit 0
 fi
