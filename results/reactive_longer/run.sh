@@ -26,13 +26,14 @@ if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,
       --by-recipe --by-approach --out $OUT/versus_by_approach.md
   if [ -d $OUT/reactive/set-cil-long-s2 ]; then  # the four models at 24,000 iterations, G-CIL first
     L="$OUT/reactive/gcil-long-s? $OUT/reactive/attn-cil-long-s? $OUT/reactive/nn-cil-long-s? $OUT/reactive/set-cil-long-s?"
-    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --csv $OUT/versus_models.csv \
+    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --reference gcil-long --csv $OUT/versus_models.csv \
         --out $OUT/versus_models.md
-    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --by-approach --out $OUT/versus_models_by_approach.md
+    $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --reference gcil-long --by-approach \
+        --out $OUT/versus_models_by_approach.md
   fi
   if [ -d $OUT/reactive/gcil-unweighted-long-s2 ]; then  # the four graphs at 24,000 iterations, n-close first
     L="$OUT/reactive/gcil-long-s? $OUT/reactive/gcil-fully-connected-long-s? $OUT/reactive/gcil-star-long-s?"
-    $PY evaluation/versus.py $L $OUT/reactive/gcil-unweighted-long-s? --by-recipe --csv $OUT/versus_graphs.csv \
+    $PY evaluation/versus.py $L $OUT/reactive/gcil-unweighted-long-s? --by-recipe --reference gcil-long --csv $OUT/versus_graphs.csv \
         --out $OUT/versus_graphs.md
   fi
   exit 0
