@@ -31,7 +31,7 @@ if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,
     $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --reference gcil-long --by-approach \
         --out $OUT/versus_models_by_approach.md
   fi
-  if [ -d $OUT/reactive/gcil-unweighted-long-s2 ]; then  # the four graphs at 24,000 iterations, n-close first
+  if compgen -G "$OUT/reactive/gcil-unweighted-long-s?" > /dev/null; then  # the four graphs at 24,000 iterations, n-close first
     L="$OUT/reactive/gcil-long-s? $OUT/reactive/gcil-fully-connected-long-s? $OUT/reactive/gcil-star-long-s?"
     $PY evaluation/versus.py $L $OUT/reactive/gcil-unweighted-long-s? --by-recipe --reference gcil-long --csv $OUT/versus_graphs.csv \
         --out $OUT/versus_graphs.md
