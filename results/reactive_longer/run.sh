@@ -35,6 +35,11 @@ if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,
     L="$OUT/reactive/gcil-long-s? $OUT/reactive/gcil-fully-connected-long-s? $OUT/reactive/gcil-star-long-s?"
     $PY evaluation/versus.py $L $OUT/reactive/gcil-unweighted-long-s? --by-recipe --reference gcil-long --csv $OUT/versus_graphs.csv \
         --out $OUT/versus_graphs.md
+    if [ -d $OUT/reactive/set-cil-long-s2 ]; then  # all seven checkpoints at 24,000 iterations beside the rules
+      L="$L $OUT/reactive/gcil-unweighted-long-s? $OUT/reactive/attn-cil-long-s? $OUT/reactive/nn-cil-long-s?"
+      $PY evaluation/versus.py $L $OUT/reactive/set-cil-long-s? results/reactive_seeds/rules --by-recipe \
+          --reference gcil-long --csv $OUT/versus_all.csv --out $OUT/versus_all.md
+    fi
   fi
   exit 0
 fi
