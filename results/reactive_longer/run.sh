@@ -37,8 +37,9 @@ if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,
         --out $OUT/versus_graphs.md
     if [ -d $OUT/reactive/set-cil-long-s2 ]; then  # all seven checkpoints at 24,000 iterations beside the rules
       L="$L $OUT/reactive/gcil-unweighted-long-s? $OUT/reactive/attn-cil-long-s? $OUT/reactive/nn-cil-long-s?"
-      $PY evaluation/versus.py $L $OUT/reactive/set-cil-long-s? results/reactive_seeds/rules --by-recipe \
-          --reference gcil-long --csv $OUT/versus_all.csv --out $OUT/versus_all.md
+      L="$L $OUT/reactive/set-cil-long-s?"
+      $PY evaluation/versus.py $L results/reactive_seeds/rules --by-recipe --reference gcil-long --csv $OUT/versus_all.csv \
+          --out $OUT/versus_all.md
     fi
   fi
   exit 0
