@@ -2,21 +2,19 @@
 # The reactive recipe trained twice as long (--iterations 24000 instead of 12000; everything else the reactive set's
 # commands): each checkpoint, then the reactive tier at 200 trials per scene on the test junction as
 # results/reactive_seeds/ plays it, failures.txt, and the paper tier's protocol on the test junction and skew.
-# Project commands only. G-CIL: gcil.train, about 12-18 minutes per seed (one torch thread); NN-CIL, Set-CIL and
-# attn-cil: gcil.ship --only at 24,000 iterations (its candidates, all three seeds, two at a time: about 75 minutes
-# after its data collection); about 4 minutes of benchmarks per checkpoint.
+# Project commands only. Every model: gcil.ship --only at 24,000 iterations in one work folder (one collection; its
+# candidates, all three seeds, two at a time: G-CIL and each ablation graph about 13-16 minutes per seed, NN-CIL 6-9,
+# Set-CIL 8-10, attn-cil 16-18, after a data collection of about 6 minutes); about 4 minutes of benchmarks per
+# checkpoint.
 # The longer training was chosen on validation only (gcil.ship's scoring; results/README.md, "Trained twice as long").
-# The graph ablation (G-CIL with the fully connected, star and unweighted graphs): gcil.ship --only the same way.
-# Usage: results/reactive_longer/run.sh SEED [train|bench]    G-CIL's seed SEED
+# Usage: results/reactive_longer/run.sh gcil [train|bench]    G-CIL (n-close), seeds 0-2
 #        results/reactive_longer/run.sh models [train|bench]  NN-CIL, Set-CIL and attn-cil, seeds 0-2
 #        results/reactive_longer/run.sh graphs [train|bench]  the three ablation graphs, seeds 0-2
-#        results/reactive_longer/run.sh models|graphs bench NAME SEED  one of them (played as its training ends)
+#        results/reactive_longer/run.sh gcil|models|graphs bench NAME SEED  one of them (played as its training ends)
 #        results/reactive_longer/run.sh - versus              the tables
 set -euo pipefail
 PY=${PY:-python}
 S=$1
-W=${SHIP_WORK:-data/ship-reactive}
-D=${LONGER_WORK:-data/reactive-longer}
 W24=${LONGER_SHIP_WORK:-data/ship-reactive24}
 OUT=results/reactive_longer
 if [ "${2:-train}" = versus ]; then  # beside the reactive set's candidates (12,000 iterations) and the rules
@@ -52,9 +50,10 @@ bench() {  # $1: the method, $2: the checkpoint, $3: the folder name under each 
   $B --density all $C --out "$OUT/paper/$3" > /dev/null
   $B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/$3" > /dev/null
 }
-if [ "$S" = models ] || [ "$S" = graphs ]; then
+if [ "$S" = gcil ] || [ "$S" = models ] || [ "$S" = graphs ]; then
   NAMES="nn-cil set-cil attn-cil" SET=set
   if [ "$S" = graphs ]; then NAMES="gcil-fully-connected gcil-star gcil-unweighted" SET=set-graphs; fi
+  if [ "$S" = gcil ]; then NAMES=gcil SET=set-gcil; fi
   if [ "${2:-train}" = train ]; then
     $PY -m gcil.ship --set reactive --work "$W24" --jobs 2 --iterations 24000 --only $NAMES --out "$W24/$SET"
   fi
@@ -65,10 +64,5 @@ if [ "$S" = models ] || [ "$S" = graphs ]; then
   done
   exit 0
 fi
-if [ "${2:-train}" = train ]; then
-  mkdir -p "$D"
-  $PY -m gcil.train --data $W/family33-any-rules-lead20.npz $W/cities5-4bf7384c.npz $W/family33x-reactive-c8d49fd6.npz \
-    --model gcil --graph n-close --out "$D/gcil-s$S.pt" --features rules --iterations 24000 --eval-every 500 \
-    --threads 1 --brake-weight 3.0 --start-weight 4.0 --node-encoder 64 64 --aggregation sum --alpha-m 25 --seed $S --quiet
-fi
-bench gcil "$D/gcil-s$S.pt" "gcil-long-s$S"
+echo "usage: results/reactive_longer/run.sh gcil|models|graphs [train|bench [NAME SEED]], or - versus" >&2
+exit 2
