@@ -245,6 +245,8 @@ def run(args, argv: list[str]) -> list[dict]:
             meta = {**base.meta, "made_by": "python -m gcil.dagger " + " ".join(argv), "dagger_iteration": i,
                     **({"rollouts": _rollout_record(args)} if i else {})}
             D.save(out / f"data-{i}.npz", arrays, meta)
+            steps, new_steps = len(arrays["command"]), len(fresh.get("command", []))
+            del base, fresh, arrays  # the training reads data-i itself: two copies in memory would double its peak
             if i == 0 and args.init:
                 shutil.copyfile(args.init, out / "iter-0.pt")  # checked by check_args (not hashed again)
                 loss = float(read_checkpoint(args.init)["meta"]["metrics"]["best"]["val_loss"])
@@ -252,8 +254,8 @@ def run(args, argv: list[str]) -> list[dict]:
                 start = out / f"iter-{i - 1}.pt" if args.warm_start and i else None
                 loss = _train(args, out / f"data-{i}.npz", out / f"iter-{i}.pt", start)
             val = validate(out / f"iter-{i}.pt", _val_sites(args), args.val_trials, args.seed, args.val_tier)
-            row = {"iteration": i, "beta": round(beta, 4), "steps": len(arrays["command"]),
-                   "new_steps": len(fresh.get("command", [])), **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
+            row = {"iteration": i, "beta": round(beta, 4), "steps": steps,
+                   "new_steps": new_steps, **{k: val[k] for k in ("val_success", "val_collision", "val_trials")},
                    "train_val_loss": round(loss, 5), "wall_s": round(time.perf_counter() - t0, 1)}
             w.writerow(row)
             fh.flush()
