@@ -16,11 +16,13 @@ W=${LONGER_SHIP_WORK:-data/ship-reactive24}
 D=${DAGGER_WORK:-data/dagger-longer}
 OUT=results/dagger_longer
 L=results/reactive_longer/reactive
-if [ "${2:-dagger}" = versus ]; then  # each seed beside its candidate (reactive_longer's gcil-long) and the other models
+N=gcil-dagger-long-s$S
+if [ "${2:-dagger}" = versus ]; then  # the probe's seeds pooled; the held-out tables when DAgger chose an iteration
+  $PY -m gcil.validate --summary results/middle_left_probe/expert.csv $OUT/probe-*.csv --out $OUT/probe.md
+  compgen -G "$OUT/reactive/gcil-dagger-long-s?" > /dev/null || exit 0
   $PY evaluation/versus.py $L/gcil-long-s? $OUT/reactive/gcil-dagger-long-s? $L/gcil-star-long-s? $L/nn-cil-long-s? \
       $L/set-cil-long-s? $L/attn-cil-long-s? results/reactive_seeds/rules --by-recipe --reference gcil-long \
       --csv $OUT/versus.csv --out $OUT/versus.md
-  $PY -m gcil.validate --summary results/middle_left_probe/expert.csv $OUT/probe-*.csv --out $OUT/probe.md
   exit 0
 fi
 if [ "${2:-dagger}" = dagger ]; then
@@ -35,21 +37,28 @@ if [ "${2:-dagger}" = dagger ]; then
     --val-tier reactive --val-ego-approach all --val-trials 2 --out $D/gcil-s$S --quiet
 fi
 N=gcil-dagger-long-s$S
-cp "$D/gcil-s$S/best.pt" "$D/gcil-dagger-s$S.pt"  # named by seed, so the probe's summary pools the seeds
 NETS=$(ls $W/family-crossings/family-0-0{09,10,11,36,37,38,39,40,41}/*.net.xml)
 mkdir -p $OUT
-for c in gcil gcil-dagger; do  # the candidate and DAgger's choice on the middle-left validation probe
+cp "$D/gcil-s$S/dagger.csv" "$OUT/dagger-s$S.csv"
+cp "$D/gcil-s$S/iter-1.pt" "$D/gcil-dagger1-s$S.pt"  # named by seed, so the probe's summary pools the seeds
+for c in gcil gcil-dagger1; do  # the candidate and DAgger's iteration 1 on the middle-left validation probe
   ck=$W/gcil-s$S.pt
-  if [ $c = gcil-dagger ]; then ck=$D/gcil-dagger-s$S.pt; fi
+  if [ $c = gcil-dagger1 ]; then ck=$D/gcil-dagger1-s$S.pt; fi
   # shellcheck disable=SC2086
   $PY -m gcil.validate $ck --val-net $NETS --tier reactive --ego-approach all --scene middle-left \
       --trials 10 --seed 0 --csv "$OUT/probe-$c-s$S.csv" > "$OUT/probe-$c-s$S.txt"
 done
+for d in reactive paper skew; do rm -rf "$OUT/$d/$N"; done
+if cmp -s "$D/gcil-s$S/best.pt" "$W/gcil-s$S.pt"; then  # DAgger kept the candidate: its benchmarks are reactive_longer's
+  echo "seed $S: DAgger kept the candidate on validation (best.pt is $W/gcil-s$S.pt); its held-out benchmarks are" \
+       "results/reactive_longer's gcil-long-s$S" > "$OUT/choice-s$S.txt"
+  exit 0
+fi
+echo "seed $S: DAgger chose iteration 1 on validation" > "$OUT/choice-s$S.txt"
 B="$PY evaluation/benchmark.py --quiet"
-C="--method gcil --checkpoint $D/gcil-dagger-s$S.pt --no-traces"
-for d in reactive paper skew; do rm -rf "$OUT/$d/$N"; mkdir -p "$OUT/$d"; done
+C="--method gcil --checkpoint $D/gcil-s$S/best.pt --no-traces"
+for d in reactive paper skew; do mkdir -p "$OUT/$d"; done
 $B --tier reactive --density all --trials 50 --net networks/test/test.net.xml $C --out "$OUT/reactive/$N" > /dev/null
 $PY -m evaluation.failures "$OUT/reactive/$N" --quiet > "$OUT/reactive/$N/failures.txt"
 $B --density all $C --out "$OUT/paper/$N" > /dev/null
 $B --density all --net networks/skew/skew.net.xml $C --out "$OUT/skew/$N" > /dev/null
-cp "$D/gcil-s$S/dagger.csv" "$OUT/dagger-s$S.csv"
