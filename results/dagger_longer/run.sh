@@ -4,10 +4,12 @@
 # results/reactive_longer/ were trained on). One iteration, the learner driving three steps in four (--beta 0.25),
 # retrained from scratch for 24,000 steps with the recipe's options; rollouts on the training members' crossing twins
 # from every approach in the reactive tier's traffic; DAgger keeps the better of the candidate and its iteration on
-# the validation twins (reactive tier, every approach). Then that best.pt on the middle-left validation probe
-# (results/middle_left_probe/'s trials), the reactive tier at 200 trials per scene on the test junction with
-# failures.txt, and the paper tier's protocol on the test junction and skew. Project commands only; about 25-35
-# minutes per seed for DAgger (one torch thread), about 5 for the rest.
+# the validation twins (reactive tier, every approach). Then the candidate and iteration 1 on the middle-left
+# validation probe (results/middle_left_probe/'s trials); and when DAgger chose iteration 1, that checkpoint held out:
+# the reactive tier at 200 trials per scene on the test junction with failures.txt, the paper tier's protocol on the
+# test junction and skew (when it kept the candidate, choice-sSEED.txt says so: its benchmarks are
+# results/reactive_longer's). Project commands only; about 20 minutes per seed for DAgger (one torch thread, two
+# runs at a time: 10 GB of memory each), 4 for the probe, 4 for the benchmarks.
 # Usage: results/dagger_longer/run.sh SEED [dagger|bench]; then results/dagger_longer/run.sh - versus
 set -euo pipefail
 PY=${PY:-python}
@@ -36,7 +38,6 @@ if [ "${2:-dagger}" = dagger ]; then
     --leader-prob 0.2 --episodes 1 --random-scenes 3 --iterations 1 --beta 0.25 \
     --val-tier reactive --val-ego-approach all --val-trials 2 --out $D/gcil-s$S --quiet
 fi
-N=gcil-dagger-long-s$S
 NETS=$(ls $W/family-crossings/family-0-0{09,10,11,36,37,38,39,40,41}/*.net.xml)
 mkdir -p $OUT
 cp "$D/gcil-s$S/dagger.csv" "$OUT/dagger-s$S.csv"
