@@ -6,19 +6,21 @@
 # Validation only: nothing here touches the test junction or networks/skew. Project commands only.
 # The checkpoints are gcil.ship's candidates in its --work folders (FAMILY_WORK, default data/ship-full:
 # `python -m gcil.ship --set family --work data/ship-full --jobs 2`; SHIP_WORK, default data/ship-reactive:
-# `python -m gcil.ship --set reactive --jobs 2`) and results/reactive_longer's (LONGER_WORK, default
-# data/reactive-longer: results/reactive_longer/run.sh SEED train). About a minute per checkpoint here (the nine in 8 min).
-# Usage: results/paper_validation/run.sh
+# `python -m gcil.ship --set reactive --jobs 2`) and results/reactive_longer's (LONGER_SHIP_WORK, default
+# data/ship-reactive24: results/reactive_longer/run.sh gcil train). About a minute per checkpoint here (the nine in 8 min).
+# Usage: results/paper_validation/run.sh [all|longer]   (longer: the 24,000-iteration row and the summary only)
 set -euo pipefail
 PY=${PY:-python}
 FW=${FAMILY_WORK:-data/ship-full}
 W=${SHIP_WORK:-data/ship-reactive}
-L=${LONGER_WORK:-data/reactive-longer}
+L=${LONGER_SHIP_WORK:-data/ship-reactive24}
 OUT=results/paper_validation
+T=$FW SPECS="family:$FW reactive:$W reactive_longer:$L"  # the members: built alike in every work folder
+if [ "${1:-all}" = longer ]; then T=$L SPECS="reactive_longer:$L"; fi
 NETS=""
-for m in 009 010 011 036 037 038 039 040 041; do NETS="$NETS $FW/family/family-0-$m/family-0-$m.net.xml"; done
-for spec in "family $FW" "reactive $W" "reactive_longer $L"; do
-  set -- $spec
+for m in 009 010 011 036 037 038 039 040 041; do NETS="$NETS $T/family/family-0-$m/family-0-$m.net.xml"; done
+for spec in $SPECS; do
+  set -- "${spec%%:*}" "${spec#*:}"
   rm -f "$OUT/$1.csv"
   # shellcheck disable=SC2086
   $PY -m gcil.validate "$2"/gcil-s0.pt "$2"/gcil-s1.pt "$2"/gcil-s2.pt --val-net $NETS --ego-approach all \
