@@ -6,7 +6,8 @@
 # seven at 24,000 iterations (results/reactive_longer's gcil.ship candidates, LONGER_SHIP_WORK, default
 # data/ship-reactive24); per recipe a CSV of seeds, then the recipes side by side (mean [min-max] over seeds).
 # Validation only. About a minute per checkpoint.
-# Usage: results/middle_left_probe/run.sh [all|longer]   (longer: the 24,000-iteration rows and the summary only)
+# Usage: results/middle_left_probe/run.sh [all|longer [MODEL...]]   (longer: the 24,000-iteration rows, all seven or
+#        the MODELs named, and the summary only)
 set -euo pipefail
 PY=${PY:-python}
 W=${SHIP_WORK:-data/ship-reactive}
@@ -28,7 +29,9 @@ if [ "${1:-all}" = all ]; then
     probe "reactive-$m" "$W/$m-s0.pt" "$W/$m-s1.pt" "$W/$m-s2.pt"
   done
 fi
-for m in gcil attn-cil set-cil nn-cil gcil-fully-connected gcil-star gcil-unweighted; do
+MODELS="gcil attn-cil set-cil nn-cil gcil-fully-connected gcil-star gcil-unweighted"
+if [ "${1:-all}" = longer ] && [ $# -gt 1 ]; then shift; MODELS="$*"; fi
+for m in $MODELS; do
   probe "reactive_longer-$m" "$L/$m-s0.pt" "$L/$m-s1.pt" "$L/$m-s2.pt"
 done
 $PY -m gcil.validate --summary "$OUT/expert.csv" "$OUT"/reactive-*.csv "$OUT"/reactive_longer-*.csv --out "$OUT/summary.md"
