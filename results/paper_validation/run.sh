@@ -15,11 +15,11 @@ FW=${FAMILY_WORK:-data/ship-full}
 W=${SHIP_WORK:-data/ship-reactive}
 L=${LONGER_SHIP_WORK:-data/ship-reactive24}
 OUT=results/paper_validation
-T=$FW SPECS="family:$FW reactive:$W reactive_longer:$L"  # the members: built alike in every work folder
-if [ "${1:-all}" = longer ]; then T=$L SPECS="reactive_longer:$L"; fi
+T=$FW RECIPES="family:$FW reactive:$W reactive_longer:$L"  # the members: built alike in every work folder
+if [ "${1:-all}" = longer ]; then T=$L RECIPES="reactive_longer:$L"; fi
 NETS=""
 for m in 009 010 011 036 037 038 039 040 041; do NETS="$NETS $T/family/family-0-$m/family-0-$m.net.xml"; done
-for spec in $SPECS; do
+for spec in $RECIPES; do
   set -- "${spec%%:*}" "${spec#*:}"
   rm -f "$OUT/$1.csv"
   # shellcheck disable=SC2086
